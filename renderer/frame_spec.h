@@ -1,0 +1,50 @@
+// What one frame needs, and nothing else: camera matrices, light, material, size, quality.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include <glm/glm.hpp>
+
+#include "camera.h"
+
+namespace glserve {
+
+// One point light, in eye space (the paper's eye sits at the origin).
+struct Light {
+    glm::dvec3 position{0.0, 0.0, 2.0};
+    glm::dvec3 ambient{0.2};   // Ia
+    glm::dvec3 diffuse{0.8};   // Id
+    glm::dvec3 specular{1.0};  // Is
+};
+
+struct Material {
+    glm::dvec3 ambient{1.0};   // Ka
+    glm::dvec3 diffuse{1.0};   // Kd
+    glm::dvec3 specular{1.0};  // Ks
+    double shininess = 32.0;   // n; 0 is legal (then the specular weight is 1 where N.L > 0)
+};
+
+enum class TextureName { Brick, Wood, None };
+enum class Shading { Phong, Gouraud };
+enum class TextureFilter { Nearest, Bilinear, Trilinear };
+
+std::optional<TextureName> parseTextureName(std::string_view name);
+std::string_view textureNameString(TextureName name);
+std::optional<Shading> parseShading(std::string_view name);
+std::string_view shadingString(Shading shading);
+
+struct FrameSpec {
+    int width = 512;
+    int height = 512;
+    CameraMatrices camera;
+    Light light;
+    Material material;
+    TextureName texture = TextureName::Brick;
+    Shading shading = Shading::Phong;
+    TextureFilter filter = TextureFilter::Trilinear;
+    int msaaSamples = 0;                   // 0 or 1: none
+    glm::dvec3 background{0.1, 0.1, 0.15};
+};
+
+}  // namespace glserve

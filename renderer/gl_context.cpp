@@ -1,0 +1,209 @@
+#include "gl_context.h"
+
+#include <EGL/eglext.h>
+#include <GLES3/gl3.h>
+
+#include <cstring>
+#include <utility>
+#include <vector>
+
+namespace glserve {
+namespace {
+
+constexpr const char* kInstallHint =
+    "install libegl1 libegl-mesa0 libgl1-mesa-dri (Mesa llvmpipe), or pass --egl-platform device on a GPU machine";
+
+bool hasToken(const char* list, std::string_view token) {
+    if (!list) return false;
+    std::string_view rest(list);
+    while (!rest.empty()) {
+        const auto space = rest.find(' ');
+        if (rest.substr(0, space) == token) return true;
+        if (space == std::string_view::npos) break;
+        rest.remove_prefix(space + 1);
+    }
+    return false;
+}
+
+template <typename Fn>
+Fn loadProc(const char* name) {
+    return reinterpret_cast<Fn>(eglGetProcAddress(name));
+}
+
+EGLDisplay initialize(EGLDisplay display) {
+    if (display == EGL_NO_DISPLAY) return EGL_NO_DISPLAY;
+    EGLint major = 0, minor = 0;
+    if (eglInitialize(display, &major, &minor) != EGL_TRUE) return EGL_NO_DISPLAY;
+    return display;
+}
+
+// EGL_EXT_platform_device: each device is a GPU (or Mesa's software device,
+// which `Auto` skips so that the CPU path is always the surfaceless one).
+EGLDisplay openDevice(bool acceptSoftware, std::string& description, std::string& why) {
+    const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    if (!hasToken(clientExtensions, "EGL_EXT_platform_device")) {
+        why = "EGL_EXT_platform_device is not available";
+        return EGL_NO_DISPLAY;
+    }
+    auto queryDevices = loadProc<PFNEGLQUERYDEVICESEXTPROC>("eglQueryDevicesEXT");
+    auto queryDeviceString = loadProc<PFNEGLQUERYDEVICESTRINGEXTPROC>("eglQueryDeviceStringEXT");
+    auto getPlatformDisplay = loadProc<PFNEGLGETPLATFORMDISPLAYEXTPROC>("eglGetPlatformDisplayEXT");
+    if (!queryDevices || !queryDeviceString || !getPlatformDisplay) {
+        why = "the EGL device functions cannot be loaded";
+        return EGL_NO_DISPLAY;
+    }
+    EGLint count = 0;
+    if (!queryDevices(0, nullptr, &count) || count <= 0) {
+        why = "EGL lists no devices";
+        return EGL_NO_DISPLAY;
+    }
+    std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+    queryDevices(count, devices.data(), &count);
+    why = "no usable EGL device";
+    for (EGLint i = 0; i < count; ++i) {
+        const char* extensions = queryDeviceString(devices[i], EGL_EXTENSIONS);
+        const bool software = hasToken(extensions, "EGL_MESA_device_software");
+        if (software && !acceptSoftware) {
+            why = "only Mesa's software device is listed (no GPU)";
+            continue;
+        }
+        EGLDisplay display = initialize(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
+        if (display == EGL_NO_DISPLAY) {
+            why = "eglInitialize failed on device " + std::to_string(i) + ": " + eglErrorName(eglGetError());
+            continue;
+        }
+        description = "EGL device " + std::to_string(i) + (software ? " (Mesa software)" : "");
+        return display;
+    }
+    return EGL_NO_DISPLAY;
+}
+
+EGLDisplay openSurfaceless(std::string& description, std::string& why) {
+    const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    if (!hasToken(clientExtensions, "EGL_MESA_platform_surfaceless")) {
+        why = "EGL_MESA_platform_surfaceless is not available";
+        return EGL_NO_DISPLAY;
+    }
+    auto getPlatformDisplay = loadProc<PFNEGLGETPLATFORMDISPLAYEXTPROC>("eglGetPlatformDisplayEXT");
+    EGLDisplay display = getPlatformDisplay
+        ? initialize(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr))
+        : EGL_NO_DISPLAY;
+    if (display == EGL_NO_DISPLAY) {
+        why = "eglInitialize failed: " + eglErrorName(eglGetError());
+        return EGL_NO_DISPLAY;
+    }
+    description = "Mesa surfaceless";
+    return display;
+}
+
+}  // namespace
+
+std::optional<EglPlatform> parseEglPlatform(std::string_view name) {
+    for (auto p : {EglPlatform::Auto, EglPlatform::Device, EglPlatform::Surfaceless})
+        if (eglPlatformName(p) == name) return p;
+    return std::nullopt;
+}
+
+std::string_view eglPlatformName(EglPlatform platform) {
+    switch (platform) {
+        case EglPlatform::Auto: return "auto";
+        case EglPlatform::Device: return "device";
+        case EglPlatform::Surfaceless: return "surfaceless";
+    }
+    return "auto";
+}
+
+std::string eglErrorName(EGLint error) {
+    switch (error) {
+#define GLSERVE_EGL_ERROR(e) \
+    case e: return #e;
+        GLSERVE_EGL_ERROR(EGL_SUCCESS)
+        GLSERVE_EGL_ERROR(EGL_NOT_INITIALIZED)
+        GLSERVE_EGL_ERROR(EGL_BAD_ACCESS)
+        GLSERVE_EGL_ERROR(EGL_BAD_ALLOC)
+        GLSERVE_EGL_ERROR(EGL_BAD_ATTRIBUTE)
+        GLSERVE_EGL_ERROR(EGL_BAD_CONFIG)
+        GLSERVE_EGL_ERROR(EGL_BAD_CONTEXT)
+        GLSERVE_EGL_ERROR(EGL_BAD_CURRENT_SURFACE)
+        GLSERVE_EGL_ERROR(EGL_BAD_DISPLAY)
+        GLSERVE_EGL_ERROR(EGL_BAD_MATCH)
+        GLSERVE_EGL_ERROR(EGL_BAD_NATIVE_PIXMAP)
+        GLSERVE_EGL_ERROR(EGL_BAD_NATIVE_WINDOW)
+        GLSERVE_EGL_ERROR(EGL_BAD_PARAMETER)
+        GLSERVE_EGL_ERROR(EGL_BAD_SURFACE)
+        GLSERVE_EGL_ERROR(EGL_CONTEXT_LOST)
+#undef GLSERVE_EGL_ERROR
+    }
+    return "EGL error 0x" + std::to_string(error);
+}
+
+std::shared_ptr<EglDisplay> EglDisplay::open(EglPlatform platform) {
+    std::string description, deviceWhy, surfacelessWhy;
+    EGLDisplay display = EGL_NO_DISPLAY;
+    EglPlatform used = platform;
+    if (platform != EglPlatform::Surfaceless) {
+        // Device first: on a GPU machine it is the only headless path that
+        // reaches the GPU; a forced `device` accepts Mesa's software device too.
+        display = openDevice(platform == EglPlatform::Device, description, deviceWhy);
+        used = EglPlatform::Device;
+    }
+    if (display == EGL_NO_DISPLAY && platform != EglPlatform::Device) {
+        display = openSurfaceless(description, surfacelessWhy);
+        used = EglPlatform::Surfaceless;
+    }
+    if (display == EGL_NO_DISPLAY) {
+        std::string reasons;
+        if (!deviceWhy.empty()) reasons += "device: " + deviceWhy;
+        if (!surfacelessWhy.empty()) reasons += (reasons.empty() ? "" : "; ") + std::string("surfaceless: ") + surfacelessWhy;
+        throw GlContextError("EglDisplay::open(): no headless EGL display (" + reasons + "); " + kInstallHint);
+    }
+    return std::shared_ptr<EglDisplay>(new EglDisplay(display, used, description));
+}
+
+EglDisplay::~EglDisplay() { eglTerminate(display_); }
+
+EglContext::EglContext(std::shared_ptr<EglDisplay> display) : display_(std::move(display)) {
+    const EGLDisplay dpy = display_->handle();
+    const char* extensions = eglQueryString(dpy, EGL_EXTENSIONS);
+    if (!hasToken(extensions, "EGL_KHR_surfaceless_context"))
+        throw GlContextError("EglContext: the EGL display lacks EGL_KHR_surfaceless_context; " + std::string(kInstallHint));
+    if (!hasToken(extensions, "EGL_KHR_no_config_context") && !hasToken(extensions, "EGL_MESA_configless_context"))
+        throw GlContextError("EglContext: the EGL display lacks EGL_KHR_no_config_context");
+    if (eglBindAPI(EGL_OPENGL_ES_API) != EGL_TRUE)
+        throw GlContextError("EglContext: cannot bind OpenGL ES: " + eglErrorName(eglGetError()));
+    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+    context_ = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
+    if (context_ == EGL_NO_CONTEXT)
+        throw GlContextError("EglContext: cannot create an OpenGL ES 3.0 context: " + eglErrorName(eglGetError()));
+    makeCurrent();
+    auto str = [](GLenum name) {
+        const auto* s = reinterpret_cast<const char*>(glGetString(name));
+        return std::string(s ? s : "");
+    };
+    renderer_ = str(GL_RENDERER);
+    version_ = str(GL_VERSION);
+    extensions_ = str(GL_EXTENSIONS);
+}
+
+EglContext::EglContext(EglContext&& other) noexcept
+    : display_(std::move(other.display_)),
+      context_(std::exchange(other.context_, EGL_NO_CONTEXT)),
+      renderer_(std::move(other.renderer_)),
+      version_(std::move(other.version_)),
+      extensions_(std::move(other.extensions_)) {}
+
+EglContext::~EglContext() {
+    if (context_ == EGL_NO_CONTEXT) return;
+    if (eglGetCurrentContext() == context_)
+        eglMakeCurrent(display_->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display_->handle(), context_);
+}
+
+void EglContext::makeCurrent() const {
+    if (eglMakeCurrent(display_->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE)
+        throw GlContextError("EglContext::makeCurrent(): " + eglErrorName(eglGetError()));
+}
+
+bool EglContext::hasExtension(std::string_view name) const { return hasToken(extensions_.c_str(), name); }
+
+}  // namespace glserve

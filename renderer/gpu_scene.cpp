@@ -1,0 +1,82 @@
+#include "gpu_scene.h"
+
+#include <cstddef>
+#include <vector>
+
+#include "shading_program.h"
+#include "texture_gen.h"
+
+namespace glserve {
+namespace {
+
+struct GpuVertex {  // the interleaved layout the VAO describes
+    float position[3];
+    float normal[3];
+    float texCoord[2];
+};
+
+gl::Sampler makeSampler(TextureFilter filter) {
+    gl::Sampler sampler;
+    const GLint minFilter = filter == TextureFilter::Nearest    ? GL_NEAREST
+                            : filter == TextureFilter::Bilinear ? GL_LINEAR
+                                                                : GL_LINEAR_MIPMAP_LINEAR;
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_MIN_FILTER, minFilter);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_MAG_FILTER, filter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glSamplerParameteri(sampler.id(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+    return sampler;
+}
+
+}  // namespace
+
+gl::Texture2D uploadTexture(const Image& image) {
+    gl::Texture2D texture;
+    glBindTexture(GL_TEXTURE_2D, texture.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 image.pixels.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    gl::checkError("uploadTexture()");
+    return texture;
+}
+
+GpuScene::GpuScene(const Mesh& mesh)
+    : indexCount_(static_cast<GLsizei>(mesh.indices.size())),
+      textures_{uploadTexture(makeTexture(TextureName::Brick)), uploadTexture(makeTexture(TextureName::Wood)),
+                uploadTexture(makeTexture(TextureName::None))},
+      samplers_{makeSampler(TextureFilter::Nearest), makeSampler(TextureFilter::Bilinear),
+                makeSampler(TextureFilter::Trilinear)} {
+    std::vector<GpuVertex> data;
+    data.reserve(mesh.vertices.size());
+    for (const auto& v : mesh.vertices)
+        data.push_back({{float(v.position.x), float(v.position.y), float(v.position.z)},
+                        {float(v.normal.x), float(v.normal.y), float(v.normal.z)},
+                        {float(v.texCoord.x), float(v.texCoord.y)}});
+
+    glBindVertexArray(vertexArray_.id());
+    glBindBuffer(GL_ARRAY_BUFFER, vertices_.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(GpuVertex)), data.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_.id());
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint16_t)),
+                 mesh.indices.data(), GL_STATIC_DRAW);
+    auto attribute = [](GLuint location, GLint size, std::size_t offset) {
+        glEnableVertexAttribArray(location);
+        glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, sizeof(GpuVertex), reinterpret_cast<const void*>(offset));
+    };
+    attribute(kPositionAttribute, 3, offsetof(GpuVertex, position));
+    attribute(kNormalAttribute, 3, offsetof(GpuVertex, normal));
+    attribute(kTexCoordAttribute, 2, offsetof(GpuVertex, texCoord));
+    glBindVertexArray(0);
+    gl::checkError("GpuScene: uploading the mesh");
+}
+
+void GpuScene::draw(TextureName texture, TextureFilter filter) const {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, textures_[static_cast<std::size_t>(texture)].id());
+    glBindSampler(0, samplers_[static_cast<std::size_t>(filter)].id());
+    glBindVertexArray(vertexArray_.id());
+    glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_SHORT, nullptr);
+    glBindVertexArray(0);
+}
+
+}  // namespace glserve

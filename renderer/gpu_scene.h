@@ -1,0 +1,31 @@
+// The scene's GL resources, uploaded once per context: the mesh, the three textures, the samplers.
+#pragma once
+
+#include <array>
+
+#include "frame_spec.h"
+#include "gl_objects.h"
+#include "image.h"
+#include "mesh.h"
+
+namespace glserve {
+
+// Uploads `image` (row 0 at t = 0) as an RGBA8 texture with a full mipmap chain.
+gl::Texture2D uploadTexture(const Image& image);
+
+class GpuScene {
+public:
+    explicit GpuScene(const Mesh& mesh);
+
+    // Binds the VAO, the texture and sampler on unit 0, and draws every triangle.
+    void draw(TextureName texture, TextureFilter filter) const;
+
+private:
+    gl::VertexArray vertexArray_;
+    gl::Buffer vertices_, indices_;
+    GLsizei indexCount_;
+    std::array<gl::Texture2D, 3> textures_;  // by TextureName
+    std::array<gl::Sampler, 3> samplers_;    // by TextureFilter
+};
+
+}  // namespace glserve

@@ -1,0 +1,73 @@
+#include "offscreen_target.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace glserve {
+namespace {
+
+void allocate(const gl::Renderbuffer& buffer, int samples, GLenum format, int width, int height) {
+    glBindRenderbuffer(GL_RENDERBUFFER, buffer.id());
+    if (samples > 1)
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
+    else
+        glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
+}
+
+void requireComplete(const char* what) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        throw gl::GlError(std::string("OffscreenTarget: ") + what + " framebuffer incomplete (status " +
+                          std::to_string(status) + ")");
+}
+
+}  // namespace
+
+OffscreenTarget::OffscreenTarget(int width, int height, int samples)
+    : width_(width), height_(height), samples_(samples > 1 ? samples : 0) {
+    allocate(color_, samples_, GL_RGBA8, width, height);
+    allocate(depth_, samples_, GL_DEPTH_COMPONENT24, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    requireComplete("draw");
+    if (samples_ > 1) {
+        allocate(resolveColor_, 0, GL_RGBA8, width, height);
+        glBindFramebuffer(GL_FRAMEBUFFER, resolveFramebuffer_.id());
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveColor_.id());
+        requireComplete("resolve");
+    }
+    gl::checkError("OffscreenTarget: allocating");
+}
+
+void OffscreenTarget::bindForDrawing() const {
+    glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
+    glViewport(0, 0, width_, height_);
+}
+
+void OffscreenTarget::readPixels(Image& out) const {
+    GLuint source = drawFramebuffer_.id();
+    if (samples_ > 1) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
+        glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        source = resolveFramebuffer_.id();
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    out = Image(width_, height_, 4);
+    // RGBA: the format llvmpipe reads fastest (RGB is ~5x slower). GL's row 0
+    // is the bottom; flip in place to image order.
+    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
+    gl::checkError("OffscreenTarget::readPixels()");
+    std::vector<std::uint8_t> scratch(out.rowBytes());
+    for (int top = 0, bottom = height_ - 1; top < bottom; ++top, --bottom) {
+        std::memcpy(scratch.data(), out.row(top).data(), out.rowBytes());
+        std::memcpy(out.row(top).data(), out.row(bottom).data(), out.rowBytes());
+        std::memcpy(out.row(bottom).data(), scratch.data(), out.rowBytes());
+    }
+}
+
+}  // namespace glserve

@@ -1,0 +1,79 @@
+#include "renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+namespace glserve {
+namespace {
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+GLint glInteger(GLenum name) {
+    GLint value = 0;
+    glGetIntegerv(name, &value);
+    return value;
+}
+
+}  // namespace
+
+Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh)
+    : context_(std::move(display)), phong_(Shading::Phong), gouraud_(Shading::Gouraud), scene_(mesh) {
+    maxSamples_ = glInteger(GL_MAX_SAMPLES);
+    maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
+    // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe); pay it now, not in a request.
+    FrameSpec warmUp;
+    warmUp.width = warmUp.height = 16;
+    warmUp.camera = cameraMatrices(View{}, mesh.bounds, 1.0);
+    render(warmUp);
+    warmUp.shading = Shading::Gouraud;
+    render(warmUp);
+}
+
+void Renderer::validate(const FrameSpec& frame) const {
+    if (frame.width < 1 || frame.height < 1 || frame.width > maxSide_ || frame.height > maxSide_)
+        throw RenderError("frame size " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                          " is outside 1.." + std::to_string(maxSide_) + " per side",
+                          "width");
+    if (frame.msaaSamples > maxSamples_)
+        throw RenderError("msaa " + std::to_string(frame.msaaSamples) + " exceeds this GL's maximum of " +
+                          std::to_string(maxSamples_),
+                          "msaa");
+}
+
+OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
+    const int samples = frame.msaaSamples > 1 ? frame.msaaSamples : 0;
+    if (!target_ || target_->width() != frame.width || target_->height() != frame.height || target_->samples() != samples) {
+        target_.reset();  // free the old storage before allocating the new
+        target_.emplace(frame.width, frame.height, samples);
+    }
+    return *target_;
+}
+
+RenderedFrame Renderer::render(const FrameSpec& frame) {
+    validate(frame);
+    const auto start = std::chrono::steady_clock::now();
+    OffscreenTarget& target = targetFor(frame);
+    target.bindForDrawing();
+    glClearColor(float(frame.background.r), float(frame.background.g), float(frame.background.b), 1.0f);
+    glClearDepthf(1.0f);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);  // the house is open at the bottom: its inside shows
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    (frame.shading == Shading::Phong ? phong_ : gouraud_).use(frame);
+    scene_.draw(frame.texture, frame.filter);
+    glFinish();
+    gl::checkError("Renderer::render()");
+
+    RenderedFrame out;
+    out.drawMs = millisecondsSince(start);
+    const auto readStart = std::chrono::steady_clock::now();
+    target.readPixels(out.image);
+    out.readbackMs = millisecondsSince(readStart);
+    return out;
+}
+
+}  // namespace glserve

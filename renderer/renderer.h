@@ -1,0 +1,55 @@
+// Renders a FrameSpec into an Image on one GL context; owns everything that context holds.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "frame_spec.h"
+#include "gl_context.h"
+#include "gpu_scene.h"
+#include "image.h"
+#include "mesh.h"
+#include "offscreen_target.h"
+#include "shading_program.h"
+
+namespace glserve {
+
+// A frame the renderer refuses before drawing (size or MSAA beyond the context's limits).
+struct RenderError : std::invalid_argument {
+    RenderError(const std::string& message, std::string fieldName)
+        : std::invalid_argument(message), field(std::move(fieldName)) {}
+    std::string field;  // the FrameSpec field at fault: "width" or "msaa"
+};
+
+struct RenderedFrame {
+    Image image;              // RGBA8, rows top to bottom
+    double drawMs = 0.0;      // clear + draw + resolve, until the GPU finished
+    double readbackMs = 0.0;  // glReadPixels + flip
+};
+
+class Renderer {
+public:
+    // Makes its own context current on the calling thread, which must be the
+    // only thread that uses it; compiles, uploads and renders one warm-up frame.
+    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh);
+
+    RenderedFrame render(const FrameSpec& frame);
+
+    const EglContext& context() const { return context_; }
+    int maxSamples() const { return maxSamples_; }
+    int maxSide() const { return maxSide_; }
+
+private:
+    void validate(const FrameSpec& frame) const;
+    OffscreenTarget& targetFor(const FrameSpec& frame);
+
+    EglContext context_;
+    ShadingProgram phong_, gouraud_;
+    GpuScene scene_;
+    std::optional<OffscreenTarget> target_;  // reused while size and samples repeat
+    int maxSamples_ = 0, maxSide_ = 0;
+};
+
+}  // namespace glserve

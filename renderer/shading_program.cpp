@@ -1,0 +1,72 @@
+#include "shading_program.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "embedded_shaders.h"
+
+namespace glserve {
+namespace {
+
+constexpr std::string_view kIncludeLine = "#pragma include \"lighting.glsl\"";
+
+gl::Program build(Shading shading) {
+    const bool phong = shading == Shading::Phong;
+    const std::string name(shadingString(shading));
+    const auto vertex = gl::compileShader(
+        GL_VERTEX_SHADER, expandIncludes(phong ? shaders::phong_vert : shaders::gouraud_vert), name + ".vert");
+    const auto fragment = gl::compileShader(
+        GL_FRAGMENT_SHADER, expandIncludes(phong ? shaders::phong_frag : shaders::gouraud_frag), name + ".frag");
+    return gl::linkProgram(vertex, fragment, name + " program",
+                           {{kPositionAttribute, "a_position"},
+                            {kNormalAttribute, "a_normal"},
+                            {kTexCoordAttribute, "a_texCoord"}});
+}
+
+void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(v.x), float(v.y), float(v.z)); }
+
+}  // namespace
+
+std::string expandIncludes(std::string_view source) {
+    std::string out(source);
+    const auto at = out.find(kIncludeLine);
+    if (at != std::string::npos) out.replace(at, kIncludeLine.size(), shaders::lighting_glsl);
+    return out;
+}
+
+ShadingProgram::ShadingProgram(Shading shading) : program_(build(shading)) {
+    const GLuint id = program_.id();
+    auto location = [id](const char* name) { return glGetUniformLocation(id, name); };
+    modelView_ = location("u_modelView");
+    projection_ = location("u_projection");
+    normalMatrix_ = location("u_normalMatrix");
+    texture_ = location("u_texture");
+    lightPosition_ = location("u_lightPosition");
+    lightAmbient_ = location("u_lightAmbient");
+    lightDiffuse_ = location("u_lightDiffuse");
+    lightSpecular_ = location("u_lightSpecular");
+    materialAmbient_ = location("u_materialAmbient");
+    materialDiffuse_ = location("u_materialDiffuse");
+    materialSpecular_ = location("u_materialSpecular");
+    shininess_ = location("u_shininess");
+}
+
+void ShadingProgram::use(const FrameSpec& frame) const {
+    glUseProgram(program_.id());
+    const glm::mat4 modelView(frame.camera.modelView);
+    const glm::mat4 projection(frame.camera.projection);
+    const glm::mat3 normalMatrix(frame.camera.normalMatrix);
+    glUniformMatrix4fv(modelView_, 1, GL_FALSE, glm::value_ptr(modelView));
+    glUniformMatrix4fv(projection_, 1, GL_FALSE, glm::value_ptr(projection));
+    glUniformMatrix3fv(normalMatrix_, 1, GL_FALSE, glm::value_ptr(normalMatrix));
+    glUniform1i(texture_, 0);
+    setVec3(lightPosition_, frame.light.position);
+    setVec3(lightAmbient_, frame.light.ambient);
+    setVec3(lightDiffuse_, frame.light.diffuse);
+    setVec3(lightSpecular_, frame.light.specular);
+    setVec3(materialAmbient_, frame.material.ambient);
+    setVec3(materialDiffuse_, frame.material.diffuse);
+    setVec3(materialSpecular_, frame.material.specular);
+    glUniform1f(shininess_, static_cast<float>(frame.material.shininess));
+}
+
+}  // namespace glserve

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs what glserve needs from Debian (apt-get when root, else prints the
+# one line to run), then configures and builds a CMake preset.
+# Usage: scripts/setup.sh [--preset NAME] [--with-browser]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+preset=release
+browser=0
+while (($#)); do
+  case "$1" in
+    --preset) preset="$2"; shift 2 ;;
+    --with-browser) browser=1; shift ;;
+    *) echo "setup.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
+  libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev zlib1g-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  curl
+)
+if ((browser)); then
+  packages+=(chromium)
+  command -v node >/dev/null 2>&1 || packages+=(nodejs)
+  command -v npm >/dev/null 2>&1 || packages+=(npm)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [ "$(id -u)" -eq 0 ]; then
+    echo "setup: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q || echo "setup: apt-get update failed; trying the install with the lists we have" >&2
+    apt-get install -y -q --no-install-recommends "${missing[@]}"
+  else
+    echo "setup: missing Debian packages. Run, then try again:" >&2
+    echo "  sudo apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+if ((browser)) && [ ! -d tests/browser/node_modules/playwright-core ]; then
+  echo "setup: installing playwright-core for the browser tests (npm)"
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+fi
+
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset"

@@ -1,0 +1,27 @@
+# server: HTTP routes, request schema, render pool, metrics, CLI; `glserve` is a thin main over it.
+glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h" glserve::web
+  web/index.html web/app.js web/style.css)
+
+add_library(server
+  api_json.cpp
+  cli.cpp
+  http_service.cpp
+  log.cpp
+  metrics.cpp
+  render_command.cpp
+  render_pool.cpp
+  render_request.cpp
+  scene_setup.cpp
+  serve_command.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h")
+target_include_directories(server
+  PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
+  PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_link_libraries(server
+  PUBLIC renderer nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::HTTPLIB)
+
+add_executable(glserve main.cpp)
+target_link_libraries(glserve PRIVATE server)
+# The binary sits at build/<preset>/glserve; README and scripts call it there.
+set_target_properties(glserve PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

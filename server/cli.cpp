@@ -1,0 +1,127 @@
+#include "cli.h"
+
+#include <charconv>
+#include <functional>
+#include <map>
+
+namespace glserve {
+namespace {
+
+int parseInt(const std::string& flag, const std::string& value, long long lo, long long hi) {
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (ec != std::errc() || end != value.data() + value.size() || v < lo || v > hi)
+        throw UsageError(flag + " wants a whole number in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                         ", not \"" + value + "\"");
+    return static_cast<int>(v);
+}
+
+long long parseLong(const std::string& flag, const std::string& value, long long lo, long long hi) {
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (ec != std::errc() || end != value.data() + value.size() || v < lo || v > hi)
+        throw UsageError(flag + " wants a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    return v;
+}
+
+using Handlers = std::map<std::string, std::function<void(const std::string&)>>;
+
+// --flag value and --flag=value; every flag takes a value.
+void parseFlags(const std::vector<std::string>& args, std::size_t first, const Handlers& handlers) {
+    for (std::size_t i = first; i < args.size(); ++i) {
+        std::string flag = args[i], value;
+        const auto eq = flag.find('=');
+        if (eq != std::string::npos) {
+            value = flag.substr(eq + 1);
+            flag = flag.substr(0, eq);
+        } else {
+            if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
+            value = args[++i];
+        }
+        const auto it = handlers.find(flag);
+        if (it == handlers.end()) throw UsageError("unknown flag " + flag + " (see glserve --help)");
+        it->second(value);
+    }
+}
+
+void addCommon(Handlers& handlers, CommonOptions& common) {
+    handlers["--egl-platform"] = [&](const std::string& v) {
+        const auto p = parseEglPlatform(v);
+        if (!p) throw UsageError("--egl-platform wants auto, device or surfaceless, not \"" + v + "\"");
+        common.eglPlatform = *p;
+    };
+    handlers["--mesh"] = [&](const std::string& v) { common.meshPath = v; };
+}
+
+RenderCommand parseRender(const std::vector<std::string>& args) {
+    RenderCommand command;
+    Handlers handlers;
+    addCommon(handlers, command.common);
+    handlers["--request"] = [&](const std::string& v) { command.requestPath = v; };
+    handlers["--out"] = [&](const std::string& v) { command.outPath = v; };
+    parseFlags(args, 1, handlers);
+    if (command.outPath.empty()) throw UsageError("render needs --out FILE.png");
+    return command;
+}
+
+ServeCommand parseServe(const std::vector<std::string>& args) {
+    ServeCommand command;
+    Handlers handlers;
+    addCommon(handlers, command.common);
+    handlers["--host"] = [&](const std::string& v) { command.host = v; };
+    handlers["--port"] = [&](const std::string& v) { command.port = parseInt("--port", v, 0, 65535); };
+    handlers["--workers"] = [&](const std::string& v) { command.workers = parseInt("--workers", v, 1, 64); };
+    handlers["--queue"] = [&](const std::string& v) { command.queue = parseInt("--queue", v, 1, 100000); };
+    handlers["--http-threads"] = [&](const std::string& v) { command.httpThreads = parseInt("--http-threads", v, 1, 1024); };
+    handlers["--deadline-ms"] = [&](const std::string& v) { command.deadlineMs = parseInt("--deadline-ms", v, 1, 600000); };
+    handlers["--max-pixels"] = [&](const std::string& v) {
+        command.policy.maxPixels = parseLong("--max-pixels", v, 1, 4096LL * 4096);
+    };
+    handlers["--png-level"] = [&](const std::string& v) { command.policy.png.level = parseInt("--png-level", v, 0, 9); };
+    handlers["--png-filter"] = [&](const std::string& v) {
+        const auto f = parsePngFilter(v);
+        if (!f) throw UsageError("--png-filter wants none, sub, up, avg, paeth or all, not \"" + v + "\"");
+        command.policy.png.filter = *f;
+    };
+    parseFlags(args, 1, handlers);
+    return command;
+}
+
+}  // namespace
+
+std::string usageText() {
+    return R"(glserve: renders the paper's Phong-shaded, textured house in headless OpenGL ES and serves PNG frames.
+
+Usage:
+  glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /healthz, /metrics)
+  glserve render --request FILE|- --out FILE.png [flags]
+                                              render one frame from a JSON request (DESIGN.md schema)
+  glserve --help
+
+Flags for both:
+  --egl-platform auto|device|surfaceless      auto: a GPU via EGL_EXT_platform_device, else Mesa surfaceless
+  --mesh FILE                                 a mesh in the paper's JSON format instead of the built-in house
+
+Flags for serve:
+  --host ADDR          listen address (default 127.0.0.1; 0.0.0.0 exposes the service)
+  --port N             listen port (default 8080; 0 picks a free port and logs it)
+  --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)
+  --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 16)
+  --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
+  --http-threads N     HTTP connection threads (default: enough for the queue and idle keep-alives)
+  --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
+  --png-level 0..9     zlib level for frames whose request does not say (default 1)
+  --png-filter F       none|sub|up|avg|paeth|all (default up)
+)";
+}
+
+Command parseCommandLine(const std::vector<std::string>& args) {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") return HelpCommand{usageText()};
+    for (const auto& a : args)
+        if (a == "--help" || a == "-h") return HelpCommand{usageText()};
+    if (args[0] == "render") return parseRender(args);
+    if (args[0] == "serve") return parseServe(args);
+    throw UsageError("unknown command \"" + args[0] + "\" (commands: serve, render; see glserve --help)");
+}
+
+}  // namespace glserve

@@ -1,0 +1,52 @@
+// Command-line parsing for `glserve render` and `glserve serve`, and the --help text.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "api_json.h"
+#include "gl_context.h"
+#include "png_codec.h"
+
+namespace glserve {
+
+struct UsageError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+
+struct CommonOptions {
+    EglPlatform eglPlatform = EglPlatform::Auto;
+    std::string meshPath;  // empty: the built-in house
+};
+
+struct RenderCommand {
+    CommonOptions common;
+    std::string requestPath = "-";  // "-": standard input
+    std::string outPath;
+};
+
+struct ServeCommand {
+    CommonOptions common;
+    std::string host = "127.0.0.1";
+    int port = 8080;
+    int workers = 1;          // GL contexts; on llvmpipe one is best (its rasterizer is already threaded)
+    int queue = 16;           // renders waiting for a worker; beyond it, 503
+    int httpThreads = 0;      // 0: derived from workers and the keep-alive budget
+    int deadlineMs = 5000;    // a request that waited longer is answered 503, not rendered late
+    RequestPolicy policy;     // pixel limits and the PNG defaults
+};
+
+struct HelpCommand {
+    std::string text;
+};
+
+using Command = std::variant<RenderCommand, ServeCommand, HelpCommand>;
+
+// Throws UsageError with a message that says which flag is wrong.
+Command parseCommandLine(const std::vector<std::string>& args);
+
+std::string usageText();
+
+}  // namespace glserve

@@ -1,0 +1,232 @@
+#include "http_service.h"
+
+#include <httplib.h>
+
+#include <sys/socket.h>
+
+#include <chrono>
+#include <ctime>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "api_json.h"
+#include "embedded_web.h"
+#include "log.h"
+
+namespace glserve {
+
+// cpp-httplib listens with a backlog of 5: a burst of 16 connects overflows
+// it, and the dropped SYNs are retried only after a second. Linux lets a
+// second listen() on the bound socket raise the backlog.
+class BacklogServer : public httplib::Server {
+public:
+    void raiseBacklog(int backlog) {
+        if (::listen(svr_sock_, backlog) != 0) logWarning("cannot raise the listen backlog; bursts may stall");
+    }
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double millisecondsSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void sendError(httplib::Response& response, int status, const std::string& message, const std::string& field = "") {
+    response.status = status;
+    json body = {{"error", message}};
+    if (!field.empty()) body["field"] = field;
+    response.set_content(body.dump(), "application/json");
+}
+
+// The route label for metrics: the known paths, and one bucket for the rest,
+// so that a scan of random URLs cannot grow the metrics without bound.
+std::string routeLabel(const std::string& path) {
+    for (const char* known : {"/", "/render", "/healthz", "/metrics", "/app.js", "/style.css"})
+        if (path == known) return path;
+    return "other";
+}
+
+// nginx's "combined" format, one line per request.
+std::string accessLogLine(const httplib::Request& request, const httplib::Response& response) {
+    char stamp[40];
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    std::strftime(stamp, sizeof stamp, "%d/%b/%Y:%H:%M:%S +0000", &utc);
+    std::ostringstream line;
+    auto header = [&](const char* name) {
+        const std::string v = request.get_header_value(name);
+        return v.empty() ? std::string("-") : v;
+    };
+    line << request.remote_addr << " - - [" << stamp << "] \"" << request.method << " " << request.target << " "
+         << request.version << "\" " << response.status << " " << response.body.size() << " \"" << header("Referer")
+         << "\" \"" << header("User-Agent") << "\"";
+    return line.str();
+}
+
+std::string serverTiming(double queueMs, double renderMs, double readbackMs, double encodeMs) {
+    char text[160];
+    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f", queueMs,
+                  renderMs, readbackMs, encodeMs);
+    return text;
+}
+
+}  // namespace
+
+HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool)
+    : options_(options), mesh_(mesh), pool_(pool), server_(std::make_unique<BacklogServer>()) {
+    // A connection holds a pool thread for its whole life (keep-alive
+    // included), so size the pool for idle browser tabs and slow clients on
+    // top of the renders in flight, and bound how long each may idle.
+    const int threads = options_.httpThreads > 0 ? options_.httpThreads : std::max(64, options_.queue + options_.workers + 32);
+    server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+    server_->set_tcp_nodelay(true);  // else each keep-alive response stalls ~40 ms (Nagle + delayed ACK)
+    server_->set_keep_alive_max_count(1000);
+    server_->set_keep_alive_timeout(5);
+    server_->set_read_timeout(5, 0);
+    server_->set_write_timeout(5, 0);
+    server_->set_payload_max_length(64 * 1024);  // larger bodies: 413
+    installRoutes();
+}
+
+HttpService::~HttpService() = default;
+
+int HttpService::bind() {
+    const int port = options_.port == 0 ? server_->bind_to_any_port(options_.host)
+                                        : (server_->bind_to_port(options_.host, options_.port) ? options_.port : -1);
+    if (port < 0)
+        throw std::runtime_error("cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
+                                 " (in use, or not an address of this machine); pick another with --port");
+    server_->raiseBacklog(1024);
+    return port;
+}
+
+void HttpService::serve() { server_->listen_after_bind(); }
+
+void HttpService::stop() { server_->stop(); }
+
+void HttpService::installRoutes() {
+    httplib::Server& s = *server_;
+    auto page = [](std::string_view body, const char* type) {
+        return [body, type](const httplib::Request&, httplib::Response& response) {
+            response.set_content(std::string(body), type);
+            response.set_header("Cache-Control", "no-cache");
+        };
+    };
+    s.Get("/", page(web::index_html, "text/html; charset=utf-8"));
+    s.Get("/app.js", page(web::app_js, "text/javascript; charset=utf-8"));
+    s.Get("/style.css", page(web::style_css, "text/css; charset=utf-8"));
+    s.Get("/healthz", [this](const httplib::Request&, httplib::Response& response) { handleHealth(response); });
+    s.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
+        response.set_content(metrics_.render(pool_.queueDepth(), pool_.capacity(), pool_.workers()),
+                             "text/plain; version=0.0.4");
+    });
+    auto render = [this](const httplib::Request& request, httplib::Response& response) { handleRender(request, response); };
+    s.Get("/render", render);
+    s.Post("/render", render);
+
+    // The wrong method on a known path is 405 with Allow, not 404.
+    auto notAllowed = [](const char* allow) {
+        return [allow](const httplib::Request& request, httplib::Response& response) {
+            response.set_header("Allow", allow);
+            sendError(response, 405, request.method + " is not allowed on " + request.path + " (allowed: " + allow + ")");
+        };
+    };
+    for (const char* path : {"/", "/app.js", "/style.css", "/healthz", "/metrics"}) {
+        s.Post(path, notAllowed("GET"));
+        s.Put(path, notAllowed("GET"));
+        s.Delete(path, notAllowed("GET"));
+        s.Patch(path, notAllowed("GET"));
+    }
+    s.Put("/render", notAllowed("GET, POST"));
+    s.Delete("/render", notAllowed("GET, POST"));
+    s.Patch("/render", notAllowed("GET, POST"));
+
+    s.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
+        if (!response.body.empty()) return;  // a handler already explained itself
+        if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /healthz, /metrics)");
+        else if (response.status == 413) sendError(response, 413, "request body over the 64 KiB limit");
+        else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
+    });
+    s.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
+        std::string what = "unknown error";
+        try {
+            std::rethrow_exception(error);
+        } catch (const std::exception& e) {
+            what = e.what();
+        } catch (...) {
+        }
+        logError("unhandled exception on " + request.method + " " + request.path + ": " + what);
+        sendError(response, 500, "internal error: " + what);
+    });
+    s.set_logger([this](const httplib::Request& request, const httplib::Response& response) {
+        metrics_.countRequest(routeLabel(request.path), response.status);
+        logLine("access", accessLogLine(request, response));
+    });
+}
+
+void HttpService::handleHealth(httplib::Response& response) const {
+    const json body = {{"status", "ok"},
+                       {"gl_renderer", pool_.glRenderer()},
+                       {"gl_version", pool_.glVersion()},
+                       {"workers", pool_.workers()},
+                       {"queue_depth", pool_.queueDepth()},
+                       {"queue_capacity", pool_.capacity()}};
+    response.set_content(body.dump(), "application/json");
+}
+
+void HttpService::handleRender(const httplib::Request& request, httplib::Response& response) {
+    const auto start = Clock::now();
+    RenderRequest parsed;
+    try {
+        if (request.method == "POST") {
+            // The body is JSON whatever Content-Type says (curl -d sends a form type).
+            if (request.target.find('?') != std::string::npos)
+                throw RequestError("POST /render takes its fields in the JSON body, not the query", "");
+            parsed = parseRenderRequest(request.body, options_.policy);
+        } else {
+            parsed = renderRequestFromJson(jsonFromQuery(request.params), options_.policy);
+        }
+    } catch (const RequestError& e) {
+        return sendError(response, 400, e.what(), e.field);
+    }
+
+    const View view = resultingView(parsed, mesh_.bounds);
+    auto future = pool_.submit(frameSpecFor(parsed, view, mesh_.bounds), start + std::chrono::milliseconds(options_.deadlineMs));
+    if (!future) {
+        response.set_header("Retry-After", "1");
+        return sendError(response, 503, "render queue full (" + std::to_string(pool_.capacity()) + " waiting); retry shortly");
+    }
+    RenderOutcome outcome = future->get();
+    switch (outcome.status) {
+        case RenderOutcome::Status::Rendered: break;
+        case RenderOutcome::Status::Expired:
+            response.set_header("Retry-After", "1");
+            return sendError(response, 503, outcome.error);
+        case RenderOutcome::Status::Invalid: return sendError(response, 400, outcome.error, outcome.field);
+        case RenderOutcome::Status::Failed: return sendError(response, 500, outcome.error);
+    }
+
+    // Encoding runs here, on the HTTP thread: the GL worker is already drawing the next frame.
+    const auto encodeStart = Clock::now();
+    std::string png = encodePng(outcome.frame.image, parsed.png);
+    const double encodeMs = millisecondsSince(encodeStart);
+
+    metrics_.observe(Metrics::Stage::Queue, outcome.queueMs);
+    metrics_.observe(Metrics::Stage::Render, outcome.frame.drawMs);
+    metrics_.observe(Metrics::Stage::Readback, outcome.frame.readbackMs);
+    metrics_.observe(Metrics::Stage::Encode, encodeMs);
+    metrics_.observe(Metrics::Stage::Total, millisecondsSince(start));
+    metrics_.countFrame();
+
+    response.set_header("X-View", viewToJson(view));
+    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame.drawMs, outcome.frame.readbackMs, encodeMs));
+    response.set_header("Cache-Control", "no-store");
+    response.set_content(std::move(png), "image/png");
+}
+
+}  // namespace glserve

@@ -1,0 +1,46 @@
+// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /healthz, /metrics.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "cli.h"
+#include "mesh.h"
+#include "metrics.h"
+#include "render_pool.h"
+
+namespace httplib {
+struct Request;
+struct Response;
+}  // namespace httplib
+
+namespace glserve {
+
+class BacklogServer;
+
+class HttpService {
+public:
+    HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool);
+    ~HttpService();
+
+    // Binds host:port (port 0: any free one); throws if it cannot.
+    int bind();
+    // Serves until stop(); returns after in-flight requests are answered.
+    void serve();
+    // Stops accepting; safe from any thread.
+    void stop();
+
+private:
+    void installRoutes();
+    void handleRender(const httplib::Request& request, httplib::Response& response);
+    void handleHealth(httplib::Response& response) const;
+
+    ServeCommand options_;
+    const Mesh& mesh_;
+    RenderPool& pool_;
+    Metrics metrics_;
+    std::unique_ptr<BacklogServer> server_;
+};
+
+}  // namespace glserve

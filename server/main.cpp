@@ -1,0 +1,30 @@
+// glserve's entry point: parse the command line, run the command, turn failures into one line.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "render_command.h"
+#include "serve_command.h"
+
+int main(int argc, char** argv) {
+    using namespace glserve;
+    try {
+        const Command command = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+        if (const auto* help = std::get_if<HelpCommand>(&command)) {
+            std::cout << help->text;
+            return 0;
+        }
+        if (const auto* render = std::get_if<RenderCommand>(&command)) return runRenderCommand(*render);
+        return runServeCommand(std::get<ServeCommand>(command));
+    } catch (const UsageError& e) {
+        std::cerr << "glserve: " << e.what() << "\n";
+        return 2;
+    } catch (const RequestError& e) {
+        std::cerr << "glserve: bad request" << (e.field.empty() ? "" : " (field " + e.field + ")") << ": " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "glserve: " << e.what() << "\n";
+        return 1;
+    }
+}

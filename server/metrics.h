@@ -1,0 +1,38 @@
+// Prometheus counters and histograms for the service: requests, stage latencies, frames.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <utility>
+
+namespace glserve {
+
+class Metrics {
+public:
+    enum class Stage { Queue, Render, Readback, Encode, Total };
+
+    void countRequest(const std::string& route, int status);
+    void observe(Stage stage, double milliseconds);
+    void countFrame();
+
+    // The exposition text; `queueDepth` is sampled by the caller at scrape time.
+    std::string render(std::size_t queueDepth, int queueCapacity, int workers) const;
+
+private:
+    static constexpr std::array<double, 14> kBucketsMs = {0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
+    struct Histogram {
+        std::array<std::uint64_t, kBucketsMs.size()> buckets{};  // non-cumulative here, summed on output
+        std::uint64_t count = 0;
+        double sumMs = 0.0;
+    };
+
+    mutable std::mutex mutex_;
+    std::map<std::pair<std::string, int>, std::uint64_t> requests_;
+    std::array<Histogram, 5> stages_;
+    std::uint64_t frames_ = 0;
+};
+
+}  // namespace glserve

@@ -1,0 +1,118 @@
+#include "render_pool.h"
+
+#include "log.h"
+
+namespace glserve {
+namespace {
+
+double millisecondsBetween(RenderPool::Clock::time_point from, RenderPool::Clock::time_point to) {
+    return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+}  // namespace
+
+RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity)
+    : display_(std::move(display)), mesh_(mesh), capacity_(capacity) {
+    for (int i = 0; i < workers; ++i) {
+        std::promise<void> ready;
+        auto started = ready.get_future();
+        threads_.emplace_back(&RenderPool::workerLoop, this, i, std::move(ready));
+        try {
+            started.get();  // one at a time: start-up failures surface here, in order
+        } catch (...) {
+            shutdown();
+            throw;
+        }
+    }
+}
+
+RenderPool::~RenderPool() { shutdown(); }
+
+std::optional<std::future<RenderOutcome>> RenderPool::submit(const FrameSpec& frame, Clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    if (stopping_ || queue_.size() >= static_cast<std::size_t>(capacity_)) return std::nullopt;
+    Job& job = queue_.emplace_back(Job{frame, Clock::now(), deadline, {}});
+    auto future = job.promise.get_future();
+    lock.unlock();
+    wake_.notify_one();
+    return future;
+}
+
+void RenderPool::shutdown() {
+    {
+        const std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    for (auto& t : threads_)
+        if (t.joinable()) t.join();
+}
+
+std::size_t RenderPool::queueDepth() const {
+    const std::lock_guard lock(mutex_);
+    return queue_.size();
+}
+
+RenderOutcome RenderPool::run(Renderer& renderer, Job& job) {
+    RenderOutcome outcome;
+    const auto now = Clock::now();
+    outcome.queueMs = millisecondsBetween(job.queuedAt, now);
+    if (now > job.deadline) {
+        outcome.status = RenderOutcome::Status::Expired;
+        outcome.error = "the request waited " + std::to_string(static_cast<long>(outcome.queueMs)) +
+                        " ms for a GL worker, past its deadline; retry";
+        return outcome;
+    }
+    try {
+        outcome.frame = renderer.render(job.frame);
+        outcome.status = RenderOutcome::Status::Rendered;
+    } catch (const RenderError& e) {
+        outcome.status = RenderOutcome::Status::Invalid;
+        outcome.error = e.what();
+        outcome.field = e.field;
+    }
+    return outcome;
+}
+
+void RenderPool::workerLoop(int index, std::promise<void> ready) {
+    std::unique_ptr<Renderer> renderer;
+    try {
+        renderer = std::make_unique<Renderer>(display_, mesh_);
+        if (index == 0) {
+            glRenderer_ = renderer->context().glRenderer();
+            glVersion_ = renderer->context().glVersion();
+        }
+        ready.set_value();
+    } catch (...) {
+        ready.set_exception(std::current_exception());
+        return;
+    }
+    while (true) {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // stopping, and nothing left to render
+        Job job = std::move(queue_.front());
+        queue_.pop_front();
+        lock.unlock();
+        try {
+            job.promise.set_value(run(*renderer, job));
+        } catch (const std::exception& e) {
+            // A GL failure leaves the context in doubt: answer this request,
+            // then rebuild the context so the next one is served.
+            RenderOutcome failed;
+            failed.status = RenderOutcome::Status::Failed;
+            failed.error = std::string("render failed: ") + e.what();
+            job.promise.set_value(std::move(failed));
+            logError("worker " + std::to_string(index) + ": " + e.what() + "; rebuilding its GL context");
+            try {
+                renderer.reset();
+                renderer = std::make_unique<Renderer>(display_, mesh_);
+            } catch (const std::exception& again) {
+                logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what());
+                return;
+            }
+        }
+    }
+}
+
+}  // namespace glserve

@@ -1,0 +1,75 @@
+// GL worker threads, each with its own context and uploaded scene, fed by one bounded queue.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "frame_spec.h"
+#include "gl_context.h"
+#include "mesh.h"
+#include "renderer.h"
+
+namespace glserve {
+
+struct RenderOutcome {
+    enum class Status { Rendered, Expired, Invalid, Failed };
+    Status status = Status::Failed;
+    RenderedFrame frame;  // valid when Rendered
+    std::string error;    // why, when not Rendered
+    std::string field;    // the frame field at fault, when Invalid
+    double queueMs = 0.0; // time spent waiting for a worker
+};
+
+class RenderPool {
+public:
+    using Clock = std::chrono::steady_clock;
+
+    // Starts `workers` threads and waits until each has its context and scene
+    // (throws the first start-up failure). `mesh` must outlive the pool.
+    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity);
+    ~RenderPool();
+    RenderPool(const RenderPool&) = delete;
+    RenderPool& operator=(const RenderPool&) = delete;
+
+    // Queues a frame; nullopt at once when the queue is full (the caller answers 503).
+    std::optional<std::future<RenderOutcome>> submit(const FrameSpec& frame, Clock::time_point deadline);
+
+    // Renders everything already queued, then stops the workers.
+    void shutdown();
+
+    std::size_t queueDepth() const;
+    int capacity() const { return capacity_; }
+    int workers() const { return static_cast<int>(threads_.size()); }
+    const std::string& glRenderer() const { return glRenderer_; }
+    const std::string& glVersion() const { return glVersion_; }
+
+private:
+    struct Job {
+        FrameSpec frame;
+        Clock::time_point queuedAt, deadline;
+        std::promise<RenderOutcome> promise;
+    };
+
+    void workerLoop(int index, std::promise<void> ready);
+    RenderOutcome run(Renderer& renderer, Job& job);
+
+    std::shared_ptr<EglDisplay> display_;
+    const Mesh& mesh_;
+    const int capacity_;
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::deque<Job> queue_;
+    bool stopping_ = false;
+    std::vector<std::thread> threads_;
+    std::string glRenderer_, glVersion_;
+};
+
+}  // namespace glserve

@@ -1,0 +1,50 @@
+// One render request as a plain struct: what the HTTP body or query, or a CLI file, asked for.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "camera.h"
+#include "frame_spec.h"
+#include "mesh.h"
+#include "png_codec.h"
+
+namespace glserve {
+
+// The deltas applied after `view`, in the order the page sends them.
+struct ViewChange {
+    double rotateDx = 0.0, rotateDy = 0.0;  // pixels; dx/10 degrees about the eye's Y, dy/10 about X
+    double panDx = 0.0, panDy = 0.0;        // pixels
+    double zoom = 0.0;                      // distance step; the paper's PgUp = -0.1, PgDn = +0.1
+};
+
+struct RenderRequest {
+    int width = 512;
+    int height = 512;
+    View view;
+    ViewChange change;
+    Light light;
+    Material material;
+    TextureName texture = TextureName::Brick;
+    Shading shading = Shading::Phong;
+    TextureFilter filter = TextureFilter::Trilinear;
+    int msaa = 4;
+    glm::dvec3 background{0.1, 0.1, 0.15};
+    PngOptions png;
+};
+
+// A field the client got wrong: `field` is its dotted path ("light.position[1]"), empty for the whole body.
+struct RequestError : std::invalid_argument {
+    RequestError(std::string message, std::string fieldPath)
+        : std::invalid_argument(std::move(message)), field(std::move(fieldPath)) {}
+    std::string field;
+};
+
+// The view after the request's deltas, clamped to the model: what X-View returns.
+View resultingView(const RenderRequest& request, const Bounds& bounds);
+
+// The frame to draw for `request` once its view has been resolved.
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds);
+
+}  // namespace glserve

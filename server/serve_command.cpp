@@ -1,0 +1,62 @@
+#include "serve_command.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "http_service.h"
+#include "log.h"
+#include "render_pool.h"
+#include "scene_setup.h"
+
+namespace glserve {
+namespace {
+
+std::atomic<int> g_stopSignal{0};  // set by the signal handler, read by the watcher thread
+
+extern "C" void onStopSignal(int signal) { g_stopSignal.store(signal); }
+
+void installStopHandlers() {
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);  // a client that hung up must not kill the server
+}
+
+}  // namespace
+
+int runServeCommand(const ServeCommand& command) {
+    installStopHandlers();
+    const Mesh mesh = loadSceneMesh(command.common.meshPath);
+    const auto startupBegin = std::chrono::steady_clock::now();
+    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue);
+    const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();
+    logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +
+            std::to_string(pool.workers()) + " worker(s) ready in " + std::to_string(static_cast<int>(startupMs)) + " ms");
+
+    HttpService service(command, mesh, pool);
+    const int port = service.bind();
+    logInfo("serving http://" + command.host + ":" + std::to_string(port) + "/ (queue " + std::to_string(command.queue) +
+            ", deadline " + std::to_string(command.deadlineMs) + " ms)");
+
+    std::atomic<bool> serving{true};
+    std::thread watcher([&] {
+        while (serving.load() && g_stopSignal.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (const int signal = g_stopSignal.load()) {
+            logInfo(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM") +
+                    ": no new connections; finishing the requests in flight");
+            service.stop();
+        }
+    });
+    service.serve();  // returns once stopped and every connection thread has finished
+    serving.store(false);
+    watcher.join();
+    pool.shutdown();
+    logInfo("stopped cleanly");
+    return 0;
+}
+
+}  // namespace glserve

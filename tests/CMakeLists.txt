@@ -1,0 +1,41 @@
+# Unit tests run without a GL context; *GLTest suites need one (llvmpipe is enough);
+# integration tests start the real glserve on loopback; the browser test drives Chromium.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(GLSERVE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+set(GLSERVE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
+
+function(glserve_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE server GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
+    GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"
+    GLSERVE_BINARY="$<TARGET_FILE:glserve>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+glserve_test(unit_tests
+  unit/api_json_test.cpp
+  unit/camera_test.cpp
+  unit/mesh_test.cpp
+  unit/png_codec_test.cpp)
+
+glserve_test(gl_tests
+  gl/render_gl_test.cpp)
+
+add_test(NAME cli.help COMMAND glserve --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
+add_test(NAME cli.bad_flag COMMAND glserve serve --workers zero)
+set_tests_properties(cli.bad_flag PROPERTIES PASS_REGULAR_EXPRESSION "--workers wants a whole number")
+add_test(NAME cli.damaged_mesh COMMAND glserve render --mesh "${GLSERVE_TEST_DATA_DIR}/paper_house_damaged.json"
+                                   --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
+set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
+
+glserve_test(http_tests
+  integration/http_test.cpp
+  integration/server_process.cpp)
+target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
+target_include_directories(http_tests PRIVATE integration)
+add_dependencies(http_tests glserve)

@@ -1,0 +1,36 @@
+// Starts the real `glserve serve` on a free loopback port for a test, and stops it (SIGTERM) after.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <httplib.h>
+
+namespace glserve::testing {
+
+class ServerProcess {
+public:
+    // Starts glserve with `flags` (after `serve --port N`), waits until /healthz answers.
+    explicit ServerProcess(std::vector<std::string> flags = {});
+    ~ServerProcess();
+    ServerProcess(const ServerProcess&) = delete;
+    ServerProcess& operator=(const ServerProcess&) = delete;
+
+    int port() const { return port_; }
+    int pid() const { return pid_; }
+    httplib::Client client() const;
+    // Sends SIGTERM and returns the exit status (-1 if killed by a signal).
+    int terminate();
+    // What the server wrote on stderr so far (its log).
+    std::string log() const;
+
+private:
+    int pid_ = -1;
+    int port_ = 0;
+    std::string logPath_;
+};
+
+// A port that was free a moment ago.
+int freeLoopbackPort();
+
+}  // namespace glserve::testing

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "api_json.h"
+
+namespace glserve {
+namespace {
+
+constexpr const char* kDesignExample = R"({
+  "width": 512, "height": 512,
+  "view":     {"orientation": [1, 0, 0, 0], "distance": 8.0, "fov": 45,
+               "offset": [0, 0]},
+  "rotate":   {"dx": 12, "dy": -3},
+  "pan":      {"dx": 0, "dy": 0},
+  "zoom":     0.1,
+  "light":    {"position": [0, 0, 2], "ambient": [0.2, 0.2, 0.2],
+               "diffuse": [0.8, 0.8, 0.8], "specular": [1, 1, 1]},
+  "material": {"ambient": [1, 1, 1], "diffuse": [1, 1, 1], "specular": [1, 1, 1],
+               "shininess": 32},
+  "texture":  "brick",
+  "shading":  "phong",
+  "msaa":     4,
+  "background": [0.1, 0.1, 0.15],
+  "png":      {"level": 1}
+})";
+
+RequestError expectError(const std::string& body, const RequestPolicy& policy = {}) {
+    try {
+        parseRenderRequest(body, policy);
+    } catch (const RequestError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "accepted: " << body;
+    return RequestError("", "");
+}
+
+TEST(ApiJson, AcceptsTheDesignExample) {
+    const RenderRequest r = parseRenderRequest(kDesignExample, {});
+    EXPECT_EQ(r.width, 512);
+    EXPECT_EQ(r.change.rotateDx, 12);
+    EXPECT_EQ(r.change.rotateDy, -3);
+    EXPECT_DOUBLE_EQ(r.change.zoom, 0.1);
+    EXPECT_EQ(r.texture, TextureName::Brick);
+    EXPECT_EQ(r.shading, Shading::Phong);
+    EXPECT_EQ(r.msaa, 4);
+    EXPECT_EQ(r.png.level, 1);
+    EXPECT_EQ(r.material.shininess, 32);
+}
+
+TEST(ApiJson, EmptyBodyMeansAllDefaults) {
+    const RenderRequest r = parseRenderRequest("", {});
+    EXPECT_EQ(r.width, 512);
+    EXPECT_EQ(r.view.distance, 8.0);
+    EXPECT_EQ(r.texture, TextureName::Brick);
+}
+
+TEST(ApiJson, RejectsEachClassOfBadFieldByName) {
+    struct Case {
+        const char* body;
+        const char* field;
+        const char* words;
+    };
+    const Case cases[] = {
+        {R"({"widht": 5})", "widht", "unknown field"},
+        {R"({"light": {"colour": [1,1,1]}})", "light.colour", "unknown field"},
+        {R"({"width": "512"})", "width", "must be a number"},
+        {R"({"width": 512.5})", "width", "whole number"},
+        {R"({"width": 0})", "width", "out of range"},
+        {R"({"width": 5000})", "width", "out of range"},
+        {R"({"height": -1})", "height", "out of range"},
+        {R"({"light": {"position": [0, "x", 2]}})", "light.position[1]", "must be a number"},
+        {R"({"light": {"position": [0, 2]}})", "light.position", "array of 3 numbers"},
+        {R"({"light": {"diffuse": [-1, 0, 0]}})", "light.diffuse[0]", "out of range"},
+        {R"({"material": {"shininess": -1}})", "material.shininess", "out of range"},
+        {R"({"view": {"orientation": [0, 0, 0, 0]}})", "view.orientation", "zero quaternion"},
+        {R"({"view": {"orientation": [1, 0, 0, 0], "yaw": 10}})", "view.orientation", "not both"},
+        {R"({"view": {"fov": 0}})", "view.fov", "out of range"},
+        {R"({"view": 3})", "view", "must be a JSON object"},
+        {R"({"rotate": {"dx": "left"}})", "rotate.dx", "must be a number"},
+        {R"({"texture": "../../etc/passwd"})", "texture", "brick, wood, none"},
+        {R"({"shading": "flat"})", "shading", "phong, gouraud"},
+        {R"({"msaa": 3})", "msaa", "0, 1, 2 or 4"},
+        {R"({"background": [0, 0, 2]})", "background[2]", "out of range"},
+        {R"({"png": {"level": 10}})", "png.level", "out of range"},
+        {R"({"png": {"filter": "best"}})", "png.filter", "one of"},
+        {R"({"zoom": null})", "zoom", "must be a number"},
+    };
+    for (const auto& c : cases) {
+        const RequestError e = expectError(c.body);
+        EXPECT_EQ(e.field, c.field) << c.body << " -> " << e.what();
+        EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << c.body << " -> " << e.what();
+    }
+}
+
+TEST(ApiJson, MalformedJsonHasNoField) {
+    EXPECT_NE(std::string(expectError(R"({"zoom": 1e400})").what()).find("malformed JSON"), std::string::npos);
+    const RequestError e = expectError(R"({"width": )");
+    EXPECT_EQ(e.field, "");
+    EXPECT_NE(std::string(e.what()).find("malformed JSON"), std::string::npos);
+    EXPECT_NE(std::string(expectError("[1, 2]").what()).find("must be a JSON object"), std::string::npos);
+}
+
+TEST(ApiJson, FrameOverThePixelLimitIsRejected) {
+    RequestPolicy policy;
+    policy.maxPixels = 1000;
+    const RequestError e = expectError(R"({"width": 100, "height": 100})", policy);
+    EXPECT_NE(std::string(e.what()).find("exceeds the limit of 1000 pixels"), std::string::npos);
+}
+
+TEST(ApiJson, QueryFormBuildsTheSameRequest) {
+    const std::multimap<std::string, std::string> query = {
+        {"width", "320"}, {"light.position", "1,2,3"}, {"view.yaw", "30"}, {"texture", "wood"}, {"zoom", "-0.1"}};
+    const RenderRequest r = renderRequestFromJson(jsonFromQuery(query), {});
+    EXPECT_EQ(r.width, 320);
+    EXPECT_EQ(r.light.position, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(r.texture, TextureName::Wood);
+    EXPECT_DOUBLE_EQ(r.change.zoom, -0.1);
+    EXPECT_NEAR(toYawPitchRoll(r.view.orientation).yaw, 30.0, 1e-12);
+}
+
+TEST(ApiJson, QueryErrorsNameTheField) {
+    try {
+        renderRequestFromJson(jsonFromQuery({{"light.position", "1,x,3"}}), {});
+        FAIL();
+    } catch (const RequestError& e) {
+        EXPECT_EQ(e.field, "light.position[1]");
+    }
+    EXPECT_THROW(jsonFromQuery({{"light", "1"}, {"light.position", "1,2,3"}}), RequestError);
+    EXPECT_THROW(jsonFromQuery({{"light..position", "1"}}), RequestError);
+}
+
+TEST(ApiJson, ViewRoundTripsThroughXViewJson) {
+    View v;
+    v.orientation = fromYawPitchRoll({12.5, -33.25, 7});
+    v.distance = 6.3;
+    v.offset = {0.25, -1.5};
+    const std::string text = viewToJson(v);
+    const RenderRequest r = parseRenderRequest(R"({"view": )" + text + "}", {});
+    EXPECT_EQ(viewToJson(r.view), text);
+}
+
+}  // namespace
+}  // namespace glserve
