@@ -39,3 +39,13 @@ glserve_test(http_tests
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)
 add_dependencies(http_tests glserve)
+
+# The viewer in Debian's Chromium, WebGL off (./test installs chromium and playwright-core).
+option(GLSERVE_BROWSER_TESTS "Run the Chromium test of the viewer page" ON)
+if(GLSERVE_BROWSER_TESTS)
+  find_program(NODE_EXECUTABLE node REQUIRED)
+  add_test(NAME browser.viewer
+           COMMAND "${NODE_EXECUTABLE}" viewer.test.mjs "$<TARGET_FILE:glserve>" "${GLSERVE_TEST_OUTPUT_DIR}"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/browser")
+  set_tests_properties(browser.viewer PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+endif()

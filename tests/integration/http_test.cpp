@@ -136,6 +136,31 @@ TEST_F(HttpTest, EveryErrorClassHasItsStatusAndField) {
     expectPng(post({{"width", 16}, {"height", 16}}), 16, 16);
 }
 
+TEST_F(HttpTest, BadRequestsDoNotDisturbAConcurrentGoodOne) {
+    const json good = {{"width", 128}, {"height", 128}, {"view", {{"yaw", 33}}}};
+    const auto alone = post(good);
+    expectPng(alone, 128, 128);
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> attackers;
+    for (int i = 0; i < 4; ++i)
+        attackers.emplace_back([&, i] {
+            auto client = server_->client();
+            while (!stop) {
+                if (i == 0) client.Post("/render", "{\"width\": [", "application/json");
+                if (i == 1) client.Post("/render", R"({"view": {"orientation": [0, 0, 0, 0]}})", "application/json");
+                if (i == 2) client.Post("/render", std::string(80 * 1024, '{'), "application/json");
+                if (i == 3) client.Get("/render?width=99999&light.position=nan,nan,nan");
+            }
+        });
+    for (int i = 0; i < 8; ++i) {
+        const auto res = post(good);
+        ASSERT_TRUE(res && res->status == 200) << describe(res);
+        EXPECT_EQ(res->body, alone->body);
+    }
+    stop = true;
+    for (auto& t : attackers) t.join();
+}
+
 TEST_F(HttpTest, XViewFedBackReproducesTheFrameByteForByte) {
     const json first = {{"width", 160}, {"height", 160}, {"rotate", {{"dx", 37}, {"dy", -12}}}, {"pan", {{"dx", 5}, {"dy", 9}}},
                         {"zoom", -0.3}, {"view", {{"yaw", 20}, {"pitch", 10}}}};
