@@ -5,17 +5,23 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve:
   assets/house.json)
 
 add_library(renderer
+  accuracy_views.cpp
   camera.cpp
+  frame_error.cpp
   frame_spec.cpp
   gl_context.cpp
   gl_objects.cpp
   gpu_scene.cpp
   mesh.cpp
+  mip_chain.cpp
   offscreen_target.cpp
+  phong_model.cpp
   png_codec.cpp
+  reference_renderer.cpp
   renderer.cpp
   shading_program.cpp
   texture_gen.cpp
+  texture_sampler.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h")
 target_include_directories(renderer

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "shading_program.h"
+#include "mip_chain.h"
 #include "texture_gen.h"
 
 namespace glserve {
@@ -29,21 +30,24 @@ gl::Sampler makeSampler(TextureFilter filter) {
 
 }  // namespace
 
-gl::Texture2D uploadTexture(const Image& image) {
+gl::Texture2D uploadTexture(const Image& image, bool float32Filterable) {
     gl::Texture2D texture;
     glBindTexture(GL_TEXTURE_2D, texture.id());
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 image.pixels.data());
-    glGenerateMipmap(GL_TEXTURE_2D);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    const std::vector<TextureLevel> levels = buildMipChain(image);
+    for (std::size_t i = 0; i < levels.size(); ++i)
+        glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(i), float32Filterable ? GL_RGBA32F : GL_RGBA16F, levels[i].width,
+                     levels[i].height, 0, GL_RGBA, GL_FLOAT, levels[i].rgba.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size() - 1));
     gl::checkError("uploadTexture()");
     return texture;
 }
 
-GpuScene::GpuScene(const Mesh& mesh)
+GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
     : indexCount_(static_cast<GLsizei>(mesh.indices.size())),
-      textures_{uploadTexture(makeTexture(TextureName::Brick)), uploadTexture(makeTexture(TextureName::Wood)),
-                uploadTexture(makeTexture(TextureName::None))},
+      textures_{uploadTexture(makeTexture(TextureName::Brick), float32Filterable),
+                uploadTexture(makeTexture(TextureName::Wood), float32Filterable),
+                uploadTexture(makeTexture(TextureName::None), float32Filterable)},
       samplers_{makeSampler(TextureFilter::Nearest), makeSampler(TextureFilter::Bilinear),
                 makeSampler(TextureFilter::Trilinear)} {
     std::vector<GpuVertex> data;

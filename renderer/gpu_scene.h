@@ -10,12 +10,14 @@
 
 namespace glserve {
 
-// Uploads `image` (row 0 at t = 0) as an RGBA8 texture with a full mipmap chain.
-gl::Texture2D uploadTexture(const Image& image);
+// Uploads the levels of `image` (row 0 at t = 0) as a float RGBA texture:
+// RGBA32F where linear filtering of it is supported, else RGBA16F.
+gl::Texture2D uploadTexture(const Image& image, bool float32Filterable);
 
 class GpuScene {
 public:
-    explicit GpuScene(const Mesh& mesh);
+    // `float32Filterable`: the context has OES_texture_float_linear.
+    GpuScene(const Mesh& mesh, bool float32Filterable);
 
     // Binds the VAO, the texture and sampler on unit 0, and draws every triangle.
     void draw(TextureName texture, TextureFilter filter) const;

@@ -20,7 +20,9 @@ GLint glInteger(GLenum name) {
 }  // namespace
 
 Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh)
-    : context_(std::move(display)), phong_(Shading::Phong), gouraud_(Shading::Gouraud), scene_(mesh) {
+    : context_(std::move(display)), phong_(Shading::Phong),
+      gouraud_(Shading::Gouraud),
+      scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
     maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
     // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe); pay it now, not in a request.

@@ -1,0 +1,264 @@
+#include "reference_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "phong_model.h"
+#include "texture_gen.h"
+#include "texture_sampler.h"
+
+namespace glserve {
+namespace {
+
+// A vertex after the vertex stage: clip position and every varying.
+struct ClipVertex {
+    glm::dvec4 clip;
+    glm::dvec3 eye;     // v_position
+    glm::dvec3 normal;  // v_normal (not normalized)
+    glm::dvec2 uv;      // v_texCoord
+    glm::dvec3 front;   // Gouraud: v_colorFront
+    glm::dvec3 back;    // Gouraud: v_colorBack
+};
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
+    return {a.clip + (b.clip - a.clip) * t, a.eye + (b.eye - a.eye) * t, a.normal + (b.normal - a.normal) * t,
+            a.uv + (b.uv - a.uv) * t, a.front + (b.front - a.front) * t, a.back + (b.back - a.back) * t};
+}
+
+// Sutherland-Hodgman against one clip-space plane, `distance` >= 0 inside.
+template <typename Distance>
+std::vector<ClipVertex> clipAgainst(const std::vector<ClipVertex>& polygon, Distance distance) {
+    std::vector<ClipVertex> out;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const ClipVertex& a = polygon[i];
+        const ClipVertex& b = polygon[(i + 1) % polygon.size()];
+        const double da = distance(a.clip), db = distance(b.clip);
+        if (da >= 0) out.push_back(a);
+        if ((da >= 0) != (db >= 0)) out.push_back(lerp(a, b, da / (da - db)));
+    }
+    return out;
+}
+
+const TextureSampler* samplerFor(TextureName name) {
+    static const TextureSampler brick(buildMipChain(makeTexture(TextureName::Brick)));
+    static const TextureSampler wood(buildMipChain(makeTexture(TextureName::Wood)));
+    switch (name) {
+        case TextureName::Brick: return &brick;
+        case TextureName::Wood: return &wood;
+        case TextureName::None: return nullptr;  // white
+    }
+    return nullptr;
+}
+
+struct ScreenVertex {
+    glm::dvec2 xy;  // window coordinates, y up, pixel centers at .5
+    double z;       // window depth, 0..1
+    double invW;
+    const ClipVertex* v;
+};
+
+double cross2(glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; }
+
+// Samples exactly on an edge belong to the triangle only on its top or left
+// edges, so that two triangles sharing an edge never both cover a sample.
+bool ownsEdge(glm::dvec2 a, glm::dvec2 b) {
+    const glm::dvec2 d = b - a;  // counter-clockwise, y up
+    return d.y < 0.0 || (d.y == 0.0 && d.x < 0.0);
+}
+
+class Rasterizer {
+public:
+    Rasterizer(const FrameSpec& frame, int samplesPerAxis)
+        : frame_(frame),
+          n_(samplesPerAxis),
+          sampler_(samplerFor(frame.texture)),
+          depth_(static_cast<std::size_t>(frame.width) * frame.height * n_ * n_, std::numeric_limits<double>::infinity()),
+          color_(depth_.size(), frame.background),
+          face_(depth_.size(), ReferenceFrame::kMixedFaces) {}
+
+    void triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int face) {
+        currentFace_ = face;
+        std::vector<ClipVertex> polygon = {a, b, c};
+        polygon = clipAgainst(polygon, [](const glm::dvec4& p) { return p.z + p.w; });  // near
+        polygon = clipAgainst(polygon, [](const glm::dvec4& p) { return p.w - p.z; });  // far
+        if (polygon.size() < 3) return;
+        std::vector<ScreenVertex> screen;
+        for (const auto& v : polygon) {
+            const double invW = 1.0 / v.clip.w;
+            const glm::dvec3 ndc = glm::dvec3(v.clip) * invW;
+            const glm::dvec2 xy((ndc.x + 1.0) * 0.5 * frame_.width, (ndc.y + 1.0) * 0.5 * frame_.height);
+            screen.push_back({xy, (ndc.z + 1.0) * 0.5, invW, &v});
+        }
+        for (std::size_t i = 1; i + 1 < screen.size(); ++i) rasterize(screen[0], screen[i], screen[i + 1]);
+    }
+
+    ReferenceFrame resolve() const {
+        ReferenceFrame out;
+        out.width = frame_.width;
+        out.height = frame_.height;
+        out.color.assign(static_cast<std::size_t>(out.width) * out.height, glm::dvec3(0.0));
+        out.coverage.assign(out.color.size(), 0.0);
+        out.face.assign(out.color.size(), ReferenceFrame::kMixedFaces);
+        const double perSample = 1.0 / (n_ * n_);
+        for (int py = 0; py < frame_.height; ++py)
+            for (int px = 0; px < frame_.width; ++px) {
+                const std::size_t dst = static_cast<std::size_t>(frame_.height - 1 - py) * out.width + px;
+                const int first = face_[sampleIndex(px, py, 0)];
+                bool oneFace = true;
+                for (int s = 0; s < n_ * n_; ++s) {
+                    const std::size_t i = sampleIndex(px, py, s);
+                    out.color[dst] += color_[i] * perSample;
+                    if (std::isfinite(depth_[i])) out.coverage[dst] += perSample;
+                    oneFace = oneFace && face_[i] == first;
+                }
+                if (oneFace) out.face[dst] = first;
+            }
+        return out;
+    }
+
+private:
+    std::size_t sampleIndex(int px, int py, int s) const {
+        return (static_cast<std::size_t>(py) * frame_.width + px) * n_ * n_ + s;
+    }
+
+    void rasterize(ScreenVertex s0, ScreenVertex s1, ScreenVertex s2) {
+        double area = cross2(s1.xy - s0.xy, s2.xy - s0.xy);
+        if (area == 0.0 || !std::isfinite(area)) return;
+        const bool frontFacing = area > 0.0;  // counter-clockwise in window space: GL's default front face
+        if (!frontFacing) {
+            std::swap(s1, s2);
+            area = -area;
+        }
+        const glm::dvec2 lo = glm::min(s0.xy, glm::min(s1.xy, s2.xy)), hi = glm::max(s0.xy, glm::max(s1.xy, s2.xy));
+        const int x0 = std::max(0, static_cast<int>(std::floor(lo.x))), x1 = std::min(frame_.width - 1, static_cast<int>(std::ceil(hi.x)));
+        const int y0 = std::max(0, static_cast<int>(std::floor(lo.y))), y1 = std::min(frame_.height - 1, static_cast<int>(std::ceil(hi.y)));
+        const bool own0 = ownsEdge(s1.xy, s2.xy), own1 = ownsEdge(s2.xy, s0.xy), own2 = ownsEdge(s0.xy, s1.xy);
+
+        // Barycentrics of any point, inside or not (for the derivatives).
+        auto weights = [&](glm::dvec2 p) {
+            return glm::dvec3(cross2(s2.xy - s1.xy, p - s1.xy), cross2(s0.xy - s2.xy, p - s2.xy),
+                              cross2(s1.xy - s0.xy, p - s0.xy)) / area;
+        };
+        auto inside = [](double w, bool owns) { return w > 0.0 || (w == 0.0 && owns); };
+        // The triangle's plane normal in eye space, for the fragment shader's fallback.
+        const glm::dvec3 faceNormal = glm::cross(s1.v->eye - s0.v->eye, s2.v->eye - s0.v->eye);
+
+        for (int py = y0; py <= y1; ++py)
+            for (int px = x0; px <= x1; ++px)
+                for (int sy = 0; sy < n_; ++sy)
+                    for (int sx = 0; sx < n_; ++sx) {
+                        const glm::dvec2 p(px + (sx + 0.5) / n_, py + (sy + 0.5) / n_);
+                        const glm::dvec3 l = weights(p);
+                        if (!inside(l.x * area, own0) || !inside(l.y * area, own1) || !inside(l.z * area, own2)) continue;
+                        const double z = l.x * s0.z + l.y * s1.z + l.z * s2.z;
+                        const std::size_t i = sampleIndex(px, py, sy * n_ + sx);
+                        if (!(z < depth_[i])) continue;  // GL_LESS
+                        depth_[i] = z;
+                        face_[i] = currentFace_;
+                        color_[i] = shade(s0, s1, s2, l, weights(p + glm::dvec2(1, 0)), weights(p + glm::dvec2(0, 1)),
+                                          frontFacing, faceNormal);
+                    }
+    }
+
+    // Perspective-correct interpolation of a varying with screen barycentrics `l`.
+    template <typename Member>
+    static auto interpolate(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, glm::dvec3 l,
+                            Member member) {
+        const glm::dvec3 q(l.x * a.invW, l.y * b.invW, l.z * c.invW);
+        return (q.x * (a.v->*member) + q.y * (b.v->*member) + q.z * (c.v->*member)) / (q.x + q.y + q.z);
+    }
+
+    double lodAt(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, glm::dvec3 l, glm::dvec3 lx,
+                 glm::dvec3 ly) const {
+        if (!sampler_) return 0.0;
+        const glm::dvec2 uv = interpolate(a, b, c, l, &ClipVertex::uv);
+        const glm::dvec2 size(sampler_->width(), sampler_->height());
+        const glm::dvec2 dx = (interpolate(a, b, c, lx, &ClipVertex::uv) - uv) * size;
+        const glm::dvec2 dy = (interpolate(a, b, c, ly, &ClipVertex::uv) - uv) * size;
+        const double rho = std::max(glm::length(dx), glm::length(dy));
+        return rho > 0.0 ? std::log2(rho) : -std::numeric_limits<double>::infinity();
+    }
+
+    glm::dvec3 shade(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, glm::dvec3 l, glm::dvec3 lx,
+                     glm::dvec3 ly, bool frontFacing, const glm::dvec3& faceNormal) const {
+        const glm::dvec2 uv = interpolate(a, b, c, l, &ClipVertex::uv);
+        const glm::dvec3 texel =
+            sampler_ ? sampler_->sample(uv, lodAt(a, b, c, l, lx, ly), frame_.filter) : glm::dvec3(1.0);
+        glm::dvec3 light;
+        if (frame_.shading == Shading::Gouraud) {
+            light = frontFacing ? interpolate(a, b, c, l, &ClipVertex::front) : interpolate(a, b, c, l, &ClipVertex::back);
+        } else {
+            const glm::dvec3 position = interpolate(a, b, c, l, &ClipVertex::eye);
+            const glm::dvec3 face = safeNormalize(glm::dot(faceNormal, position) > 0.0 ? -faceNormal : faceNormal,
+                                                  glm::dvec3(0, 0, 1));
+            glm::dvec3 n = safeNormalize(interpolate(a, b, c, l, &ClipVertex::normal), face);
+            if (!frontFacing) n = -n;
+            light = phongLighting(frame_.light, frame_.material, position, n);
+        }
+        return glm::clamp(texel * light, 0.0, 1.0);
+    }
+
+    const FrameSpec& frame_;
+    const int n_;
+    const TextureSampler* sampler_;
+    std::vector<double> depth_;
+    std::vector<glm::dvec3> color_;
+    std::vector<int> face_;
+    int currentFace_ = 0;
+};
+
+// Numbers the faces: triangles in one plane (the fan of a pentagon) share a number.
+std::vector<int> faceIds(const Mesh& mesh) {
+    const std::size_t count = mesh.indices.size() / 3;
+    std::vector<glm::dvec4> planes(count);
+    std::vector<int> ids(count);
+    for (std::size_t t = 0; t < count; ++t) {
+        const glm::dvec3 a = mesh.vertices[mesh.indices[3 * t]].position;
+        const glm::dvec3 n = safeNormalize(glm::cross(mesh.vertices[mesh.indices[3 * t + 1]].position - a,
+                                                      mesh.vertices[mesh.indices[3 * t + 2]].position - a),
+                                           glm::dvec3(0.0));
+        planes[t] = glm::dvec4(n, glm::dot(n, a));
+        ids[t] = static_cast<int>(t);
+        const double scale = std::max(1.0, mesh.bounds.radius());
+        for (std::size_t u = 0; u < t; ++u)
+            if (glm::dot(glm::dvec3(planes[u]), n) > 1.0 - 1e-9 && std::abs(planes[u].w - planes[t].w) < 1e-9 * scale) {
+                ids[t] = ids[u];
+                break;
+            }
+    }
+    return ids;
+}
+
+ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame) {
+    const CameraMatrices& m = frame.camera;
+    ClipVertex out;
+    const glm::dvec4 eye = m.modelView * glm::dvec4(v.position, 1.0);
+    out.eye = glm::dvec3(eye);
+    out.clip = m.projection * eye;
+    out.normal = m.normalMatrix * v.normal;
+    out.uv = v.texCoord;
+    if (frame.shading == Shading::Gouraud) {
+        const glm::dvec3 n = safeNormalize(out.normal, glm::dvec3(0, 0, 1));
+        out.front = phongLighting(frame.light, frame.material, out.eye, n);
+        out.back = phongLighting(frame.light, frame.material, out.eye, -n);
+    }
+    return out;
+}
+
+}  // namespace
+
+ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis) {
+    std::vector<ClipVertex> vertices;
+    vertices.reserve(mesh.vertices.size());
+    for (const auto& v : mesh.vertices) vertices.push_back(vertexStage(v, frame));
+    Rasterizer rasterizer(frame, std::max(samplesPerAxis, 1));
+    const std::vector<int> faces = faceIds(mesh);
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+        rasterizer.triangle(vertices[mesh.indices[t]], vertices[mesh.indices[t + 1]], vertices[mesh.indices[t + 2]],
+                            faces[t / 3]);
+    return rasterizer.resolve();
+}
+
+}  // namespace glserve

@@ -1,0 +1,34 @@
+// A CPU renderer of the same scene in double precision: the yardstick for every accuracy claim.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "frame_spec.h"
+#include "mesh.h"
+
+namespace glserve {
+
+// Colors in [0, 1] (clamped per sample, then averaged, as an MSAA resolve does),
+// rows top to bottom like Image.
+struct ReferenceFrame {
+    int width = 0, height = 0;
+    std::vector<glm::dvec3> color;
+    std::vector<double> coverage;  // share of the pixel's samples the model covers, 0..1
+    // The face (set of coplanar triangles) that every sample of the pixel
+    // shows; kMixedFaces where they differ or some show the background.
+    std::vector<int> face;
+    static constexpr int kMixedFaces = -1;
+
+    const glm::dvec3& at(int x, int y) const { return color[static_cast<std::size_t>(y) * width + x]; }
+};
+
+// Renders `frame` (its msaaSamples are ignored) with samplesPerAxis^2
+// samples per pixel: 1 is GL's single sample at the pixel center; 8 is the
+// anti-aliased ground truth. Written for correctness: near-plane clipping,
+// pixel centers, the top-left fill rule, perspective-correct interpolation,
+// depth test, GL's texture sampling, two-sided lighting as the shaders do.
+ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis = 1);
+
+}  // namespace glserve

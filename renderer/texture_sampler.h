@@ -1,0 +1,32 @@
+// CPU texture sampling by GL's rules (nearest, bilinear, trilinear; GL_REPEAT), for the reference renderer.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "frame_spec.h"
+#include "mip_chain.h"
+
+namespace glserve {
+
+class TextureSampler {
+public:
+    // The same levels the GL path uploads (buildMipChain).
+    explicit TextureSampler(std::vector<TextureLevel> levels);
+
+    // Color in [0, 1] at (s, t); `lod` is GL's lambda (log2 of texels per pixel).
+    glm::dvec3 sample(glm::dvec2 uv, double lod, TextureFilter filter) const;
+
+    int width() const { return levels_.front().width; }
+    int height() const { return levels_.front().height; }
+
+private:
+    glm::dvec3 texel(const TextureLevel& level, int i, int j) const;
+    glm::dvec3 nearest(const TextureLevel& level, glm::dvec2 uv) const;
+    glm::dvec3 bilinear(const TextureLevel& level, glm::dvec2 uv) const;
+
+    std::vector<TextureLevel> levels_;
+};
+
+}  // namespace glserve
