@@ -45,6 +45,9 @@ struct FrameSpec {
     TextureFilter filter = TextureFilter::Trilinear;
     int msaaSamples = 0;                   // 0 or 1: none
     glm::dvec3 background{0.1, 0.1, 0.15};
+    // Render into RGBA32F (EXT_color_buffer_float) and read floats back, so a
+    // test sees a NaN or Inf that an 8-bit target would hide. No MSAA.
+    bool floatColor = false;
 };
 
 }  // namespace glserve

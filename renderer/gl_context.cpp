@@ -204,6 +204,10 @@ void EglContext::makeCurrent() const {
         throw GlContextError("EglContext::makeCurrent(): " + eglErrorName(eglGetError()));
 }
 
+void EglContext::ensureCurrent() const {
+    if (eglGetCurrentContext() != context_) makeCurrent();
+}
+
 bool EglContext::hasExtension(std::string_view name) const { return hasToken(extensions_.c_str(), name); }
 
 }  // namespace glserve

@@ -52,6 +52,8 @@ public:
     EglContext& operator=(const EglContext&) = delete;
 
     void makeCurrent() const;
+    // Makes it current unless it already is (another context on this thread may have taken over).
+    void ensureCurrent() const;
     const EglDisplay& display() const { return *display_; }
     const std::string& glRenderer() const { return renderer_; }  // GL_RENDERER
     const std::string& glVersion() const { return version_; }    // GL_VERSION

@@ -23,11 +23,24 @@ void requireComplete(const char* what) {
                           std::to_string(status) + ")");
 }
 
+// GL's row 0 is the bottom; images list rows from the top.
+template <typename T>
+void flipRows(T* data, std::size_t rowLength, int height) {
+    std::vector<T> scratch(rowLength);
+    for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
+        T* a = data + rowLength * top;
+        T* b = data + rowLength * bottom;
+        std::memcpy(scratch.data(), a, rowLength * sizeof(T));
+        std::memcpy(a, b, rowLength * sizeof(T));
+        std::memcpy(b, scratch.data(), rowLength * sizeof(T));
+    }
+}
+
 }  // namespace
 
-OffscreenTarget::OffscreenTarget(int width, int height, int samples)
-    : width_(width), height_(height), samples_(samples > 1 ? samples : 0) {
-    allocate(color_, samples_, GL_RGBA8, width, height);
+OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatColor)
+    : width_(width), height_(height), samples_(samples > 1 && !floatColor ? samples : 0), floatColor_(floatColor) {
+    allocate(color_, samples_, floatColor ? GL_RGBA32F : GL_RGBA8, width, height);
     allocate(depth_, samples_, GL_DEPTH_COMPONENT24, width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
@@ -47,7 +60,7 @@ void OffscreenTarget::bindForDrawing() const {
     glViewport(0, 0, width_, height_);
 }
 
-void OffscreenTarget::readPixels(Image& out) const {
+void OffscreenTarget::bindForReading() const {
     GLuint source = drawFramebuffer_.id();
     if (samples_ > 1) {
         glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
@@ -57,17 +70,25 @@ void OffscreenTarget::readPixels(Image& out) const {
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
+}
+
+void OffscreenTarget::readPixels(Image& out) const {
+    if (floatColor_) throw gl::GlError("OffscreenTarget::readPixels(): the target is float; read floats");
+    bindForReading();
     out = Image(width_, height_, 4);
-    // RGBA: the format llvmpipe reads fastest (RGB is ~5x slower). GL's row 0
-    // is the bottom; flip in place to image order.
+    // RGBA: the format llvmpipe reads fastest (RGB is ~5x slower).
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
     gl::checkError("OffscreenTarget::readPixels()");
-    std::vector<std::uint8_t> scratch(out.rowBytes());
-    for (int top = 0, bottom = height_ - 1; top < bottom; ++top, --bottom) {
-        std::memcpy(scratch.data(), out.row(top).data(), out.rowBytes());
-        std::memcpy(out.row(top).data(), out.row(bottom).data(), out.rowBytes());
-        std::memcpy(out.row(bottom).data(), scratch.data(), out.rowBytes());
-    }
+    flipRows(out.pixels.data(), out.rowBytes(), height_);
+}
+
+void OffscreenTarget::readPixels(std::vector<float>& out) const {
+    if (!floatColor_) throw gl::GlError("OffscreenTarget::readPixels(): the target is 8-bit; read an Image");
+    bindForReading();
+    out.resize(static_cast<std::size_t>(width_) * height_ * 4);
+    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, out.data());
+    gl::checkError("OffscreenTarget::readPixels(float)");
+    flipRows(out.data(), static_cast<std::size_t>(width_) * 4, height_);
 }
 
 }  // namespace glserve

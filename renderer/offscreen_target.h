@@ -2,26 +2,35 @@
 #pragma once
 
 #include "gl_objects.h"
+#include <vector>
+
 #include "image.h"
 
 namespace glserve {
 
 class OffscreenTarget {
 public:
-    // samples 0 or 1: no MSAA. Throws GlError if the framebuffer is incomplete.
-    OffscreenTarget(int width, int height, int samples);
+    // samples 0 or 1: no MSAA; floatColor: RGBA32F instead of RGBA8 (no MSAA then).
+    // Throws GlError if the framebuffer is incomplete.
+    OffscreenTarget(int width, int height, int samples, bool floatColor = false);
 
     int width() const { return width_; }
     int height() const { return height_; }
     int samples() const { return samples_; }
+    bool floatColor() const { return floatColor_; }
 
     // Binds the framebuffer to draw into and sets the viewport.
     void bindForDrawing() const;
     // Resolves MSAA if any and reads RGBA8 into `out`, rows top to bottom.
     void readPixels(Image& out) const;
+    // Reads the RGBA32F target into `out` (4 floats a pixel), rows top to bottom.
+    void readPixels(std::vector<float>& out) const;
 
 private:
+    void bindForReading() const;
+
     int width_, height_, samples_;
+    bool floatColor_;
     gl::Framebuffer drawFramebuffer_;
     gl::Renderbuffer color_, depth_;
     // Only with MSAA: the single-sample target the blit resolves into.

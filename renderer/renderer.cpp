@@ -43,19 +43,23 @@ void Renderer::validate(const FrameSpec& frame) const {
         throw RenderError("msaa " + std::to_string(frame.msaaSamples) + " exceeds this GL's maximum of " +
                           std::to_string(maxSamples_),
                           "msaa");
+    if (frame.floatColor && !context_.hasExtension("GL_EXT_color_buffer_float"))
+        throw RenderError("float frames need GL_EXT_color_buffer_float, which this GL lacks", "floatColor");
 }
 
 OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
-    const int samples = frame.msaaSamples > 1 ? frame.msaaSamples : 0;
-    if (!target_ || target_->width() != frame.width || target_->height() != frame.height || target_->samples() != samples) {
+    const int samples = frame.msaaSamples > 1 && !frame.floatColor ? frame.msaaSamples : 0;
+    if (!target_ || target_->width() != frame.width || target_->height() != frame.height ||
+        target_->samples() != samples || target_->floatColor() != frame.floatColor) {
         target_.reset();  // free the old storage before allocating the new
-        target_.emplace(frame.width, frame.height, samples);
+        target_.emplace(frame.width, frame.height, samples, frame.floatColor);
     }
     return *target_;
 }
 
 RenderedFrame Renderer::render(const FrameSpec& frame) {
     validate(frame);
+    context_.ensureCurrent();
     const auto start = std::chrono::steady_clock::now();
     OffscreenTarget& target = targetFor(frame);
     target.bindForDrawing();
@@ -73,7 +77,10 @@ RenderedFrame Renderer::render(const FrameSpec& frame) {
     RenderedFrame out;
     out.drawMs = millisecondsSince(start);
     const auto readStart = std::chrono::steady_clock::now();
-    target.readPixels(out.image);
+    if (frame.floatColor)
+        target.readPixels(out.floatPixels);
+    else
+        target.readPixels(out.image);
     out.readbackMs = millisecondsSince(readStart);
     return out;
 }

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "frame_spec.h"
 #include "gl_context.h"
@@ -24,7 +25,8 @@ struct RenderError : std::invalid_argument {
 };
 
 struct RenderedFrame {
-    Image image;              // RGBA8, rows top to bottom
+    Image image;                     // RGBA8, rows top to bottom (empty for a float frame)
+    std::vector<float> floatPixels;  // RGBA32F, rows top to bottom, when FrameSpec::floatColor
     double drawMs = 0.0;      // clear + draw + resolve, until the GPU finished
     double readbackMs = 0.0;  // glReadPixels + flip
 };

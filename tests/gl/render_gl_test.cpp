@@ -211,7 +211,6 @@ TEST_F(RenderGLTest, DevicePlatformRendersTheSameFrame) {
         Renderer deviceRenderer(device, builtinHouse());
         other = deviceRenderer.render(f).image;
     }
-    renderer_->context().makeCurrent();
     outputs_.emplace_back("device-platform", other);
     if (renderer_->context().glRenderer().find("llvmpipe") != std::string::npos)
         EXPECT_EQ(other, surfaceless);  // same rasterizer: same bytes

@@ -1,0 +1,224 @@
+// Numerical hard cases: each frame is rendered to a float target and must be
+// finite everywhere, then rendered to 8 bits and must match the CPU reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "frame_error.h"
+#include "reference_renderer.h"
+#include "renderer.h"
+
+namespace glserve {
+namespace {
+
+// Tolerances, stated once: interior pixels within 2/255 of the reference
+// (where the frame has an interior) and at most 2% of the model's edge pixels
+// off by more than 2/255 (edges fall where the rasterizer's snapping puts them).
+constexpr double kInteriorMax = 2.0 / 255 + 1e-9;
+constexpr double kEdgeOver2Share = 0.02;
+
+class HardCasesGLTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        display_ = EglDisplay::open(EglPlatform::Auto);
+        house_ = std::make_unique<Renderer>(display_, builtinHouse());
+    }
+    static void TearDownTestSuite() {
+        house_.reset();
+        display_.reset();
+    }
+
+    static FrameSpec frameFor(const Mesh& mesh, View view, int width = 128, int height = 128) {
+        view = clampView(view, mesh.bounds, width, height);
+        FrameSpec f;
+        f.width = width;
+        f.height = height;
+        f.camera = cameraMatrices(view, mesh.bounds, double(width) / height);
+        f.msaaSamples = 0;
+        // Bilinear: trilinear's level of detail is llvmpipe's approximation,
+        // measured in bench/results/speed_vs_error.md, not a numerical hazard.
+        f.filter = TextureFilter::Bilinear;
+        return f;
+    }
+
+    // The assertion every hard case makes.
+    static void expectFiniteAndMatching(Renderer& renderer, const Mesh& mesh, FrameSpec f, bool modelVisible = true) {
+        f.floatColor = true;
+        const RenderedFrame floats = renderer.render(f);
+        std::size_t bad = 0;
+        for (float v : floats.floatPixels) bad += !std::isfinite(v) || v < 0.0f || v > 1.0f;
+        EXPECT_EQ(bad, 0u) << "non-finite or out-of-range channels in the float frame";
+
+        f.floatColor = false;
+        const Image image = renderer.render(f).image;
+        const ReferenceFrame reference = renderReference(mesh, f, 1);
+        const FrameError e = compareWithReference(image, reference, reference);
+        if (e.interior.pixels > 0) {
+            EXPECT_LE(e.interior.maxAbs, kInteriorMax) << "interior " << describe(e.interior);
+        }
+        EXPECT_LE(e.edge.over2, kEdgeOver2Share) << "edge " << describe(e.edge);
+        if (modelVisible) {
+            EXPECT_GT(e.interior.pixels + e.edge.pixels, 0u) << "the model is not in the frame at all";
+        }
+    }
+
+    static FrameSpec untextured(FrameSpec f) {
+        f.texture = TextureName::None;
+        f.material.diffuse = glm::dvec3(0.5);
+        return f;
+    }
+
+    static View turned(double yaw, double pitch, double roll = 0.0) {
+        View v;
+        v.orientation = fromYawPitchRoll({yaw, pitch, roll});
+        return v;
+    }
+
+    static inline std::shared_ptr<EglDisplay> display_;
+    static inline std::unique_ptr<Renderer> house_;
+};
+
+Mesh withNormals(const std::function<void(std::vector<Vertex>&)>& edit) {
+    Mesh mesh = builtinHouse();
+    edit(mesh.vertices);
+    return mesh;
+}
+
+TEST_F(HardCasesGLTest, ZeroNormalsThatBypassTheLoader) {
+    // The loader repairs zero normals; the shader must survive them anyway.
+    const Mesh mesh = withNormals([](auto& v) { v[0].normal = v[2].normal = v[12].normal = glm::dvec3(0.0); });
+    Renderer renderer(display_, mesh);
+    expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, turned(20, 10))));
+}
+
+TEST_F(HardCasesGLTest, NonUnitNormals) {
+    const Mesh mesh = withNormals([](auto& v) {
+        for (std::size_t i = 0; i < v.size(); ++i) v[i].normal *= (i % 2 ? 1e-3 : 40.0);
+    });
+    Renderer renderer(display_, mesh);
+    expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, turned(20, 10))));
+}
+
+TEST_F(HardCasesGLTest, FlippedNormals) {
+    // Opposite normals on one face interpolate through zero inside it.
+    const Mesh mesh = withNormals([](auto& v) { v[2].normal = -v[2].normal; v[3].normal = -v[3].normal; });
+    Renderer renderer(display_, mesh);
+    expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, View{})));
+}
+
+TEST_F(HardCasesGLTest, DegenerateTriangles) {
+    // The loader rejects zero-area triangles (mesh_test); drawn anyway, they cover nothing.
+    Mesh mesh = builtinHouse();
+    mesh.indices.insert(mesh.indices.end(), {0, 0, 1, 3, 3, 3, 0, 1, 0});
+    Renderer renderer(display_, mesh);
+    expectFiniteAndMatching(renderer, mesh, frameFor(mesh, turned(30, 20)));
+}
+
+TEST_F(HardCasesGLTest, CoordinatesNear1e20) {
+    Mesh mesh = builtinHouse();
+    for (auto& v : mesh.vertices) v.position *= 1e20;
+    mesh.bounds.min *= 1e20;
+    mesh.bounds.max *= 1e20;
+    Renderer renderer(display_, mesh);
+    View view = turned(30, 20);
+    view.distance = 8e20;
+    FrameSpec f = frameFor(mesh, view);
+    f.light.position = glm::dvec3(1e20, 2e20, 1e20);
+    expectFiniteAndMatching(renderer, mesh, f);
+}
+
+TEST_F(HardCasesGLTest, ShininessZeroHalfAndTenThousand) {
+    for (double n : {0.0, 0.5, 10000.0}) {
+        SCOPED_TRACE("shininess " + std::to_string(n));
+        FrameSpec f = untextured(frameFor(builtinHouse(), turned(25, 15)));
+        f.material.shininess = n;
+        expectFiniteAndMatching(*house_, builtinHouse(), f);
+    }
+}
+
+TEST_F(HardCasesGLTest, LightOnTheSurfaceAndAtAVertex) {
+    // Identity view: the front face lies in the eye-space plane z = -6.
+    const glm::dvec3 onFace(0.0, 0.0, -6.0), atVertex(-1.0, -1.5, -6.0);
+    for (const glm::dvec3& light : {onFace, atVertex}) {
+        FrameSpec f = untextured(frameFor(builtinHouse(), View{}));
+        f.light.position = light;
+        expectFiniteAndMatching(*house_, builtinHouse(), f);
+    }
+}
+
+TEST_F(HardCasesGLTest, LightAt1e30) {
+    for (const glm::dvec3& light : {glm::dvec3(0, 0, 1e30), glm::dvec3(1e30, 1e30, -1e30)}) {
+        FrameSpec f = frameFor(builtinHouse(), turned(30, 20));
+        f.light.position = light;
+        expectFiniteAndMatching(*house_, builtinHouse(), f);
+    }
+}
+
+TEST_F(HardCasesGLTest, LightBehindAFaceLeaksNoHighlight) {
+    // Inside the house, behind the front face: N.L < 0 there while R.V > 0.
+    FrameSpec f = untextured(frameFor(builtinHouse(), View{}, 128, 128));
+    f.light.position = glm::dvec3(0.0, 0.0, -7.0);
+    expectFiniteAndMatching(*house_, builtinHouse(), f);
+    const Image image = house_->render(f).image;
+    // Only ambient reaches the front face: 0.2 * 255 = 51.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(64, 64)[c], 51, 1);
+}
+
+TEST_F(HardCasesGLTest, NDotLWithin1e7OfZero) {
+    // The light in the front face's plane, 1e-7 in front of it.
+    FrameSpec f = untextured(frameFor(builtinHouse(), View{}));
+    f.light.position = glm::dvec3(3.0, 0.0, -6.0 + 1e-7);
+    expectFiniteAndMatching(*house_, builtinHouse(), f);
+}
+
+TEST_F(HardCasesGLTest, StraightDownTheRoofRidge) {
+    // The ridge (y = 2) at eye height: both roof slopes pass through the eye, edge-on.
+    View v;
+    v.offset = {0.0, -1.5};
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), v));
+}
+
+TEST_F(HardCasesGLTest, PitchOfNinetyDegreesAndPastIt) {
+    for (double pitch : {90.0, -90.0, 120.0, 270.0}) {
+        SCOPED_TRACE("pitch " + std::to_string(pitch));
+        expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), turned(15, pitch)));
+    }
+}
+
+TEST_F(HardCasesGLTest, AMillionAccumulatedDrags) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> d(-3.0, 3.0);
+    View v;
+    for (int i = 0; i < 1'000'000; ++i) v = applyDrag(v, d(rng), d(rng));
+    ASSERT_NEAR(norm(v.orientation), 1.0, 1e-12);
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), v));
+}
+
+TEST_F(HardCasesGLTest, ADragOf1e12Pixels) {
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), applyDrag(View{}, 1e12, -1e12)));
+}
+
+TEST_F(HardCasesGLTest, DistanceAtBothClamps) {
+    const DistanceRange range = distanceRange(builtinHouse().bounds);
+    View near = turned(0, 90);  // from above: the eye next to the roof
+    near.distance = 0.0;        // clamped up to range.min
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), near));
+    View far = turned(30, 20);
+    far.distance = 1e9;  // clamped down to range.max; a large frame so the faces still show
+    EXPECT_DOUBLE_EQ(clampView(near, builtinHouse().bounds, 128, 128).distance, range.min);
+    EXPECT_DOUBLE_EQ(clampView(far, builtinHouse().bounds, 1024, 1024).distance, range.max);
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), far, 1024, 1024));
+}
+
+TEST_F(HardCasesGLTest, OneByFourThousandAndNinetySixFrames) {
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), turned(20, 10), 1, 4096));
+    // With a vertical field of view over one row, the horizontal one spans
+    // almost 180 degrees and the house is thinner than a pixel: it may show
+    // nowhere, but must agree with the reference and stay finite.
+    expectFiniteAndMatching(*house_, builtinHouse(), frameFor(builtinHouse(), turned(20, 10), 4096, 1), false);
+}
+
+}  // namespace
+}  // namespace glserve
