@@ -23,16 +23,15 @@ void requireComplete(const char* what) {
                           std::to_string(status) + ")");
 }
 
-// GL's row 0 is the bottom; images list rows from the top.
-template <typename T>
-void flipRows(T* data, std::size_t rowLength, int height) {
-    std::vector<T> scratch(rowLength);
+// GL's row 0 is the bottom; float frames (tests only) list rows from the top.
+void flipRows(float* data, std::size_t rowLength, int height) {
+    std::vector<float> scratch(rowLength);
     for (int top = 0, bottom = height - 1; top < bottom; ++top, --bottom) {
-        T* a = data + rowLength * top;
-        T* b = data + rowLength * bottom;
-        std::memcpy(scratch.data(), a, rowLength * sizeof(T));
-        std::memcpy(a, b, rowLength * sizeof(T));
-        std::memcpy(b, scratch.data(), rowLength * sizeof(T));
+        float* a = data + rowLength * top;
+        float* b = data + rowLength * bottom;
+        std::memcpy(scratch.data(), a, rowLength * sizeof(float));
+        std::memcpy(a, b, rowLength * sizeof(float));
+        std::memcpy(b, scratch.data(), rowLength * sizeof(float));
     }
 }
 
@@ -75,11 +74,12 @@ void OffscreenTarget::bindForReading() const {
 void OffscreenTarget::readPixels(Image& out) const {
     if (floatColor_) throw gl::GlError("OffscreenTarget::readPixels(): the target is float; read floats");
     bindForReading();
-    out = Image(width_, height_, 4);
+    // Reuse the caller's buffer when it has the size already: no frame-sized allocation per request.
+    if (out.width != width_ || out.height != height_ || out.channels != 4) out = Image(width_, height_, 4);
+    out.bottomUp = true;  // as GL writes it; Image::row() hides the order
     // RGBA: the format llvmpipe reads fastest (RGB is ~5x slower).
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
     gl::checkError("OffscreenTarget::readPixels()");
-    flipRows(out.pixels.data(), out.rowBytes(), height_);
 }
 
 void OffscreenTarget::readPixels(std::vector<float>& out) const {

@@ -21,7 +21,8 @@ public:
 
     // Binds the framebuffer to draw into and sets the viewport.
     void bindForDrawing() const;
-    // Resolves MSAA if any and reads RGBA8 into `out`, rows top to bottom.
+    // Resolves MSAA if any and reads RGBA8 into `out` (bottom row first, as
+    // GL stores it; reusing its buffer when the size matches).
     void readPixels(Image& out) const;
     // Reads the RGBA32F target into `out` (4 floats a pixel), rows top to bottom.
     void readPixels(std::vector<float>& out) const;

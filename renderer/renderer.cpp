@@ -57,7 +57,7 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
     return *target_;
 }
 
-RenderedFrame Renderer::render(const FrameSpec& frame) {
+RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     validate(frame);
     context_.ensureCurrent();
     const auto start = std::chrono::steady_clock::now();
@@ -75,6 +75,7 @@ RenderedFrame Renderer::render(const FrameSpec& frame) {
     gl::checkError("Renderer::render()");
 
     RenderedFrame out;
+    out.image = std::move(reuse);
     out.drawMs = millisecondsSince(start);
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)

@@ -25,7 +25,7 @@ struct RenderError : std::invalid_argument {
 };
 
 struct RenderedFrame {
-    Image image;                     // RGBA8, rows top to bottom (empty for a float frame)
+    Image image;                     // RGBA8 (empty for a float frame)
     std::vector<float> floatPixels;  // RGBA32F, rows top to bottom, when FrameSpec::floatColor
     double drawMs = 0.0;      // clear + draw + resolve, until the GPU finished
     double readbackMs = 0.0;  // glReadPixels + flip
@@ -37,7 +37,8 @@ public:
     // only thread that uses it; compiles, uploads and renders one warm-up frame.
     Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh);
 
-    RenderedFrame render(const FrameSpec& frame);
+    // `reuse`: a spent frame's image, whose buffer the readback fills if the size matches.
+    RenderedFrame render(const FrameSpec& frame, Image reuse = {});
 
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }

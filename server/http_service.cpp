@@ -215,6 +215,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     const auto encodeStart = Clock::now();
     std::string png = encodePng(outcome.frame.image, parsed.png);
     const double encodeMs = millisecondsSince(encodeStart);
+    pool_.recycle(std::move(outcome.frame.image));
 
     metrics_.observe(Metrics::Stage::Queue, outcome.queueMs);
     metrics_.observe(Metrics::Stage::Render, outcome.frame.drawMs);

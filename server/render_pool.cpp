@@ -48,12 +48,17 @@ void RenderPool::shutdown() {
         if (t.joinable()) t.join();
 }
 
+void RenderPool::recycle(Image image) {
+    const std::lock_guard lock(mutex_);
+    if (spareImages_.size() < static_cast<std::size_t>(capacity_) + threads_.size()) spareImages_.push_back(std::move(image));
+}
+
 std::size_t RenderPool::queueDepth() const {
     const std::lock_guard lock(mutex_);
     return queue_.size();
 }
 
-RenderOutcome RenderPool::run(Renderer& renderer, Job& job) {
+RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
     RenderOutcome outcome;
     const auto now = Clock::now();
     outcome.queueMs = millisecondsBetween(job.queuedAt, now);
@@ -64,7 +69,7 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job) {
         return outcome;
     }
     try {
-        outcome.frame = renderer.render(job.frame);
+        outcome.frame = renderer.render(job.frame, std::move(reuse));
         outcome.status = RenderOutcome::Status::Rendered;
     } catch (const RenderError& e) {
         outcome.status = RenderOutcome::Status::Invalid;
@@ -93,9 +98,14 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
         if (queue_.empty()) return;  // stopping, and nothing left to render
         Job job = std::move(queue_.front());
         queue_.pop_front();
+        Image reuse;
+        if (!spareImages_.empty()) {
+            reuse = std::move(spareImages_.back());
+            spareImages_.pop_back();
+        }
         lock.unlock();
         try {
-            job.promise.set_value(run(*renderer, job));
+            job.promise.set_value(run(*renderer, job, std::move(reuse)));
         } catch (const std::exception& e) {
             // A GL failure leaves the context in doubt: answer this request,
             // then rebuild the context so the next one is served.

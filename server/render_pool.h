@@ -42,6 +42,9 @@ public:
     // Queues a frame; nullopt at once when the queue is full (the caller answers 503).
     std::optional<std::future<RenderOutcome>> submit(const FrameSpec& frame, Clock::time_point deadline);
 
+    // Hands a spent frame's image back, so that the next readback of that size reuses its buffer.
+    void recycle(Image image);
+
     // Renders everything already queued, then stops the workers.
     void shutdown();
 
@@ -59,7 +62,7 @@ private:
     };
 
     void workerLoop(int index, std::promise<void> ready);
-    RenderOutcome run(Renderer& renderer, Job& job);
+    RenderOutcome run(Renderer& renderer, Job& job, Image reuse);
 
     std::shared_ptr<EglDisplay> display_;
     const Mesh& mesh_;
@@ -67,6 +70,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<Job> queue_;
+    std::vector<Image> spareImages_;  // frame buffers to reuse, at most capacity + workers
     bool stopping_ = false;
     std::vector<std::thread> threads_;
     std::string glRenderer_, glVersion_;

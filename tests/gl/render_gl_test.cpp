@@ -78,11 +78,12 @@ protected:
     static double meanAbsDifference(const Image& a, const Image& b, const std::vector<bool>& mask = {}) {
         double sum = 0.0;
         std::size_t n = 0;
-        for (std::size_t i = 0; i < std::size_t(a.width) * a.height; ++i) {
-            if (!mask.empty() && !mask[i]) continue;
-            for (int c = 0; c < 3; ++c) sum += std::abs(int(a.pixels[4 * i + c]) - int(b.pixels[4 * i + c]));
-            n += 3;
-        }
+        for (int y = 0; y < a.height; ++y)
+            for (int x = 0; x < a.width; ++x) {
+                if (!mask.empty() && !mask[std::size_t(y) * a.width + x]) continue;
+                for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
+                n += 3;
+            }
         return n ? sum / double(n) / 255.0 : 0.0;
     }
 

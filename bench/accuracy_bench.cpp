@@ -1,0 +1,317 @@
+// glserve-accuracy: speed against error. For every setting (shading, MSAA,
+// texture filter, size, PNG level) over a fixed set of views: median render,
+// readback and encode times, bytes, and the error against the double-precision
+// reference (1 sample per pixel: GL against the same formula) and against the
+// supersampled ground truth (Phong, bilinear, 8x8 samples: what anti-aliasing
+// aims at). Writes a Markdown table, a CSV and a gnuplot plot.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "accuracy_views.h"
+#include "frame_error.h"
+#include "png_codec.h"
+#include "reference_renderer.h"
+#include "renderer.h"
+
+namespace glserve {
+namespace {
+
+struct Options {
+    std::vector<int> sizes = {256, 512, 1024};
+    std::vector<int> pngLevels = {1, 6};
+    int views = 0;  // 0: all
+    int reps = 3;
+    std::string out = "bench/results";
+};
+
+struct Setting {
+    Shading shading;
+    int msaa;
+    TextureFilter filter;
+    int size;
+};
+
+std::string filterName(TextureFilter f) {
+    return f == TextureFilter::Nearest ? "nearest" : f == TextureFilter::Bilinear ? "bilinear" : "trilinear";
+}
+
+std::string label(const Setting& s) {
+    return std::string(shadingString(s.shading)) + " msaa" + std::to_string(s.msaa) + " " + filterName(s.filter) + " " +
+           std::to_string(s.size);
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double millisecondsSince(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// RMSE over interior and edge pixels together.
+double combinedRmse(const FrameError& e) {
+    const double n = double(e.interior.pixels + e.edge.pixels);
+    if (n == 0) return 0.0;
+    return std::sqrt((e.interior.rmse * e.interior.rmse * e.interior.pixels + e.edge.rmse * e.edge.rmse * e.edge.pixels) / n);
+}
+
+struct Row {
+    Setting setting;
+    double drawMs = 0, readbackMs = 0;
+    std::map<int, double> encodeMs, bytes;  // by PNG level
+    double interiorMaxOwn = 0, interiorPsnrOwnMin = 1e9;  // GL against the reference of the same formula
+    double interiorRmsePhong = 0;                         // median; Gouraud against the Phong reference
+    double truthInteriorRmse = 0, truthEdgeRmse = 0, truthRmse = 0, truthPsnr = 0;  // medians against the ground truth
+};
+
+std::string machineLine(const Renderer& renderer) {
+    std::ifstream cpu("/proc/cpuinfo");
+    std::string line, model = "unknown CPU";
+    while (std::getline(cpu, line))
+        if (line.rfind("model name", 0) == 0) {
+            model = line.substr(line.find(':') + 2);
+            break;
+        }
+    return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores; " +
+           renderer.context().glRenderer() + "; " + renderer.context().glVersion();
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    auto list = [](const std::string& s) {
+        std::vector<int> v;
+        std::stringstream in(s);
+        for (std::string item; std::getline(in, item, ',');) v.push_back(std::stoi(item));
+        return v;
+    };
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&] {
+            if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+            return std::string(argv[++i]);
+        };
+        if (a == "--sizes") o.sizes = list(value());
+        else if (a == "--png-levels") o.pngLevels = list(value());
+        else if (a == "--views") o.views = std::stoi(value());
+        else if (a == "--reps") o.reps = std::stoi(value());
+        else if (a == "--out") o.out = value();
+        else if (a == "--help") {
+            std::cout << "glserve-accuracy [--sizes 256,512,1024] [--png-levels 1,6] [--views N] [--reps 3] [--out DIR]\n";
+            std::exit(0);
+        } else throw std::invalid_argument("unknown flag " + a);
+    }
+    return o;
+}
+
+void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::string& machine, const std::string& command,
+                  std::size_t viewCount, double seconds) {
+    std::filesystem::create_directories(o.out);
+    const std::string csvPath = o.out + "/speed_vs_error.csv", mdPath = o.out + "/speed_vs_error.md";
+    std::ofstream csv(csvPath);
+    csv << "shading,msaa,filter,size,draw_ms,readback_ms";
+    for (int l : o.pngLevels) csv << ",encode_ms_l" << l << ",bytes_l" << l;
+    csv << ",interior_max_own_255,interior_psnr_own_min_db,interior_rmse_vs_phong_255,truth_interior_rmse_255,"
+           "truth_edge_rmse_255,truth_rmse_255,truth_psnr_db,total_ms_l"
+        << o.pngLevels.front() << ",pareto\n";
+
+    // The fastest setting for each error level: no faster setting has a lower error.
+    const int fastLevel = o.pngLevels.front();
+    auto total = [&](const Row& r) { return r.drawMs + r.readbackMs + r.encodeMs.at(fastLevel); };
+    std::vector<bool> pareto(rows.size(), true);
+    for (std::size_t i = 0; i < rows.size(); ++i)
+        for (std::size_t j = 0; j < rows.size(); ++j)
+            if (j != i && rows[j].setting.size == rows[i].setting.size && total(rows[j]) <= total(rows[i]) &&
+                rows[j].truthRmse < rows[i].truthRmse)
+                pareto[i] = false;
+
+    std::ofstream md(mdPath);
+    md << "# Speed against error\n\n"
+       << "Made by `" << command << "` in " << std::lround(seconds) << " s on " << machine << ".\n\n"
+       << "Each row: medians over " << viewCount << " views (renderer/accuracy_views.cpp) x " << o.reps
+       << " renders. Errors are in 1/255 of full scale.\n\n"
+       << "- **own ref**: GL against the double-precision reference of the same formula (same shading and filter, 1 "
+          "sample at each pixel center), over interior pixels (fully covered by one face, eroded by one pixel): the "
+          "worst pixel of any view, and the lowest PSNR of any view.\n"
+       << "- **vs Phong**: Gouraud's interior RMSE against the Phong reference: the highlight per-vertex lighting misses.\n"
+       << "- **ground truth**: against Phong + bilinear at 8x8 samples per pixel (4x4 at 1024), the anti-aliased "
+          "image: interior RMSE, edge RMSE (the model's silhouette and creases), all pixels' RMSE and PSNR.\n"
+       << "- **pareto**: the fastest setting for its error level at its size (no setting of that size is both faster "
+          "and closer to the truth); time = render + readback + PNG level "
+       << fastLevel << " encode.\n\n";
+    md << "| setting | render ms | readback ms |";
+    for (int l : o.pngLevels) md << " encode L" << l << " ms | KiB L" << l << " |";
+    md << " own ref max | own ref PSNR dB | vs Phong RMSE | truth interior RMSE | truth edge RMSE | truth RMSE | truth PSNR dB | pareto |\n|---|---|---|";
+    for (std::size_t i = 0; i < o.pngLevels.size(); ++i) md << "---|---|";
+    md << "---|---|---|---|---|---|---|---|\n";
+
+    char buf[512];
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        const Setting& s = r.setting;
+        csv << shadingString(s.shading) << "," << s.msaa << "," << filterName(s.filter) << "," << s.size << "," << r.drawMs << ","
+            << r.readbackMs;
+        for (int l : o.pngLevels) csv << "," << r.encodeMs.at(l) << "," << r.bytes.at(l);
+        csv << "," << r.interiorMaxOwn * 255 << "," << r.interiorPsnrOwnMin << "," << r.interiorRmsePhong * 255 << ","
+            << r.truthInteriorRmse * 255 << "," << r.truthEdgeRmse * 255 << "," << r.truthRmse * 255 << "," << r.truthPsnr << ","
+            << total(r) << "," << (pareto[i] ? 1 : 0) << "\n";
+        std::snprintf(buf, sizeof buf, "| %s | %.2f | %.2f |", label(s).c_str(), r.drawMs, r.readbackMs);
+        md << buf;
+        for (int l : o.pngLevels) {
+            std::snprintf(buf, sizeof buf, " %.2f | %.0f |", r.encodeMs.at(l), r.bytes.at(l) / 1024.0);
+            md << buf;
+        }
+        std::snprintf(buf, sizeof buf, " %.2f | %.1f | %s | %.2f | %.2f | %.2f | %.1f | %s |\n", r.interiorMaxOwn * 255,
+                      r.interiorPsnrOwnMin, s.shading == Shading::Gouraud ? std::to_string(r.interiorRmsePhong * 255).substr(0, 5).c_str() : "",
+                      r.truthInteriorRmse * 255, r.truthEdgeRmse * 255, r.truthRmse * 255, r.truthPsnr, pareto[i] ? "**yes**" : "");
+        md << buf;
+    }
+    md << "\n![time against error](speed_vs_error.png)\n";
+
+    // The plot, if gnuplot is installed (bench/accuracy.sh installs it).
+    const std::string gp = o.out + "/speed_vs_error.gp";
+    std::ofstream plot(gp);
+    plot << "set terminal pngcairo size 1000,650 font ',10'\nset output '" << o.out << "/speed_vs_error.png'\n"
+         << "set datafile separator ','\nset logscale x\nset xlabel 'render + readback + PNG L" << fastLevel
+         << " encode, median ms (log)'\nset ylabel 'RMSE against the 8x8 supersampled ground truth (1/255)'\n"
+         << "set title 'glserve: speed against error (" << machine.substr(0, 60) << ")'\nset key outside right\nset grid\n"
+         << "plot ";
+    const std::size_t timeColumn = 9 + 2 * o.pngLevels.size(), errorColumn = 7 + 2 * o.pngLevels.size();
+    for (std::size_t i = 0; i < o.sizes.size(); ++i) {
+        const int size = o.sizes[i];
+        plot << (i ? ", \\\n     " : "") << "'" << csvPath << "' skip 1 using " << timeColumn << ":($4 == " << size
+             << " && $1 eq \"phong\" ? $" << errorColumn << " : 1/0) with points pt 7 ps 1.2 lc " << i + 1 << " title 'Phong "
+             << size << "', '' skip 1 using " << timeColumn << ":($4 == " << size << " && $1 eq \"gouraud\" ? $"
+             << errorColumn << " : 1/0) with points pt 5 ps 1.2 lc " << i + 1 << " title 'Gouraud " << size << "'";
+    }
+    plot << ", \\\n     '' skip 1 using " << timeColumn << ":($" << timeColumn + 1 << " == 1 ? $" << errorColumn
+         << " : 1/0) with points pt 6 ps 2.6 lw 2 lc rgb 'black' title 'fastest for its error (per size)'\n";
+    plot.close();
+    if (std::system(("command -v gnuplot >/dev/null && gnuplot " + gp).c_str()) != 0)
+        std::cerr << "gnuplot not found: wrote " << gp << " without the PNG\n";
+    std::cerr << "wrote " << mdPath << ", " << csvPath << ", " << o.out << "/speed_vs_error.png\n";
+}
+
+int run(int argc, char** argv) {
+    const Options o = parse(argc, argv);
+    std::string command = "build/release/bench/glserve-accuracy";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    const auto started = std::chrono::steady_clock::now();
+    const Mesh& mesh = builtinHouse();
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), mesh);
+    auto views = accuracyViews();
+    if (o.views > 0 && o.views < int(views.size())) views.resize(std::size_t(o.views));
+
+    std::vector<Row> rows;
+    const std::vector<Shading> shadings = {Shading::Phong, Shading::Gouraud};
+    const std::vector<TextureFilter> filters = {TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear};
+    for (int size : o.sizes) {
+        // References of this size, on both cores while the GL waits.
+        const int ss = size >= 1024 ? 4 : 8;
+        std::vector<std::future<ReferenceFrame>> truthJobs;
+        std::map<std::pair<int, int>, std::vector<std::future<ReferenceFrame>>> ownJobs;
+        for (const auto& [name, view] : views) {
+            FrameSpec truthFrame = accuracyFrame(view, size, size);
+            truthFrame.filter = TextureFilter::Bilinear;
+            truthJobs.push_back(std::async(std::launch::async, [&mesh, truthFrame, ss] { return renderReference(mesh, truthFrame, ss); }));
+        }
+        std::vector<ReferenceFrame> truth;
+        for (std::size_t v = 0; v < truthJobs.size(); ++v) {
+            std::fprintf(stderr, "\r[size %d] ground truth %zu/%zu          ", size, v + 1, truthJobs.size());
+            truth.push_back(truthJobs[v].get());
+        }
+        std::map<std::pair<int, int>, std::vector<ReferenceFrame>> own;  // (shading, filter) -> per view
+        for (Shading sh : shadings)
+            for (TextureFilter fi : filters) {
+                std::vector<std::future<ReferenceFrame>> jobs;
+                for (const auto& [name, view] : views) {
+                    FrameSpec f = accuracyFrame(view, size, size);
+                    f.shading = sh;
+                    f.filter = fi;
+                    jobs.push_back(std::async(std::launch::async, [&mesh, f] { return renderReference(mesh, f, 1); }));
+                }
+                auto& list = own[{int(sh), int(fi)}];
+                for (auto& j : jobs) list.push_back(j.get());
+                std::fprintf(stderr, "\r[size %d] references %s %s          ", size, std::string(shadingString(sh)).c_str(),
+                             filterName(fi).c_str());
+            }
+
+        for (Shading sh : shadings)
+            for (int msaa : {0, 4})
+                for (TextureFilter fi : filters) {
+                    Row row;
+                    row.setting = {sh, msaa, fi, size};
+                    std::fprintf(stderr, "\r[%s] rendering and encoding                    ", label(row.setting).c_str());
+                    std::vector<double> draw, readback, interiorRmsePhong, tInterior, tEdge, tAll, tPsnr;
+                    std::map<int, std::vector<double>> encode, bytes;
+                    for (std::size_t v = 0; v < views.size(); ++v) {
+                        FrameSpec f = accuracyFrame(views[v].second, size, size);
+                        f.shading = sh;
+                        f.msaaSamples = msaa;
+                        f.filter = fi;
+                        RenderedFrame frame;
+                        for (int r = 0; r < o.reps; ++r) {
+                            frame = renderer.render(f);
+                            draw.push_back(frame.drawMs);
+                            readback.push_back(frame.readbackMs);
+                        }
+                        for (int level : o.pngLevels) {
+                            const auto t = std::chrono::steady_clock::now();
+                            const std::string png = encodePng(frame.image, {level, PngFilter::Up, true});
+                            encode[level].push_back(millisecondsSince(t));
+                            bytes[level].push_back(double(png.size()));
+                        }
+                        const FrameError mine = compareWithReference(frame.image, own[{int(sh), int(fi)}][v], truth[v]);
+                        row.interiorMaxOwn = std::max(row.interiorMaxOwn, mine.interior.maxAbs);
+                        row.interiorPsnrOwnMin = std::min(row.interiorPsnrOwnMin, mine.interior.psnrDb);
+                        if (sh == Shading::Gouraud)
+                            interiorRmsePhong.push_back(
+                                compareWithReference(frame.image, own[{int(Shading::Phong), int(fi)}][v], truth[v]).interior.rmse);
+                        const FrameError vsTruth = compareWithReference(frame.image, truth[v], truth[v]);
+                        tInterior.push_back(vsTruth.interior.rmse);
+                        tEdge.push_back(vsTruth.edge.rmse);
+                        tAll.push_back(combinedRmse(vsTruth));
+                        tPsnr.push_back(20.0 * std::log10(1.0 / std::max(combinedRmse(vsTruth), 1e-12)));
+                    }
+                    row.drawMs = median(draw);
+                    row.readbackMs = median(readback);
+                    for (int level : o.pngLevels) {
+                        row.encodeMs[level] = median(encode[level]);
+                        row.bytes[level] = median(bytes[level]);
+                    }
+                    row.interiorRmsePhong = median(interiorRmsePhong);
+                    row.truthInteriorRmse = median(tInterior);
+                    row.truthEdgeRmse = median(tEdge);
+                    row.truthRmse = median(tAll);
+                    row.truthPsnr = median(tPsnr);
+                    rows.push_back(row);
+                }
+    }
+    std::fprintf(stderr, "\rdone                                                      \n");
+    const double seconds = millisecondsSince(started) / 1000.0;
+    writeOutputs(o, rows, machineLine(renderer), command, views.size(), seconds);
+    return 0;
+}
+
+}  // namespace
+}  // namespace glserve
+
+int main(int argc, char** argv) {
+    try {
+        return glserve::run(argc, argv);
+    } catch (const std::exception& e) {
+        std::cerr << "glserve-accuracy: " << e.what() << "\n";
+        return 1;
+    }
+}

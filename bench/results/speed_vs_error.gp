@@ -1,0 +1,12 @@
+set terminal pngcairo size 1000,650 font ',10'
+set output 'bench/results/speed_vs_error.png'
+set datafile separator ','
+set logscale x
+set xlabel 'render + readback + PNG L1 encode, median ms (log)'
+set ylabel 'RMSE against the 8x8 supersampled ground truth (1/255)'
+set title 'glserve: speed against error (AMD EPYC, 2 cores; llvmpipe (LLVM 15.0.6, 256 bits); OpenGL )'
+set key outside right
+set grid
+plot 'bench/results/speed_vs_error.csv' skip 1 using 13:($1 eq "phong" ? $11 : 1/0) with points pt 7 ps 1 title 'Phong', \
+     '' skip 1 using 13:($1 eq "gouraud" ? $11 : 1/0) with points pt 5 ps 1 title 'Gouraud', \
+     '' skip 1 using 13:($14 == 1 ? $11 : 1/0) with points pt 6 ps 2.5 lw 2 lc rgb 'black' title 'fastest for its error'
