@@ -17,6 +17,7 @@ add_library(renderer
   offscreen_target.cpp
   phong_model.cpp
   png_codec.cpp
+  png_deflate.cpp
   reference_renderer.cpp
   renderer.cpp
   shading_program.cpp
@@ -29,4 +30,4 @@ target_include_directories(renderer
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(renderer
   PUBLIC glm::glm PkgConfig::EGL PkgConfig::GLESV2
-  PRIVATE PkgConfig::LIBPNG nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::LIBPNG PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,7 @@
 #include "png_codec.h"
 
+#include "png_deflate.h"
+
 #include <png.h>
 
 #include <algorithm>
@@ -85,6 +87,14 @@ std::optional<PngFilter> parsePngFilter(std::string_view name) {
     return std::nullopt;
 }
 
+std::optional<PngEngine> parsePngEngine(std::string_view name) {
+    if (name == "libpng") return PngEngine::Libpng;
+    if (name == "libdeflate") return PngEngine::Libdeflate;
+    return std::nullopt;
+}
+
+std::string_view pngEngineName(PngEngine engine) { return engine == PngEngine::Libpng ? "libpng" : "libdeflate"; }
+
 std::string_view pngFilterName(PngFilter filter) {
     switch (filter) {
         case PngFilter::None: return "none";
@@ -104,6 +114,8 @@ std::string encodePng(const Image& image, const PngOptions& options) {
     if (options.level < 0 || options.level > 9) throw PngError("encodePng(): zlib level must be 0..9");
 
     const bool stripAlpha = image.channels == 4 && options.dropOpaqueAlpha && alphaIsOpaque(image);
+    if (options.engine == PngEngine::Libdeflate && options.level > 0)
+        return encodePngWithLibdeflate(image, options, stripAlpha);
     std::vector<png_const_bytep> rows(static_cast<std::size_t>(image.height));
     for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = image.row(y).data();
 

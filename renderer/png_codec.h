@@ -16,10 +16,21 @@ enum class PngFilter { None, Sub, Up, Average, Paeth, All };
 std::optional<PngFilter> parsePngFilter(std::string_view name);
 std::string_view pngFilterName(PngFilter filter);
 
+// Who writes the compressed image data: libpng (zlib), or our own filter
+// pass feeding libdeflate, whose chunks libpng reads back in the tests.
+enum class PngEngine { Libpng, Libdeflate };
+
+std::optional<PngEngine> parsePngEngine(std::string_view name);
+std::string_view pngEngineName(PngEngine engine);
+
+// The defaults are the fastest encoding measured on rendered frames
+// (bench/results/png.md, 512x512: 2.0 ms and 110 KiB against libpng's
+// defaults' 20 ms and 78 KiB); paeth buys back the size for 1.7x the time.
 struct PngOptions {
-    int level = 1;                      // zlib level 0..9; 1 is ~5x faster than libpng's 6 on frames
-    PngFilter filter = PngFilter::Up;   // UP suits smooth rendered rows
-    bool dropOpaqueAlpha = true;        // write RGB when every alpha byte is 255
+    int level = 1;                          // 0..9, zlib's scale
+    PngFilter filter = PngFilter::None;     // libdeflate matches unfiltered RGB rows best
+    bool dropOpaqueAlpha = true;            // write RGB when every alpha byte is 255
+    PngEngine engine = PngEngine::Libdeflate;
 };
 
 struct PngError : std::runtime_error {

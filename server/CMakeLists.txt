@@ -5,6 +5,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h" glserve::we
 add_library(server
   api_json.cpp
   cli.cpp
+  frame_etag.cpp
   http_service.cpp
   log.cpp
   metrics.cpp

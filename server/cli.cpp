@@ -83,6 +83,11 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         if (!f) throw UsageError("--png-filter wants none, sub, up, avg, paeth or all, not \"" + v + "\"");
         command.policy.png.filter = *f;
     };
+    handlers["--png-engine"] = [&](const std::string& v) {
+        const auto e = parsePngEngine(v);
+        if (!e) throw UsageError("--png-engine wants libdeflate or libpng, not \"" + v + "\"");
+        command.policy.png.engine = *e;
+    };
     parseFlags(args, 1, handlers);
     return command;
 }
@@ -111,7 +116,8 @@ Flags for serve:
   --http-threads N     HTTP connection threads (default: enough for the queue and idle keep-alives)
   --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
-  --png-filter F       none|sub|up|avg|paeth|all (default up)
+  --png-filter F       none|sub|up|avg|paeth|all (default none)
+  --png-engine E       libdeflate (default, fastest) or libpng (libpng's own zlib)
 )";
 }
 

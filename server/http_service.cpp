@@ -12,6 +12,7 @@
 
 #include "api_json.h"
 #include "embedded_web.h"
+#include "frame_etag.h"
 #include "log.h"
 
 namespace glserve {
@@ -196,6 +197,15 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     }
 
     const View view = resultingView(parsed, mesh_.bounds);
+    // Identical requests render identical bytes, so a client that holds this
+    // frame is told so before anything is rendered.
+    const std::string etag = frameETag(parsed, view, pool_.glRenderer() + " " + pool_.glVersion());
+    response.set_header("ETag", etag);
+    response.set_header("X-View", viewToJson(view));
+    if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {
+        response.status = 304;
+        return;
+    }
     auto future = pool_.submit(frameSpecFor(parsed, view, mesh_.bounds), start + std::chrono::milliseconds(options_.deadlineMs));
     if (!future) {
         response.set_header("Retry-After", "1");
@@ -224,9 +234,8 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     metrics_.observe(Metrics::Stage::Total, millisecondsSince(start));
     metrics_.countFrame();
 
-    response.set_header("X-View", viewToJson(view));
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame.drawMs, outcome.frame.readbackMs, encodeMs));
-    response.set_header("Cache-Control", "no-store");
+    response.set_header("Cache-Control", "no-cache");  // keep it, but ask again (If-None-Match)
     response.set_content(std::move(png), "image/png");
 }
 

@@ -136,6 +136,27 @@ TEST_F(HttpTest, EveryErrorClassHasItsStatusAndField) {
     expectPng(post({{"width", 16}, {"height", 16}}), 16, 16);
 }
 
+TEST_F(HttpTest, IdenticalRequestsShareAStrongETagAnd304) {
+    auto client = server_->client();
+    const auto first = client.Get("/render?width=64&height=64&view.yaw=12");
+    expectPng(first, 64, 64);
+    const std::string etag = first->get_header_value("ETag");
+    ASSERT_EQ(etag.size(), 18u) << etag;  // "16 hex digits", quoted: strong
+    const auto again = client.Get("/render?width=64&height=64&view.yaw=12");
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->get_header_value("ETag"), etag);
+    EXPECT_EQ(again->body, first->body);
+    const auto cached = client.Get("/render?width=64&height=64&view.yaw=12", {{"If-None-Match", "\"0\", " + etag}});
+    ASSERT_TRUE(cached);
+    EXPECT_EQ(cached->status, 304);
+    EXPECT_TRUE(cached->body.empty());
+    EXPECT_EQ(cached->get_header_value("X-View"), first->get_header_value("X-View"));
+    const auto other = client.Get("/render?width=64&height=64&view.yaw=13", {{"If-None-Match", etag}});
+    ASSERT_TRUE(other);
+    EXPECT_EQ(other->status, 200);
+    EXPECT_NE(other->get_header_value("ETag"), etag);
+}
+
 TEST_F(HttpTest, BadRequestsDoNotDisturbAConcurrentGoodOne) {
     const json good = {{"width", 128}, {"height", 128}, {"view", {{"yaw", 33}}}};
     const auto alone = post(good);

@@ -21,8 +21,23 @@ TEST(PngCodec, EncodeThenDecodeGivesTheSamePixels) {
                                    PngFilter::All}) {
         for (int level : {0, 1, 6, 9}) {
             const Image image = noiseImage(37, 23, true);
-            const Image back = decodePng(encodePng(image, {level, filter, true}));
+            const Image back = decodePng(encodePng(image, {level, filter, true, PngEngine::Libpng}));
             ASSERT_EQ(back, image) << "filter " << pngFilterName(filter) << " level " << level;
+        }
+    }
+}
+
+TEST(PngCodec, LibdeflateFramesDecodeWithLibpngToTheSamePixels) {
+    for (const PngFilter filter : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Average, PngFilter::Paeth,
+                                   PngFilter::All}) {
+        for (int level : {1, 6, 9}) {
+            for (bool opaque : {true, false}) {
+                Image image = noiseImage(41, 19, opaque);
+                image.bottomUp = level == 6;  // GL's row order must come out right too
+                const std::string png = encodePng(image, {level, filter, true, PngEngine::Libdeflate});
+                ASSERT_EQ(decodePng(png), image) << "filter " << pngFilterName(filter) << " level " << level;
+                EXPECT_EQ(static_cast<int>(png[25]), opaque ? 2 : 6);
+            }
         }
     }
 }
@@ -37,9 +52,12 @@ TEST(PngCodec, WritesRgbWhenAlphaIsOpaque) {
     const std::string png = encodePng(image);
     // IHDR's color type byte sits at offset 25: 2 = RGB, 6 = RGBA.
     EXPECT_EQ(static_cast<int>(png[25]), 2);
-    PngOptions keep;
-    keep.dropOpaqueAlpha = false;
-    EXPECT_EQ(static_cast<int>(encodePng(image, keep)[25]), 6);
+    for (PngEngine engine : {PngEngine::Libpng, PngEngine::Libdeflate}) {
+        PngOptions keep;
+        keep.engine = engine;
+        keep.dropOpaqueAlpha = false;
+        EXPECT_EQ(static_cast<int>(encodePng(image, keep)[25]), 6);
+    }
 }
 
 TEST(PngCodec, RejectsWhatIsNotAPng) {
