@@ -4,3 +4,6 @@ target_link_libraries(glserve-accuracy PRIVATE renderer Threads::Threads)
 
 add_executable(glserve-png png_bench.cpp)
 target_link_libraries(glserve-png PRIVATE renderer)
+
+add_executable(glserve-ceiling ceiling_bench.cpp)
+target_link_libraries(glserve-ceiling PRIVATE renderer)

@@ -73,6 +73,9 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
     handlers["--workers"] = [&](const std::string& v) { command.workers = parseInt("--workers", v, 1, 64); };
     handlers["--queue"] = [&](const std::string& v) { command.queue = parseInt("--queue", v, 1, 100000); };
     handlers["--http-threads"] = [&](const std::string& v) { command.httpThreads = parseInt("--http-threads", v, 1, 1024); };
+    handlers["--llvmpipe-threads"] = [&](const std::string& v) {
+        command.llvmpipeThreads = parseInt("--llvmpipe-threads", v, 0, 64);
+    };
     handlers["--deadline-ms"] = [&](const std::string& v) { command.deadlineMs = parseInt("--deadline-ms", v, 1, 600000); };
     handlers["--max-pixels"] = [&](const std::string& v) {
         command.policy.maxPixels = parseLong("--max-pixels", v, 1, 4096LL * 4096);
@@ -92,6 +95,19 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
     return command;
 }
 
+TextureCommand parseTexture(const std::vector<std::string>& args) {
+    if (args.size() < 2) throw UsageError("texture needs a name: brick, wood or none");
+    TextureCommand command;
+    const auto name = parseTextureName(args[1]);
+    if (!name) throw UsageError("texture wants brick, wood or none, not \"" + args[1] + "\"");
+    command.name = *name;
+    Handlers handlers;
+    handlers["--out"] = [&](const std::string& v) { command.outPath = v; };
+    parseFlags(args, 2, handlers);
+    if (command.outPath.empty()) throw UsageError("texture needs --out FILE.png");
+    return command;
+}
+
 }  // namespace
 
 std::string usageText() {
@@ -101,6 +117,8 @@ Usage:
   glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /healthz, /metrics)
   glserve render --request FILE|- --out FILE.png [flags]
                                               render one frame from a JSON request (DESIGN.md schema)
+  glserve texture brick|wood|none --out FILE.png
+                                              write a built-in texture (row 0 of the file is t = 1)
   glserve --help
 
 Flags for both:
@@ -114,6 +132,8 @@ Flags for serve:
   --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 16)
   --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
   --http-threads N     HTTP connection threads (default: enough for the queue and idle keep-alives)
+  --llvmpipe-threads N Mesa llvmpipe rasterizer threads (default 0: rasterize on the GL worker, encode
+                       on the other cores; LP_NUM_THREADS in the environment wins); no effect on a GPU
   --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
   --png-filter F       none|sub|up|avg|paeth|all (default none)
@@ -127,7 +147,8 @@ Command parseCommandLine(const std::vector<std::string>& args) {
         if (a == "--help" || a == "-h") return HelpCommand{usageText()};
     if (args[0] == "render") return parseRender(args);
     if (args[0] == "serve") return parseServe(args);
-    throw UsageError("unknown command \"" + args[0] + "\" (commands: serve, render; see glserve --help)");
+    if (args[0] == "texture") return parseTexture(args);
+    throw UsageError("unknown command \"" + args[0] + "\" (commands: serve, render, texture; see glserve --help)");
 }
 
 }  // namespace glserve

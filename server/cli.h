@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "api_json.h"
+#include "frame_spec.h"
 #include "gl_context.h"
 #include "png_codec.h"
 
@@ -35,14 +36,24 @@ struct ServeCommand {
     int queue = 16;           // renders waiting for a worker; beyond it, 503
     int httpThreads = 0;      // 0: derived from workers and the keep-alive budget
     int deadlineMs = 5000;    // a request that waited longer is answered 503, not rendered late
+    // llvmpipe's rasterizer threads (LP_NUM_THREADS, unless already set): 0
+    // rasterizes on the GL worker and leaves the other cores to PNG encoding,
+    // 16% more frames/s at 8 connections than one thread per core (bench/results/load.md).
+    int llvmpipeThreads = 0;
     RequestPolicy policy;     // pixel limits and the PNG defaults
+};
+
+// Writes a built-in texture as PNG (for peers and people who want to see it).
+struct TextureCommand {
+    TextureName name = TextureName::Brick;
+    std::string outPath;
 };
 
 struct HelpCommand {
     std::string text;
 };
 
-using Command = std::variant<RenderCommand, ServeCommand, HelpCommand>;
+using Command = std::variant<RenderCommand, ServeCommand, TextureCommand, HelpCommand>;
 
 // Throws UsageError with a message that says which flag is wrong.
 Command parseCommandLine(const std::vector<std::string>& args);

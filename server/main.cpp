@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (const auto* render = std::get_if<RenderCommand>(&command)) return runRenderCommand(*render);
+        if (const auto* texture = std::get_if<TextureCommand>(&command)) return runTextureCommand(*texture);
         return runServeCommand(std::get<ServeCommand>(command));
     } catch (const UsageError& e) {
         std::cerr << "glserve: " << e.what() << "\n";

@@ -8,6 +8,7 @@
 #include "log.h"
 #include "renderer.h"
 #include "scene_setup.h"
+#include "texture_gen.h"
 
 namespace glserve {
 namespace {
@@ -44,6 +45,15 @@ int runRenderCommand(const RenderCommand& command) {
     writeAll(command.outPath, png);
     std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << png.size()
               << " bytes)\nview: " << viewToJson(view) << "\n";
+    return 0;
+}
+
+int runTextureCommand(const TextureCommand& command) {
+    Image texture = makeTexture(command.name);
+    texture.bottomUp = true;  // its row 0 is t = 0, the bottom of the picture
+    const std::string png = encodePng(texture);
+    writeAll(command.outPath, png);
+    std::cout << "wrote " << command.outPath << " (" << texture.width << "x" << texture.height << ")\n";
     return 0;
 }
 

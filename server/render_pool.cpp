@@ -50,7 +50,8 @@ void RenderPool::shutdown() {
 
 void RenderPool::recycle(Image image) {
     const std::lock_guard lock(mutex_);
-    if (spareImages_.size() < static_cast<std::size_t>(capacity_) + threads_.size()) spareImages_.push_back(std::move(image));
+    // A few suffice: one per worker plus the frames being encoded right now.
+    if (spareImages_.size() < threads_.size() + 2) spareImages_.push_back(std::move(image));
 }
 
 std::size_t RenderPool::queueDepth() const {

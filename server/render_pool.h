@@ -70,7 +70,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<Job> queue_;
-    std::vector<Image> spareImages_;  // frame buffers to reuse, at most capacity + workers
+    std::vector<Image> spareImages_;  // frame buffers to reuse, at most workers + 2
     bool stopping_ = false;
     std::vector<std::thread> threads_;
     std::string glRenderer_, glVersion_;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <thread>
 
 #include "http_service.h"
@@ -30,6 +31,9 @@ void installStopHandlers() {
 
 int runServeCommand(const ServeCommand& command) {
     installStopHandlers();
+    // Before EGL loads Mesa: llvmpipe reads it once.
+    if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(command.llvmpipeThreads).c_str(), 1);
+    logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
     const auto startupBegin = std::chrono::steady_clock::now();
     RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue);

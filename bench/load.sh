@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Throughput and latency under load, every figure from this one run:
+#   ours      glserve as ./run starts it (defaults)
+#   workers2  the same with --workers 2 (is a second GL context worth it?)
+#   naive     --workers 1 --png-level 6 --png-filter all --png-engine libpng (libpng's defaults)
+#   peer      headless Chromium rendering the house with three.js (WebGL), PNG by screenshot and by toDataURL
+#   ceiling   render + readback alone, in process, no encoding
+# wrk posts a different view each request (bench/load.lua). Writes bench/results/load.md.
+# Usage: bench/load.sh [SECONDS per run, default 10]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-10}"
+scripts/setup.sh --preset release --with-browser >/dev/null
+need=()
+command -v wrk >/dev/null || need+=(wrk)
+if ((${#need[@]})); then apt-get install -y -q --no-install-recommends "${need[@]}" >/dev/null; fi
+[ -d bench/peer/node_modules/three ] || (cd bench/peer && npm ci --no-audit --no-fund --loglevel=error)
+
+bin=build/release/glserve
+out=bench/results
+mkdir -p "$out"
+raw="$out/load.txt"
+: >"$raw"
+port=18471
+
+rss_kib() { awk '/VmRSS/ {print $2}' "/proc/$1/status"; }
+
+start_server() {  # name, flags...
+  local name="$1"; shift
+  "$bin" serve --port "$port" --queue 256 "$@" 2>"$out/load-$name.log" &
+  server_pid=$!
+  for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && return; sleep 0.1; done
+  echo "server $name did not start" >&2; exit 1
+}
+
+stop_server() { kill -TERM "$server_pid"; wait "$server_pid" || true; }
+
+run_wrk() {  # name, connections, size
+  local threads=$(( $2 < 2 ? 1 : 2 ))
+  # Warm-up, then the measured run.
+  GLSERVE_SIZE="$3" wrk -t"$threads" -c"$2" -d2s -s bench/load.lua "http://127.0.0.1:$port" >/dev/null
+  local line
+  line=$(GLSERVE_SIZE="$3" wrk -t"$threads" -c"$2" -d"${seconds}s" --timeout 10s -s bench/load.lua "http://127.0.0.1:$port" | grep GLSERVE_WRK)
+  echo "config=$1 connections=$2 size=$3 $line" | tee -a "$raw"
+}
+
+echo "== ceiling" >&2
+for size in 512 1024; do "build/release/bench/glserve-ceiling" "$size" 5 | tee -a "$raw"; done
+
+for config in ours workers2 naive; do
+  case "$config" in
+    ours) flags=() ;;
+    workers2) flags=(--workers 2) ;;
+    naive) flags=(--workers 1 --png-level 6 --png-filter all --png-engine libpng) ;;
+  esac
+  echo "== $config ${flags[*]}" >&2
+  start_server "$config" "${flags[@]}"
+  echo "GLSERVE_RSS config=$config when=start kib=$(rss_kib "$server_pid")" | tee -a "$raw"
+  for size in 512 1024; do
+    for conns in 1 8 64; do
+      [ "$config" = workers2 ] && [ "$size" = 1024 ] && continue
+      run_wrk "$config" "$conns" "$size"
+    done
+  done
+  echo "GLSERVE_RSS config=$config when=end kib=$(rss_kib "$server_pid")" | tee -a "$raw"
+  stop_server
+done
+
+echo "== peer (headless Chromium + three.js)" >&2
+for size in 512 1024; do (cd bench/peer && node peer.mjs "../../$bin" "$size" "$seconds") | tee -a "$raw"; done
+
+python3 bench/load_report.py "$raw" "$out/load.md" "bench/load.sh $*"
+echo "wrote $out/load.md" >&2

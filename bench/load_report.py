@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Turns bench/load.sh's raw lines into bench/results/load.md, ratios computed from the same run."""
+import platform
+import re
+import subprocess
+import sys
+
+raw_path, md_path, command = sys.argv[1], sys.argv[2], sys.argv[3]
+rows, rss, ceiling, peer = [], {}, {}, {}
+for line in open(raw_path):
+    fields = dict(re.findall(r'(\w+)=("[^"]*"|\S+)', line))
+    if "GLSERVE_WRK" in line:
+        rows.append(fields)
+    elif line.startswith("GLSERVE_RSS"):
+        rss[(fields["config"], fields["when"])] = int(fields["kib"])
+    elif line.startswith("GLSERVE_CEILING"):
+        ceiling[fields["size"]] = fields
+    elif line.startswith("GLSERVE_PEER"):
+        peer[(fields["mode"], fields["size"])] = fields
+
+def cpu():
+    for line in open("/proc/cpuinfo"):
+        if line.startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return platform.processor()
+
+def best(config, size):
+    return max((float(r["rps"]) for r in rows if r["config"] == config and r["size"] == size), default=0.0)
+
+def one(config, size, conns):
+    for r in rows:
+        if r["config"] == config and r["size"] == size and r["connections"] == conns:
+            return r
+    return None
+
+renderer = next(iter(ceiling.values()))["renderer"].strip('"') if ceiling else "?"
+out = ["# Load: frames per second and latency", "",
+       f"Made by `{command}` on {cpu()}, {subprocess.getoutput('nproc')} cores, {renderer}.",
+       "Every figure below comes from that one run. wrk posts a different view on every request "
+       "(bench/load.lua): Phong, brick texture, no MSAA.", "",
+       "| config | size | connections | frames/s | p50 ms | p90 ms | p99 ms | non-2xx | socket errors |",
+       "|---|---|---|---|---|---|---|---|---|"]
+for r in rows:
+    out.append(f"| {r['config']} | {r['size']} | {r['connections']} | {float(r['rps']):.1f} | {float(r['p50_ms']):.1f} | "
+               f"{float(r['p90_ms']):.1f} | {float(r['p99_ms']):.1f} | {r['non2xx']} | {r['socket_errors']} |")
+out += ["", "Configs: **ours** = `glserve serve` defaults; **workers2** = `--workers 2`; **naive** = `--workers 1 "
+        "--png-level 6 --png-filter all --png-engine libpng` (libpng's defaults).", ""]
+out += ["| peer: headless Chromium + three.js (SwiftShader WebGL) | size | frames/s | mean KiB |", "|---|---|---|---|"]
+for (mode, size), p in sorted(peer.items()):
+    out.append(f"| {mode} | {size} | {float(p['fps']):.1f} | {p['mean_kib']} |")
+out += ["", "| ceiling: render + readback in process, no encoding | size | frames/s | whole frame in process p50 ms |",
+        "|---|---|---|---|"]
+for size, c in sorted(ceiling.items()):
+    out.append(f"| glserve-ceiling | {size} | {float(c['fps']):.1f} | {float(c['frame_p50_ms']):.2f} |")
+out += ["", "## Against the goals (512 x 512)", ""]
+ours = best("ours", "512")
+if ours:
+    naive = best("naive", "512")
+    shot = float(peer.get(("screenshot", "512"), {}).get("fps", 0) or 0)
+    data = float(peer.get(("todataurl", "512"), {}).get("fps", 0) or 0)
+    ceil = float(ceiling.get("512", {}).get("fps", 0) or 0)
+    single = one("ours", "512", "1")
+    frame_ms = float(ceiling.get("512", {}).get("frame_p50_ms", 0) or 0)
+    out.append(f"- Best throughput, ours: {ours:.1f} frames/s; naive baseline: {naive:.1f} -> **{ours / naive:.1f}x** (goal 8x)." if naive else "")
+    if shot: out.append(f"- Against Chromium's screenshot path ({shot:.1f} frames/s): **{ours / shot:.1f}x** (goal 10x).")
+    if data: out.append(f"- Against Chromium's toDataURL path ({data:.1f} frames/s): **{ours / data:.1f}x** (goal 4x).")
+    if ceil: out.append(f"- Share of the render-and-readback ceiling ({ceil:.1f} frames/s): **{100 * ours / ceil:.0f}%** (aim 50%).")
+    if single and frame_ms:
+        p50 = float(single["p50_ms"])
+        out.append(f"- One client: p50 {p50:.2f} ms against {frame_ms:.2f} ms in process: **{p50 / frame_ms:.2f}x** (goal at most 1.2x).")
+    w2 = best("workers2", "512")
+    if w2: out.append(f"- `--workers 2` best: {w2:.1f} frames/s against {ours:.1f} with one worker: {w2 / ours:.2f}x.")
+    for config in ("ours", "workers2", "naive"):
+        if (config, "start") in rss:
+            out.append(f"- RSS of {config}: {rss[(config, 'start')] / 1024:.0f} MiB at start, {rss[(config, 'end')] / 1024:.0f} MiB at the end.")
+open(md_path, "w").write("\n".join(line for line in out if line is not None) + "\n")
