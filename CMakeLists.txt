@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GLSERVE_BUILD_TESTS "Build the test suites" ON)
 option(GLSERVE_BUILD_BENCH "Build the benchmarks" ON)
+option(GLSERVE_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -32,4 +33,7 @@ if(GLSERVE_BUILD_TESTS)
 endif()
 if(GLSERVE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(GLSERVE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

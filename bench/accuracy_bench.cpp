@@ -187,12 +187,12 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
          << " encode, median ms (log)'\nset ylabel 'RMSE against the 8x8 supersampled ground truth (1/255)'\n"
          << "set title 'glserve: speed against error (" << machine.substr(0, 60) << ")'\nset key outside right\nset grid\n"
          << "plot ";
-    const std::size_t timeColumn = 9 + 2 * o.pngLevels.size(), errorColumn = 7 + 2 * o.pngLevels.size();
+    const std::size_t timeColumn = 14 + 2 * o.pngLevels.size(), errorColumn = 12 + 2 * o.pngLevels.size();
     for (std::size_t i = 0; i < o.sizes.size(); ++i) {
         const int size = o.sizes[i];
         plot << (i ? ", \\\n     " : "") << "'" << csvPath << "' skip 1 using " << timeColumn << ":($4 == " << size
-             << " && $1 eq \"phong\" ? $" << errorColumn << " : 1/0) with points pt 7 ps 1.2 lc " << i + 1 << " title 'Phong "
-             << size << "', '' skip 1 using " << timeColumn << ":($4 == " << size << " && $1 eq \"gouraud\" ? $"
+             << " && strcol(1) eq \"phong\" ? $" << errorColumn << " : 1/0) with points pt 7 ps 1.2 lc " << i + 1 << " title 'Phong "
+             << size << "', '' skip 1 using " << timeColumn << ":($4 == " << size << " && strcol(1) eq \"gouraud\" ? $"
              << errorColumn << " : 1/0) with points pt 5 ps 1.2 lc " << i + 1 << " title 'Gouraud " << size << "'";
     }
     plot << ", \\\n     '' skip 1 using " << timeColumn << ":($" << timeColumn + 1 << " == 1 ? $" << errorColumn

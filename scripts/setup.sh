@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Installs what glserve needs from Debian (apt-get when root, else prints the
 # one line to run), then configures and builds a CMake preset.
-# Usage: scripts/setup.sh [--preset NAME] [--with-browser]
+# Usage: scripts/setup.sh [--preset NAME] [--with-browser] [--with-fuzzers]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 preset=release
 browser=0
+fuzzers=0
 while (($#)); do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
     --with-browser) browser=1; shift ;;
+    --with-fuzzers) fuzzers=1; shift ;;
     *) echo "setup.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -27,6 +29,8 @@ if ((browser)); then
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
+
+((fuzzers)) && packages+=(clang-14 libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,8 +3,10 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h" glserve::we
   web/index.html web/app.js web/style.css)
 
 add_library(server
+  access_control.cpp
   api_json.cpp
   cli.cpp
+  connection_pool.cpp
   frame_etag.cpp
   http_service.cpp
   log.cpp

@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <charconv>
+#include <cstdlib>
 #include <functional>
 #include <map>
 
@@ -66,6 +67,7 @@ RenderCommand parseRender(const std::vector<std::string>& args) {
 
 ServeCommand parseServe(const std::vector<std::string>& args) {
     ServeCommand command;
+    if (const char* token = std::getenv("GLSERVE_TOKEN"); token && *token) command.authToken = token;
     Handlers handlers;
     addCommon(handlers, command.common);
     handlers["--host"] = [&](const std::string& v) { command.host = v; };
@@ -86,6 +88,23 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         if (!f) throw UsageError("--png-filter wants none, sub, up, avg, paeth or all, not \"" + v + "\"");
         command.policy.png.filter = *f;
     };
+    handlers["--read-timeout-ms"] = [&](const std::string& v) {
+        command.readTimeoutMs = parseInt("--read-timeout-ms", v, 10, 600000);
+    };
+    handlers["--keep-alive-s"] = [&](const std::string& v) { command.keepAliveSeconds = parseInt("--keep-alive-s", v, 1, 3600); };
+    handlers["--max-waiting-connections"] = [&](const std::string& v) {
+        command.maxWaitingConnections = parseInt("--max-waiting-connections", v, 1, 100000);
+    };
+    handlers["--auth-token"] = [&](const std::string& v) {
+        if (v.empty()) throw UsageError("--auth-token must not be empty");
+        command.authToken = v;
+    };
+    handlers["--cors-origin"] = [&](const std::string& v) {
+        if (v == "*" || v.find("://") == std::string::npos)
+            throw UsageError("--cors-origin wants one origin such as https://example.org, not \"" + v + "\"");
+        command.corsOrigin = v;
+    };
+    handlers["--fault-every"] = [&](const std::string& v) { command.faultEvery = parseInt("--fault-every", v, 1, 1000000); };
     handlers["--png-engine"] = [&](const std::string& v) {
         const auto e = parsePngEngine(v);
         if (!e) throw UsageError("--png-engine wants libdeflate or libpng, not \"" + v + "\"");
@@ -131,10 +150,19 @@ Flags for serve:
   --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)
   --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 16)
   --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
-  --http-threads N     HTTP connection threads (default: enough for the queue and idle keep-alives)
+  --http-threads N     HTTP connection threads (default max(128, queue + workers + 32))
+  --keep-alive-s N     close idle connections, and new ones that send nothing, after N s (default 5)
   --llvmpipe-threads N Mesa llvmpipe rasterizer threads (default 0: rasterize on the GL worker, encode
                        on the other cores; LP_NUM_THREADS in the environment wins); no effect on a GPU
   --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
+  --read-timeout-ms N  disconnect a client silent this long (default 5000; slow clients, idle keep-alives)
+  --max-waiting-connections N
+                       accepted connections that may wait for a thread (default 256); beyond, the
+                       kernel's backlog holds them, then refuses
+  --auth-token T       /render and /metrics require "Authorization: Bearer T" (or set GLSERVE_TOKEN);
+                       the page takes it from its address: http://host:port/#token=T
+  --cors-origin O      let pages from origin O (https://example.org) call the API; default: none
+  --fault-every N      testing only: every Nth render fails as a lost GL context would
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
   --png-filter F       none|sub|up|avg|paeth|all (default none)
   --png-engine E       libdeflate (default, fastest) or libpng (libpng's own zlib)

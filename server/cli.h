@@ -41,6 +41,12 @@ struct ServeCommand {
     // 16% more frames/s at 8 connections than one thread per core (bench/results/load.md).
     int llvmpipeThreads = 0;
     RequestPolicy policy;     // pixel limits and the PNG defaults
+    int readTimeoutMs = 5000;     // a client that sends nothing for this long is disconnected
+    int keepAliveSeconds = 5;     // an idle connection (or a new one that sends nothing) is closed after this
+    int maxWaitingConnections = 256;  // accepted connections waiting for a thread; then the backlog
+    std::string authToken;    // non-empty: /render and /metrics need "Authorization: Bearer <token>"
+    std::string corsOrigin;   // non-empty: the one origin that may call from a browser
+    int faultEvery = 0;       // test hook: every Nth render fails as if the GL context were lost
 };
 
 // Writes a built-in texture as PNG (for peers and people who want to see it).

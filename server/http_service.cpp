@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "access_control.h"
 #include "api_json.h"
+#include "connection_pool.h"
 #include "embedded_web.h"
 #include "frame_etag.h"
 #include "log.h"
@@ -40,7 +42,8 @@ void sendError(httplib::Response& response, int status, const std::string& messa
     response.status = status;
     json body = {{"error", message}};
     if (!field.empty()) body["field"] = field;
-    response.set_content(body.dump(), "application/json");
+    // Replace, not throw: a message may quote the client's invalid UTF-8.
+    response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 // The route label for metrics: the known paths, and one bucket for the rest,
@@ -83,12 +86,15 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
     // A connection holds a pool thread for its whole life (keep-alive
     // included), so size the pool for idle browser tabs and slow clients on
     // top of the renders in flight, and bound how long each may idle.
-    const int threads = options_.httpThreads > 0 ? options_.httpThreads : std::max(64, options_.queue + options_.workers + 32);
-    server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+    const int threads = options_.httpThreads > 0 ? options_.httpThreads : std::max(128, options_.queue + options_.workers + 32);
+    const auto waiting = static_cast<std::size_t>(options_.maxWaitingConnections);
+    server_->new_task_queue = [threads, waiting] { return new ConnectionPool(static_cast<std::size_t>(threads), waiting); };
     server_->set_tcp_nodelay(true);  // else each keep-alive response stalls ~40 ms (Nagle + delayed ACK)
     server_->set_keep_alive_max_count(1000);
-    server_->set_keep_alive_timeout(5);
-    server_->set_read_timeout(5, 0);
+    // It also bounds how long a new, silent connection holds its thread:
+    // cpp-httplib waits this long for the first request too.
+    server_->set_keep_alive_timeout(options_.keepAliveSeconds);
+    server_->set_read_timeout(options_.readTimeoutMs / 1000, (options_.readTimeoutMs % 1000) * 1000);
     server_->set_write_timeout(5, 0);
     server_->set_payload_max_length(64 * 1024);  // larger bodies: 413
     installRoutes();
@@ -110,8 +116,40 @@ void HttpService::serve() { server_->listen_after_bind(); }
 
 void HttpService::stop() { server_->stop(); }
 
+bool HttpService::screen(const httplib::Request& request, httplib::Response& response) const {
+    const std::string origin = request.get_header_value("Origin");
+    const bool allowedOrigin = !options_.corsOrigin.empty() && origin == options_.corsOrigin;
+    if (allowedOrigin) {
+        response.set_header("Access-Control-Allow-Origin", origin);
+        response.set_header("Vary", "Origin");
+        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag");
+    }
+    if (request.method == "OPTIONS") {
+        if (!allowedOrigin) {
+            sendError(response, 403, "cross-origin requests are not allowed here (the server names none with --cors-origin)");
+            return true;
+        }
+        response.status = 204;
+        response.set_header("Access-Control-Allow-Methods", "GET, POST");
+        response.set_header("Access-Control-Allow-Headers", "Content-Type, Authorization, If-None-Match");
+        response.set_header("Access-Control-Max-Age", "600");
+        return true;
+    }
+    const bool guarded = request.path == "/render" || request.path == "/metrics";
+    if (guarded && !bearerAuthorized(request.get_header_value("Authorization"), options_.authToken)) {
+        response.set_header("WWW-Authenticate", "Bearer realm=\"glserve\"");
+        sendError(response, 401, "this server needs \"Authorization: Bearer <token>\" (its --auth-token) for " + request.path);
+        return true;
+    }
+    return false;
+}
+
 void HttpService::installRoutes() {
     httplib::Server& s = *server_;
+    s.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
+        return screen(request, response) ? httplib::Server::HandlerResponse::Handled
+                                         : httplib::Server::HandlerResponse::Unhandled;
+    });
     auto page = [](std::string_view body, const char* type) {
         return [body, type](const httplib::Request&, httplib::Response& response) {
             response.set_content(std::string(body), type);

@@ -33,6 +33,8 @@ public:
 
 private:
     void installRoutes();
+    // CORS headers, preflights, and the bearer token; true when it answered the request itself.
+    bool screen(const httplib::Request& request, httplib::Response& response) const;
     void handleRender(const httplib::Request& request, httplib::Response& response);
     void handleHealth(httplib::Response& response) const;
 

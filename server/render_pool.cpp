@@ -11,8 +11,8 @@ double millisecondsBetween(RenderPool::Clock::time_point from, RenderPool::Clock
 
 }  // namespace
 
-RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity)
-    : display_(std::move(display)), mesh_(mesh), capacity_(capacity) {
+RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery)
+    : display_(std::move(display)), mesh_(mesh), capacity_(capacity), faultEvery_(faultEvery) {
     for (int i = 0; i < workers; ++i) {
         std::promise<void> ready;
         auto started = ready.get_future();
@@ -69,6 +69,8 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
                         " ms for a GL worker, past its deadline; retry";
         return outcome;
     }
+    if (faultEvery_ > 0 && ++rendersStarted_ % faultEvery_ == 0)
+        throw gl::GlError("injected fault (--fault-every): the GL context is lost");
     try {
         outcome.frame = renderer.render(job.frame, std::move(reuse));
         outcome.status = RenderOutcome::Status::Rendered;

@@ -1,6 +1,7 @@
 // GL worker threads, each with its own context and uploaded scene, fed by one bounded queue.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -34,7 +35,8 @@ public:
 
     // Starts `workers` threads and waits until each has its context and scene
     // (throws the first start-up failure). `mesh` must outlive the pool.
-    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity);
+    // `faultEvery` (tests only): every Nth render throws as a lost GL context would.
+    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery = 0);
     ~RenderPool();
     RenderPool(const RenderPool&) = delete;
     RenderPool& operator=(const RenderPool&) = delete;
@@ -67,6 +69,8 @@ private:
     std::shared_ptr<EglDisplay> display_;
     const Mesh& mesh_;
     const int capacity_;
+    const int faultEvery_;
+    std::atomic<long> rendersStarted_{0};
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<Job> queue_;

@@ -36,13 +36,17 @@ int runServeCommand(const ServeCommand& command) {
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
     const auto startupBegin = std::chrono::steady_clock::now();
-    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue);
+    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue, command.faultEvery);
+    if (command.faultEvery > 0) logWarning("--fault-every " + std::to_string(command.faultEvery) + ": renders will fail on purpose (testing)");
     const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();
     logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +
             std::to_string(pool.workers()) + " worker(s) ready in " + std::to_string(static_cast<int>(startupMs)) + " ms");
 
     HttpService service(command, mesh, pool);
     const int port = service.bind();
+    if (!command.authToken.empty()) logInfo("/render and /metrics require a bearer token");
+    if (command.host != "127.0.0.1" && command.host != "localhost" && command.authToken.empty())
+        logWarning("listening on " + command.host + " without --auth-token: anyone who reaches it can render");
     logInfo("serving http://" + command.host + ":" + std::to_string(port) + "/ (queue " + std::to_string(command.queue) +
             ", deadline " + std::to_string(command.deadlineMs) + " ms)");
 

@@ -36,6 +36,7 @@ add_test(NAME cli.damaged_mesh COMMAND glserve render --mesh "${GLSERVE_TEST_DAT
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
 
 glserve_test(http_tests
+  integration/hostile_test.cpp
   integration/http_test.cpp
   integration/server_process.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)

@@ -24,6 +24,10 @@
   };
   window.glserveState = state;  // read by the browser test
 
+  // A server started with --auth-token: open the page as /#token=SECRET.
+  const token = new URLSearchParams(location.hash.slice(1)).get("token");
+  const authHeaders = token ? { Authorization: `Bearer ${token}` } : {};
+
   const hexToRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
   const number = (id, fallback) => {
     const v = parseFloat($(id).value);
@@ -90,7 +94,7 @@
     const started = performance.now();
     try {
       const response = await fetch("/render", {
-        method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body),
+        method: "POST", headers: { "Content-Type": "application/json", ...authHeaders }, body: JSON.stringify(body),
       });
       if (response.ok) {
         const view = response.headers.get("X-View");

@@ -7,6 +7,7 @@ set ylabel 'RMSE against the 8x8 supersampled ground truth (1/255)'
 set title 'glserve: speed against error (AMD EPYC, 2 cores; llvmpipe (LLVM 15.0.6, 256 bits); OpenGL )'
 set key outside right
 set grid
-plot 'bench/results/speed_vs_error.csv' skip 1 using 13:($1 eq "phong" ? $11 : 1/0) with points pt 7 ps 1 title 'Phong', \
-     '' skip 1 using 13:($1 eq "gouraud" ? $11 : 1/0) with points pt 5 ps 1 title 'Gouraud', \
-     '' skip 1 using 13:($14 == 1 ? $11 : 1/0) with points pt 6 ps 2.5 lw 2 lc rgb 'black' title 'fastest for its error'
+plot 'bench/results/speed_vs_error.csv' skip 1 using 18:($4 == 256 && strcol(1) eq "phong" ? $16 : 1/0) with points pt 7 ps 1.2 lc 1 title 'Phong 256', '' skip 1 using 18:($4 == 256 && strcol(1) eq "gouraud" ? $16 : 1/0) with points pt 5 ps 1.2 lc 1 title 'Gouraud 256', \
+     'bench/results/speed_vs_error.csv' skip 1 using 18:($4 == 512 && strcol(1) eq "phong" ? $16 : 1/0) with points pt 7 ps 1.2 lc 2 title 'Phong 512', '' skip 1 using 18:($4 == 512 && strcol(1) eq "gouraud" ? $16 : 1/0) with points pt 5 ps 1.2 lc 2 title 'Gouraud 512', \
+     'bench/results/speed_vs_error.csv' skip 1 using 18:($4 == 1024 && strcol(1) eq "phong" ? $16 : 1/0) with points pt 7 ps 1.2 lc 3 title 'Phong 1024', '' skip 1 using 18:($4 == 1024 && strcol(1) eq "gouraud" ? $16 : 1/0) with points pt 5 ps 1.2 lc 3 title 'Gouraud 1024', \
+     '' skip 1 using 18:($19 == 1 ? $16 : 1/0) with points pt 6 ps 2.6 lw 2 lc rgb 'black' title 'fastest for its error (per size)'

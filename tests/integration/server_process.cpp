@@ -30,7 +30,7 @@ int freeLoopbackPort() {
     return ntohs(address.sin_port);
 }
 
-ServerProcess::ServerProcess(std::vector<std::string> flags) {
+ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::string> environment) {
     port_ = freeLoopbackPort();
     logPath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/server-" + std::to_string(port_) + ".log";
     std::vector<std::string> args = {GLSERVE_BINARY, "serve", "--port", std::to_string(port_)};
@@ -42,6 +42,7 @@ ServerProcess::ServerProcess(std::vector<std::string> flags) {
         const int log = ::open(logPath_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         ::dup2(log, STDERR_FILENO);
         ::dup2(log, STDOUT_FILENO);
+        for (auto& e : environment) ::putenv(e.data());
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
@@ -57,7 +58,9 @@ ServerProcess::ServerProcess(std::vector<std::string> flags) {
         }
         httplib::Client probe = client();
         probe.set_connection_timeout(0, 200000);
-        if (auto res = probe.Get("/healthz"); res && res->status == 200) return;
+        if (auto res = probe.Get("/healthz"); res && res->status == 200) {
+            if (log().find("serving http://") != std::string::npos) return;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     throw std::runtime_error("glserve did not answer /healthz within 30 s:\n" + log());
@@ -65,6 +68,16 @@ ServerProcess::ServerProcess(std::vector<std::string> flags) {
 
 ServerProcess::~ServerProcess() {
     if (pid_ > 0) terminate();
+}
+
+bool ServerProcess::alive() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return false;
+    }
+    return true;
 }
 
 httplib::Client ServerProcess::client() const {

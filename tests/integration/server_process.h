@@ -10,8 +10,9 @@ namespace glserve::testing {
 
 class ServerProcess {
 public:
-    // Starts glserve with `flags` (after `serve --port N`), waits until /healthz answers.
-    explicit ServerProcess(std::vector<std::string> flags = {});
+    // Starts glserve with `flags` (after `serve --port N`) and extra NAME=VALUE
+    // `environment`, and waits until /healthz answers.
+    explicit ServerProcess(std::vector<std::string> flags = {}, std::vector<std::string> environment = {});
     ~ServerProcess();
     ServerProcess(const ServerProcess&) = delete;
     ServerProcess& operator=(const ServerProcess&) = delete;
@@ -19,6 +20,8 @@ public:
     int port() const { return port_; }
     int pid() const { return pid_; }
     httplib::Client client() const;
+    // True while the process runs.
+    bool alive();
     // Sends SIGTERM and returns the exit status (-1 if killed by a signal).
     int terminate();
     // What the server wrote on stderr so far (its log).

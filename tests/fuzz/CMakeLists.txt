@@ -1,0 +1,6 @@
+# libFuzzer targets (the `fuzz` preset: clang with -fsanitize=fuzzer-no-link,address,undefined).
+foreach(target fuzz_request fuzz_mesh fuzz_png)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE server)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
