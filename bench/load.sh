@@ -45,7 +45,12 @@ run_wrk() {  # name, connections, size
 }
 
 echo "== ceiling" >&2
-for size in 512 1024; do "build/release/bench/glserve-ceiling" "$size" 5 | tee -a "$raw"; done
+# The ceiling with Mesa's default rasterizer threads (its fastest render), and
+# the whole in-process frame with the server's setting (LP_NUM_THREADS=0).
+for size in 512 1024; do
+  "build/release/bench/glserve-ceiling" "$size" 5 | sed 's/^/lp=default /' | tee -a "$raw"
+  LP_NUM_THREADS=0 "build/release/bench/glserve-ceiling" "$size" 3 | sed 's/^/lp=0 /' | tee -a "$raw"
+done
 
 for config in ours workers2 naive; do
   case "$config" in

@@ -6,15 +6,18 @@ import subprocess
 import sys
 
 raw_path, md_path, command = sys.argv[1], sys.argv[2], sys.argv[3]
-rows, rss, ceiling, peer = [], {}, {}, {}
+rows, rss, ceiling, inproc, peer = [], {}, {}, {}, {}
 for line in open(raw_path):
     fields = dict(re.findall(r'(\w+)=("[^"]*"|\S+)', line))
     if "GLSERVE_WRK" in line:
         rows.append(fields)
     elif line.startswith("GLSERVE_RSS"):
         rss[(fields["config"], fields["when"])] = int(fields["kib"])
-    elif line.startswith("GLSERVE_CEILING"):
-        ceiling[fields["size"]] = fields
+    elif "GLSERVE_CEILING" in line:
+        if fields.get("lp") == "0":
+            inproc[fields["size"]] = fields
+        else:
+            ceiling[fields["size"]] = fields
     elif line.startswith("GLSERVE_PEER"):
         peer[(fields["mode"], fields["size"])] = fields
 
@@ -48,10 +51,11 @@ out += ["", "Configs: **ours** = `glserve serve` defaults; **workers2** = `--wor
 out += ["| peer: headless Chromium + three.js (SwiftShader WebGL) | size | frames/s | mean KiB |", "|---|---|---|---|"]
 for (mode, size), p in sorted(peer.items()):
     out.append(f"| {mode} | {size} | {float(p['fps']):.1f} | {p['mean_kib']} |")
-out += ["", "| ceiling: render + readback in process, no encoding | size | frames/s | whole frame in process p50 ms |",
-        "|---|---|---|---|"]
+out += ["", "| in process, no HTTP | size | render + readback alone, frames/s (Mesa's default threads: the ceiling) | "
+        "whole frame incl. PNG, p50 ms (the server's LP_NUM_THREADS=0) |", "|---|---|---|---|"]
 for size, c in sorted(ceiling.items()):
-    out.append(f"| glserve-ceiling | {size} | {float(c['fps']):.1f} | {float(c['frame_p50_ms']):.2f} |")
+    whole = inproc.get(size, c)
+    out.append(f"| glserve-ceiling | {size} | {float(c['fps']):.1f} | {float(whole['frame_p50_ms']):.2f} |")
 out += ["", "## Against the goals (512 x 512)", ""]
 ours = best("ours", "512")
 if ours:
@@ -60,7 +64,7 @@ if ours:
     data = float(peer.get(("todataurl", "512"), {}).get("fps", 0) or 0)
     ceil = float(ceiling.get("512", {}).get("fps", 0) or 0)
     single = one("ours", "512", "1")
-    frame_ms = float(ceiling.get("512", {}).get("frame_p50_ms", 0) or 0)
+    frame_ms = float(inproc.get("512", ceiling.get("512", {})).get("frame_p50_ms", 0) or 0)
     out.append(f"- Best throughput, ours: {ours:.1f} frames/s; naive baseline: {naive:.1f} -> **{ours / naive:.1f}x** (goal 8x)." if naive else "")
     if shot: out.append(f"- Against Chromium's screenshot path ({shot:.1f} frames/s): **{ours / shot:.1f}x** (goal 10x).")
     if data: out.append(f"- Against Chromium's toDataURL path ({data:.1f} frames/s): **{ours / data:.1f}x** (goal 4x).")

@@ -23,7 +23,8 @@ cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done;
 trap cleanup EXIT
 
 for port in $a $b; do
-  "$bin" serve --port "$port" 2>"$work/replica-$port.log" &
+  # 64 connections split over two replicas: a queue of 64 each sheds nothing.
+  "$bin" serve --port "$port" --queue 64 2>"$work/replica-$port.log" &
   pids+=($!)
 done
 sed -e "s/127.0.0.1:8081/127.0.0.1:$a/; s/127.0.0.1:8082/127.0.0.1:$b/; s/listen 127.0.0.1:8080/listen 127.0.0.1:$front/" \

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace glserve {
@@ -113,12 +114,44 @@ void putChunk(std::string& out, const char type[4], const std::uint8_t* data, st
     putBigEndian(out, static_cast<std::uint32_t>(crc));
 }
 
+// Frame-sized scratch buffers, shared by the encoding threads: a few are kept,
+// so that no request allocates (and no thread's arena keeps) its own.
+class ScratchPool {
+public:
+    std::vector<std::uint8_t> take(std::size_t size) {
+        std::vector<std::uint8_t> buffer;
+        {
+            const std::lock_guard lock(mutex_);
+            if (!spare_.empty()) {
+                buffer = std::move(spare_.back());
+                spare_.pop_back();
+            }
+        }
+        buffer.resize(size);
+        return buffer;
+    }
+    void give(std::vector<std::uint8_t> buffer) {
+        const std::lock_guard lock(mutex_);
+        if (spare_.size() < kKept) spare_.push_back(std::move(buffer));
+    }
+
+private:
+    static constexpr std::size_t kKept = 8;
+    std::mutex mutex_;
+    std::vector<std::vector<std::uint8_t>> spare_;
+};
+
+ScratchPool& scratchPool() {
+    static ScratchPool pool;
+    return pool;
+}
+
 }  // namespace
 
 std::string encodePngWithLibdeflate(const Image& image, const PngOptions& options, bool stripAlpha) {
     const int bpp = stripAlpha ? 3 : image.channels;
     const std::size_t rowLength = static_cast<std::size_t>(image.width) * bpp;
-    std::vector<std::uint8_t> raw((rowLength + 1) * static_cast<std::size_t>(image.height));
+    std::vector<std::uint8_t> raw = scratchPool().take((rowLength + 1) * static_cast<std::size_t>(image.height));
     std::vector<std::uint8_t> packed(stripAlpha ? rowLength * 2 : 0), scratch;
 
     // Pixels of row y as they go into the file (RGB when alpha is dropped).
@@ -144,9 +177,13 @@ std::string encodePngWithLibdeflate(const Image& image, const PngOptions& option
     }
 
     libdeflate_compressor* compressor = compressorFor(libdeflateLevel(options.level));
-    std::vector<std::uint8_t> compressed(libdeflate_zlib_compress_bound(compressor, raw.size()));
+    std::vector<std::uint8_t> compressed = scratchPool().take(libdeflate_zlib_compress_bound(compressor, raw.size()));
     const std::size_t compressedSize = libdeflate_zlib_compress(compressor, raw.data(), raw.size(), compressed.data(), compressed.size());
-    if (compressedSize == 0) throw PngError("encodePng(): libdeflate could not compress the frame");
+    scratchPool().give(std::move(raw));
+    if (compressedSize == 0) {
+        scratchPool().give(std::move(compressed));
+        throw PngError("encodePng(): libdeflate could not compress the frame");
+    }
 
     std::string out;
     out.reserve(compressedSize + 64);
@@ -158,6 +195,7 @@ std::string encodePngWithLibdeflate(const Image& image, const PngOptions& option
     putChunk(out, "IHDR", ihdr, sizeof ihdr);
     putChunk(out, "IDAT", compressed.data(), compressedSize);
     putChunk(out, "IEND", nullptr, 0);
+    scratchPool().give(std::move(compressed));
     return out;
 }
 

@@ -1,5 +1,7 @@
 #include "serve_command.h"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -31,6 +33,9 @@ void installStopHandlers() {
 
 int runServeCommand(const ServeCommand& command) {
     installStopHandlers();
+    // 128 connection threads would each grow a malloc arena of their own and
+    // keep it; two arenas hold the RSS down at no measurable cost (351 vs 353 frames/s).
+    mallopt(M_ARENA_MAX, 2);
     // Before EGL loads Mesa: llvmpipe reads it once.
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(command.llvmpipeThreads).c_str(), 1);
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
