@@ -6,8 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-scripts/setup.sh --preset fuzz --with-fuzzers >/dev/null
-mkdir -p build/fuzz/artifacts
+scripts/setup.sh --preset fuzz --with-fuzzers
+rm -rf build/fuzz/artifacts && mkdir -p build/fuzz/artifacts
 run() {  # target, seed folders...
   local target="$1"; shift
   local corpus="build/fuzz/corpus/$target"
