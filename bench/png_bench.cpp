@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
         md << "## " << size << " x " << size << "\n\nBaseline (libpng 6, all): " << baseMs << " ms, " << baseBytes / 1024
            << " KiB.\n\n| engine | level | filter | ms | KiB | size vs baseline | speed vs baseline |\n|---|---|---|---|---|---|---|\n";
         for (PngEngine engine : {PngEngine::Libpng, PngEngine::Libdeflate})
-            for (int level : {1, 2, 3, 6, 9})
+            for (int level : {1, 2, 6})
                 for (PngFilter filter : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Average, PngFilter::Paeth,
                                          PngFilter::All}) {
                     double ms = 0, bytes = 0;

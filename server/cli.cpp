@@ -148,7 +148,7 @@ Flags for serve:
   --host ADDR          listen address (default 127.0.0.1; 0.0.0.0 exposes the service)
   --port N             listen port (default 8080; 0 picks a free port and logs it)
   --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)
-  --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 16)
+  --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 64)
   --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
   --http-threads N     HTTP connection threads (default max(128, queue + workers + 32))
   --keep-alive-s N     close idle connections, and new ones that send nothing, after N s (default 5)

@@ -33,7 +33,10 @@ struct ServeCommand {
     std::string host = "127.0.0.1";
     int port = 8080;
     int workers = 1;          // GL contexts; on llvmpipe one is best (its rasterizer is already threaded)
-    int queue = 16;           // renders waiting for a worker; beyond it, 503
+    // Renders waiting for a worker; beyond it, 503. 64 holds 64 busy clients
+    // (about 0.2 s of work here); a small queue turns a hammering client into a
+    // storm of 503s that leaves little CPU for frames (80 frames/s at queue 16).
+    int queue = 64;
     int httpThreads = 0;      // 0: derived from workers and the keep-alive budget
     int deadlineMs = 5000;    // a request that waited longer is answered 503, not rendered late
     // llvmpipe's rasterizer threads (LP_NUM_THREADS, unless already set): 0

@@ -209,7 +209,11 @@ void HttpService::installRoutes() {
 }
 
 void HttpService::handleHealth(httplib::Response& response) const {
-    const json body = {{"status", "ok"},
+    const int alive = pool_.aliveWorkers();
+    const char* status = alive == pool_.workers() ? "ok" : alive > 0 ? "degraded" : "down";
+    if (alive == 0) response.status = 503;
+    const json body = {{"status", status},
+                       {"workers_alive", alive},
                        {"gl_renderer", pool_.glRenderer()},
                        {"gl_version", pool_.glVersion()},
                        {"workers", pool_.workers()},

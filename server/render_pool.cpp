@@ -9,6 +9,17 @@ double millisecondsBetween(RenderPool::Clock::time_point from, RenderPool::Clock
     return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
+std::future<RenderOutcome> failedNow(const std::string& why) {
+    std::promise<RenderOutcome> promise;
+    RenderOutcome outcome;
+    outcome.status = RenderOutcome::Status::Failed;
+    outcome.error = why;
+    promise.set_value(std::move(outcome));
+    return promise.get_future();
+}
+
+constexpr const char* kNoWorkers = "no GL worker is left: their contexts could not be rebuilt (see the server log); restart it";
+
 }  // namespace
 
 RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery)
@@ -28,8 +39,10 @@ RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, in
 
 RenderPool::~RenderPool() { shutdown(); }
 
+
 std::optional<std::future<RenderOutcome>> RenderPool::submit(const FrameSpec& frame, Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
+    if (alive_.load() == 0 && !stopping_) return failedNow(kNoWorkers);
     if (stopping_ || queue_.size() >= static_cast<std::size_t>(capacity_)) return std::nullopt;
     Job& job = queue_.emplace_back(Job{frame, Clock::now(), deadline, {}});
     auto future = job.promise.get_future();
@@ -46,6 +59,18 @@ void RenderPool::shutdown() {
     wake_.notify_all();
     for (auto& t : threads_)
         if (t.joinable()) t.join();
+}
+
+void RenderPool::retire() {
+    const std::lock_guard lock(mutex_);
+    if (--alive_ > 0) return;
+    for (Job& job : queue_) {
+        RenderOutcome outcome;
+        outcome.status = RenderOutcome::Status::Failed;
+        outcome.error = kNoWorkers;
+        job.promise.set_value(std::move(outcome));
+    }
+    queue_.clear();
 }
 
 void RenderPool::recycle(Image image) {
@@ -90,6 +115,7 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
             glRenderer_ = renderer->context().glRenderer();
             glVersion_ = renderer->context().glVersion();
         }
+        ++alive_;
         ready.set_value();
     } catch (...) {
         ready.set_exception(std::current_exception());
@@ -121,7 +147,8 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
                 renderer.reset();
                 renderer = std::make_unique<Renderer>(display_, mesh_);
             } catch (const std::exception& again) {
-                logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what());
+                logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what() + "; it retires");
+                retire();
                 return;
             }
         }

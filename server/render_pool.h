@@ -53,6 +53,8 @@ public:
     std::size_t queueDepth() const;
     int capacity() const { return capacity_; }
     int workers() const { return static_cast<int>(threads_.size()); }
+    // Workers still able to render (one whose context cannot be rebuilt retires).
+    int aliveWorkers() const { return alive_.load(); }
     const std::string& glRenderer() const { return glRenderer_; }
     const std::string& glVersion() const { return glVersion_; }
 
@@ -64,6 +66,9 @@ private:
     };
 
     void workerLoop(int index, std::promise<void> ready);
+    // A worker whose context cannot be rebuilt leaves; the last one to leave
+    // fails what is queued, so that no request waits for a render that cannot come.
+    void retire();
     RenderOutcome run(Renderer& renderer, Job& job, Image reuse);
 
     std::shared_ptr<EglDisplay> display_;
@@ -71,6 +76,7 @@ private:
     const int capacity_;
     const int faultEvery_;
     std::atomic<long> rendersStarted_{0};
+    std::atomic<int> alive_{0};
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<Job> queue_;

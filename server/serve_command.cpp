@@ -57,7 +57,17 @@ int runServeCommand(const ServeCommand& command) {
 
     std::atomic<bool> serving{true};
     std::thread watcher([&] {
-        while (serving.load() && g_stopSignal.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        // Every few seconds, hand the pages that freed frames and PNG strings
+        // leave in malloc's arenas back to the kernel: the RSS then follows
+        // what is in use, not the worst moment so far.
+        auto lastTrim = std::chrono::steady_clock::now();
+        while (serving.load() && g_stopSignal.load() == 0) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            if (std::chrono::steady_clock::now() - lastTrim > std::chrono::seconds(5)) {
+                malloc_trim(0);
+                lastTrim = std::chrono::steady_clock::now();
+            }
+        }
         if (const int signal = g_stopSignal.load()) {
             logInfo(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM") +
                     ": no new connections; finishing the requests in flight");
