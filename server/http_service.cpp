@@ -54,6 +54,21 @@ std::string routeLabel(const std::string& path) {
     return "other";
 }
 
+// Client bytes go into the log escaped, as nginx does: no terminal escapes, no forged lines.
+std::string printable(std::string_view text) {
+    std::string out;
+    for (const unsigned char c : text) {
+        if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+            out += static_cast<char>(c);
+        } else {
+            char escaped[5];
+            std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+            out += escaped;
+        }
+    }
+    return out;
+}
+
 // nginx's "combined" format, one line per request.
 std::string accessLogLine(const httplib::Request& request, const httplib::Response& response) {
     char stamp[40];
@@ -64,10 +79,10 @@ std::string accessLogLine(const httplib::Request& request, const httplib::Respon
     std::ostringstream line;
     auto header = [&](const char* name) {
         const std::string v = request.get_header_value(name);
-        return v.empty() ? std::string("-") : v;
+        return v.empty() ? std::string("-") : printable(v);
     };
-    line << request.remote_addr << " - - [" << stamp << "] \"" << request.method << " " << request.target << " "
-         << request.version << "\" " << response.status << " " << response.body.size() << " \"" << header("Referer")
+    line << request.remote_addr << " - - [" << stamp << "] \"" << printable(request.method) << " " << printable(request.target) << " "
+         << printable(request.version) << "\" " << response.status << " " << response.body.size() << " \"" << header("Referer")
          << "\" \"" << header("User-Agent") << "\"";
     return line.str();
 }
