@@ -105,6 +105,10 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         command.corsOrigin = v;
     };
     handlers["--fault-every"] = [&](const std::string& v) { command.faultEvery = parseInt("--fault-every", v, 1, 1000000); };
+    handlers["--fault-rebuild"] = [&](const std::string& v) {
+        if (v != "fail") throw UsageError("--fault-rebuild takes the word fail");
+        command.faultRebuild = true;
+    };
     handlers["--png-engine"] = [&](const std::string& v) {
         const auto e = parsePngEngine(v);
         if (!e) throw UsageError("--png-engine wants libdeflate or libpng, not \"" + v + "\"");
@@ -163,6 +167,7 @@ Flags for serve:
                        the page takes it from its address: http://host:port/#token=T
   --cors-origin O      let pages from origin O (https://example.org) call the API; default: none
   --fault-every N      testing only: every Nth render fails as a lost GL context would
+  --fault-rebuild fail testing only: and rebuilding the context fails too (the worker retires)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
   --png-filter F       none|sub|up|avg|paeth|all (default none)
   --png-engine E       libdeflate (default, fastest) or libpng (libpng's own zlib)

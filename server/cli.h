@@ -50,6 +50,7 @@ struct ServeCommand {
     std::string authToken;    // non-empty: /render and /metrics need "Authorization: Bearer <token>"
     std::string corsOrigin;   // non-empty: the one origin that may call from a browser
     int faultEvery = 0;       // test hook: every Nth render fails as if the GL context were lost
+    bool faultRebuild = false;  // test hook: and the context cannot be rebuilt after it
 };
 
 // Writes a built-in texture as PNG (for peers and people who want to see it).

@@ -22,8 +22,9 @@ constexpr const char* kNoWorkers = "no GL worker is left: their contexts could n
 
 }  // namespace
 
-RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery)
-    : display_(std::move(display)), mesh_(mesh), capacity_(capacity), faultEvery_(faultEvery) {
+RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery,
+                       bool faultRebuild)
+    : display_(std::move(display)), mesh_(mesh), capacity_(capacity), faultEvery_(faultEvery), faultRebuild_(faultRebuild) {
     for (int i = 0; i < workers; ++i) {
         std::promise<void> ready;
         auto started = ready.get_future();
@@ -145,6 +146,7 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
             logError("worker " + std::to_string(index) + ": " + e.what() + "; rebuilding its GL context");
             try {
                 renderer.reset();
+                if (faultRebuild_) throw GlContextError("injected fault (--fault-rebuild): the context cannot be made again");
                 renderer = std::make_unique<Renderer>(display_, mesh_);
             } catch (const std::exception& again) {
                 logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what() + "; it retires");

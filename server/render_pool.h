@@ -35,8 +35,10 @@ public:
 
     // Starts `workers` threads and waits until each has its context and scene
     // (throws the first start-up failure). `mesh` must outlive the pool.
-    // `faultEvery` (tests only): every Nth render throws as a lost GL context would.
-    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery = 0);
+    // Test hooks: `faultEvery`, every Nth render throws as a lost GL context
+    // would; `faultRebuild`, rebuilding the context after it throws too.
+    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery = 0,
+               bool faultRebuild = false);
     ~RenderPool();
     RenderPool(const RenderPool&) = delete;
     RenderPool& operator=(const RenderPool&) = delete;
@@ -75,6 +77,7 @@ private:
     const Mesh& mesh_;
     const int capacity_;
     const int faultEvery_;
+    const bool faultRebuild_;
     std::atomic<long> rendersStarted_{0};
     std::atomic<int> alive_{0};
     mutable std::mutex mutex_;

@@ -41,7 +41,8 @@ int runServeCommand(const ServeCommand& command) {
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
     const auto startupBegin = std::chrono::steady_clock::now();
-    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue, command.faultEvery);
+    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue, command.faultEvery,
+                    command.faultRebuild);
     if (command.faultEvery > 0) logWarning("--fault-every " + std::to_string(command.faultEvery) + ": renders will fail on purpose (testing)");
     const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();
     logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +

@@ -218,6 +218,28 @@ TEST(HttpFaults, ALostContextAnswers500AndTheWorkerIsRebuilt) {
     EXPECT_EQ(server.terminate(), 0);
 }
 
+TEST(HttpFaults, WhenNoWorkerCanBeRebuiltRequestsFailAtOnce) {
+    ServerProcess server({"--fault-every", "2", "--fault-rebuild", "fail"});
+    auto client = server.client();
+    const auto first = client.Post("/render", kNormal, "application/json");
+    ASSERT_TRUE(first && first->status == 200) << describe(first);
+    const auto lost = client.Post("/render", kNormal, "application/json");
+    ASSERT_TRUE(lost);
+    EXPECT_EQ(lost->status, 500);
+    // The only worker has retired: no request may wait for it.
+    const auto start = Clock::now();
+    const auto after = client.Post("/render", kNormal, "application/json");
+    ASSERT_TRUE(after) << describe(after);
+    EXPECT_EQ(after->status, 500);
+    EXPECT_NE(after->body.find("no GL worker is left"), std::string::npos) << after->body;
+    EXPECT_LT(Clock::now() - start, std::chrono::seconds(1));
+    const auto health = client.Get("/healthz");
+    ASSERT_TRUE(health);
+    EXPECT_EQ(health->status, 503);
+    EXPECT_EQ(json::parse(health->body)["status"], "down");
+    EXPECT_EQ(server.terminate(), 0);
+}
+
 TEST(HttpFaults, ARenderPastItsDeadlineIs503) {
     ServerProcess server({"--deadline-ms", "1", "--queue", "64"});
     std::vector<std::future<httplib::Result>> burst;
