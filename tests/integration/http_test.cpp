@@ -106,11 +106,18 @@ TEST_F(HttpTest, PageScriptStylesheetHealthAndMetrics) {
     EXPECT_TRUE(h.contains("queue_depth"));
 
     ASSERT_TRUE(post({{"width", 32}, {"height", 32}}));
-    const auto metrics = client.Get("/metrics");
-    ASSERT_TRUE(metrics);
+    // Requests are counted once their answer is written (the access log's
+    // moment), a little after the client has it: poll briefly.
+    std::string body;
+    for (int i = 0; i < 100 && body.find("route=\"/render\",status=\"200\"") == std::string::npos; ++i) {
+        if (i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        const auto metrics = client.Get("/metrics");
+        ASSERT_TRUE(metrics);
+        body = metrics->body;
+    }
     for (const char* name : {"glserve_requests_total{route=\"/render\",status=\"200\"}", "glserve_stage_seconds_bucket{stage=\"encode\"",
                              "glserve_frames_rendered_total", "glserve_queue_depth"})
-        EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
+        EXPECT_NE(body.find(name), std::string::npos) << name;
 }
 
 TEST_F(HttpTest, EveryErrorClassHasItsStatusAndField) {
