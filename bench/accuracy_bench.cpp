@@ -115,8 +115,31 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
+// The paper's figure 3: a light close to the front face, untextured, where the
+// highlight falls between vertices. Gouraud against the Phong reference there.
+std::string closeLightLine(Renderer& renderer) {
+    FrameSpec f = accuracyFrame(View{}, 512, 512);
+    f.texture = TextureName::None;
+    f.material.diffuse = glm::dvec3(0.5);
+    f.light.position = glm::dvec3(0.5, 0.0, -3.0);
+    f.shading = Shading::Gouraud;
+    const Image gouraud = renderer.render(f).image;
+    f.shading = Shading::Phong;
+    const Image phong = renderer.render(f).image;
+    const ReferenceFrame reference = renderReference(builtinHouse(), f, 1);
+    const FrameError g = compareWithReference(gouraud, reference, reference);
+    const FrameError p = compareWithReference(phong, reference, reference);
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "The paper's figure 3 case (front view, light at (0.5, 0, -3) in eye space, untextured, 512x512, no MSAA): "
+                  "against the Phong reference, Gouraud's interior is %.1f/255 RMSE and %.0f/255 at worst (PSNR %.1f dB); "
+                  "Phong's own is %.2f/255 RMSE (PSNR %.1f dB).\n\n",
+                  g.interior.rmse * 255, g.interior.maxAbs * 255, g.interior.psnrDb, p.interior.rmse * 255, p.interior.psnrDb);
+    return line;
+}
+
 void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::string& machine, const std::string& command,
-                  std::size_t viewCount, double seconds) {
+                  std::size_t viewCount, double seconds, const std::string& closeLight) {
     std::filesystem::create_directories(o.out);
     const std::string csvPath = o.out + "/speed_vs_error.csv", mdPath = o.out + "/speed_vs_error.md";
     std::ofstream csv(csvPath);
@@ -149,7 +172,8 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
           "image: interior RMSE, edge RMSE (the model's silhouette and creases), all pixels' RMSE and PSNR.\n"
        << "- **pareto**: the fastest setting for its error level at its size (no setting of that size is both faster "
           "and closer to the truth); time = render + readback + PNG level "
-       << fastLevel << " encode.\n\n";
+       << fastLevel << " encode (libdeflate, up filter).\n\n"
+       << closeLight;
     md << "| setting | render ms | readback ms |";
     for (int l : o.pngLevels) md << " encode L" << l << " ms | KiB L" << l << " |";
     md << " own ref max | own ref PSNR dB | vs Phong RMSE | truth interior RMSE | truth edge RMSE | truth RMSE | truth PSNR dB | pareto |\n|---|---|---|";
@@ -300,7 +324,7 @@ int run(int argc, char** argv) {
     }
     std::fprintf(stderr, "\rdone                                                      \n");
     const double seconds = millisecondsSince(started) / 1000.0;
-    writeOutputs(o, rows, machineLine(renderer), command, views.size(), seconds);
+    writeOutputs(o, rows, machineLine(renderer), command, views.size(), seconds, closeLightLine(renderer));
     return 0;
 }
 
