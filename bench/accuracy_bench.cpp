@@ -222,6 +222,8 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
     plot << ", \\\n     '' skip 1 using " << timeColumn << ":($" << timeColumn + 1 << " == 1 ? $" << errorColumn
          << " : 1/0) with points pt 6 ps 2.6 lw 2 lc rgb 'black' title 'fastest for its error (per size)'\n";
     plot.close();
+    csv.close();  // gnuplot reads it next
+    md.close();
     if (std::system(("command -v gnuplot >/dev/null && gnuplot " + gp).c_str()) != 0)
         std::cerr << "gnuplot not found: wrote " << gp << " without the PNG\n";
     std::cerr << "wrote " << mdPath << ", " << csvPath << ", " << o.out << "/speed_vs_error.png\n";

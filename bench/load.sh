@@ -27,7 +27,8 @@ rss_kib() { awk '/VmRSS/ {print $2}' "/proc/$1/status"; }
 
 start_server() {  # name, flags...
   local name="$1"; shift
-  "$bin" serve --port "$port" --queue 256 "$@" 2>"$out/load-$name.log" &
+  mkdir -p build/load-logs
+  "$bin" serve --port "$port" --queue 256 "$@" 2>"build/load-logs/$name.log" &
   server_pid=$!
   for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/healthz" >/dev/null && return; sleep 0.1; done
   echo "server $name did not start" >&2; exit 1
