@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "shading_program.h"
-#include "mip_chain.h"
 #include "texture_gen.h"
 
 namespace glserve {
@@ -30,11 +29,10 @@ gl::Sampler makeSampler(TextureFilter filter) {
 
 }  // namespace
 
-gl::Texture2D uploadTexture(const Image& image, bool float32Filterable) {
+gl::Texture2D uploadTexture(const std::vector<TextureLevel>& levels, bool float32Filterable) {
     gl::Texture2D texture;
     glBindTexture(GL_TEXTURE_2D, texture.id());
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    const std::vector<TextureLevel> levels = buildMipChain(image);
     for (std::size_t i = 0; i < levels.size(); ++i)
         glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(i), float32Filterable ? GL_RGBA32F : GL_RGBA16F, levels[i].width,
                      levels[i].height, 0, GL_RGBA, GL_FLOAT, levels[i].rgba.data());
@@ -45,9 +43,9 @@ gl::Texture2D uploadTexture(const Image& image, bool float32Filterable) {
 
 GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
     : indexCount_(static_cast<GLsizei>(mesh.indices.size())),
-      textures_{uploadTexture(makeTexture(TextureName::Brick), float32Filterable),
-                uploadTexture(makeTexture(TextureName::Wood), float32Filterable),
-                uploadTexture(makeTexture(TextureName::None), float32Filterable)},
+      textures_{uploadTexture(builtinTextureLevels(TextureName::Brick), float32Filterable),
+                uploadTexture(builtinTextureLevels(TextureName::Wood), float32Filterable),
+                uploadTexture(builtinTextureLevels(TextureName::None), float32Filterable)},
       samplers_{makeSampler(TextureFilter::Nearest), makeSampler(TextureFilter::Bilinear),
                 makeSampler(TextureFilter::Trilinear)} {
     std::vector<GpuVertex> data;

@@ -5,14 +5,14 @@
 
 #include "frame_spec.h"
 #include "gl_objects.h"
-#include "image.h"
 #include "mesh.h"
+#include "mip_chain.h"
 
 namespace glserve {
 
-// Uploads the levels of `image` (row 0 at t = 0) as a float RGBA texture:
-// RGBA32F where linear filtering of it is supported, else RGBA16F.
-gl::Texture2D uploadTexture(const Image& image, bool float32Filterable);
+// Uploads mip levels (row 0 at t = 0) as a float RGBA texture: RGBA32F where
+// linear filtering of it is supported, else RGBA16F.
+gl::Texture2D uploadTexture(const std::vector<TextureLevel>& levels, bool float32Filterable);
 
 class GpuScene {
 public:

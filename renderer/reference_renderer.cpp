@@ -42,8 +42,8 @@ std::vector<ClipVertex> clipAgainst(const std::vector<ClipVertex>& polygon, Dist
 }
 
 const TextureSampler* samplerFor(TextureName name) {
-    static const TextureSampler brick(buildMipChain(makeTexture(TextureName::Brick)));
-    static const TextureSampler wood(buildMipChain(makeTexture(TextureName::Wood)));
+    static const TextureSampler brick(builtinTextureLevels(TextureName::Brick));
+    static const TextureSampler wood(builtinTextureLevels(TextureName::Wood));
     switch (name) {
         case TextureName::Brick: return &brick;
         case TextureName::Wood: return &wood;

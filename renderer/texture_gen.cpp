@@ -90,6 +90,18 @@ Image makeWood() {
 
 }  // namespace
 
+const std::vector<TextureLevel>& builtinTextureLevels(TextureName name) {
+    static const std::vector<TextureLevel> brick = buildMipChain(makeTexture(TextureName::Brick));
+    static const std::vector<TextureLevel> wood = buildMipChain(makeTexture(TextureName::Wood));
+    static const std::vector<TextureLevel> white = buildMipChain(makeTexture(TextureName::None));
+    switch (name) {
+        case TextureName::Brick: return brick;
+        case TextureName::Wood: return wood;
+        case TextureName::None: break;
+    }
+    return white;
+}
+
 Image makeTexture(TextureName name) {
     switch (name) {
         case TextureName::Brick: return makeBrick();

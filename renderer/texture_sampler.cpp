@@ -13,7 +13,7 @@ int wrap(int i, int size) {  // GL_REPEAT
 
 }  // namespace
 
-TextureSampler::TextureSampler(std::vector<TextureLevel> levels) : levels_(std::move(levels)) {}
+TextureSampler::TextureSampler(const std::vector<TextureLevel>& levels) : levels_(levels) {}
 
 glm::dvec3 TextureSampler::texel(const TextureLevel& level, int i, int j) const {
     const float* p = level.at(wrap(i, level.width), wrap(j, level.height));

@@ -12,8 +12,8 @@ namespace glserve {
 
 class TextureSampler {
 public:
-    // The same levels the GL path uploads (buildMipChain).
-    explicit TextureSampler(std::vector<TextureLevel> levels);
+    // The same levels the GL path uploads (buildMipChain); they must outlive the sampler.
+    explicit TextureSampler(const std::vector<TextureLevel>& levels);
 
     // Color in [0, 1] at (s, t); `lod` is GL's lambda (log2 of texels per pixel).
     glm::dvec3 sample(glm::dvec2 uv, double lod, TextureFilter filter) const;
@@ -26,7 +26,7 @@ private:
     glm::dvec3 nearest(const TextureLevel& level, glm::dvec2 uv) const;
     glm::dvec3 bilinear(const TextureLevel& level, glm::dvec2 uv) const;
 
-    std::vector<TextureLevel> levels_;
+    const std::vector<TextureLevel>& levels_;
 };
 
 }  // namespace glserve

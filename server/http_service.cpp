@@ -97,7 +97,11 @@ std::string serverTiming(double queueMs, double renderMs, double readbackMs, dou
 }  // namespace
 
 HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool)
-    : options_(options), mesh_(mesh), pool_(pool), server_(std::make_unique<BacklogServer>()) {
+    : options_(options),
+      rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
+      mesh_(mesh),
+      pool_(pool),
+      server_(std::make_unique<BacklogServer>()) {
     // A connection holds a pool thread for its whole life (keep-alive
     // included), so size the pool for idle browser tabs and slow clients on
     // top of the renders in flight, and bound how long each may idle.
@@ -256,7 +260,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     const View view = resultingView(parsed, mesh_.bounds);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
-    const std::string etag = frameETag(parsed, view, pool_.glRenderer() + " " + pool_.glVersion());
+    const std::string etag = frameETag(parsed, view, rendererIdentity_);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {

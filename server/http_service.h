@@ -39,6 +39,7 @@ private:
     void handleHealth(httplib::Response& response) const;
 
     ServeCommand options_;
+    std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
     const Mesh& mesh_;
     RenderPool& pool_;
     Metrics metrics_;

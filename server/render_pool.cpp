@@ -9,12 +9,16 @@ double millisecondsBetween(RenderPool::Clock::time_point from, RenderPool::Clock
     return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
-std::future<RenderOutcome> failedNow(const std::string& why) {
-    std::promise<RenderOutcome> promise;
+RenderOutcome failure(std::string why) {
     RenderOutcome outcome;
     outcome.status = RenderOutcome::Status::Failed;
-    outcome.error = why;
-    promise.set_value(std::move(outcome));
+    outcome.error = std::move(why);
+    return outcome;
+}
+
+std::future<RenderOutcome> failedNow(std::string why) {
+    std::promise<RenderOutcome> promise;
+    promise.set_value(failure(std::move(why)));
     return promise.get_future();
 }
 
@@ -40,7 +44,6 @@ RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, in
 
 RenderPool::~RenderPool() { shutdown(); }
 
-
 std::optional<std::future<RenderOutcome>> RenderPool::submit(const FrameSpec& frame, Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
     if (alive_.load() == 0 && !stopping_) return failedNow(kNoWorkers);
@@ -65,12 +68,7 @@ void RenderPool::shutdown() {
 void RenderPool::retire() {
     const std::lock_guard lock(mutex_);
     if (--alive_ > 0) return;
-    for (Job& job : queue_) {
-        RenderOutcome outcome;
-        outcome.status = RenderOutcome::Status::Failed;
-        outcome.error = kNoWorkers;
-        job.promise.set_value(std::move(outcome));
-    }
+    for (Job& job : queue_) job.promise.set_value(failure(kNoWorkers));
     queue_.clear();
 }
 
@@ -139,10 +137,7 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
         } catch (const std::exception& e) {
             // A GL failure leaves the context in doubt: answer this request,
             // then rebuild the context so the next one is served.
-            RenderOutcome failed;
-            failed.status = RenderOutcome::Status::Failed;
-            failed.error = std::string("render failed: ") + e.what();
-            job.promise.set_value(std::move(failed));
+            job.promise.set_value(failure(std::string("render failed: ") + e.what()));
             logError("worker " + std::to_string(index) + ": " + e.what() + "; rebuilding its GL context");
             try {
                 renderer.reset();
