@@ -24,7 +24,10 @@ find_package(Threads REQUIRED)
 
 include(cmake/EmbedFiles.cmake)
 
+add_subdirectory(model)
 add_subdirectory(renderer)
+add_subdirectory(reference)
+add_subdirectory(codec)
 add_subdirectory(server)
 
 if(GLSERVE_BUILD_TESTS)

@@ -1,9 +1,9 @@
 # Benchmarks: programs that print and write numbers; none of them pass or fail on timing.
 add_executable(glserve-accuracy accuracy_bench.cpp)
-target_link_libraries(glserve-accuracy PRIVATE renderer Threads::Threads)
+target_link_libraries(glserve-accuracy PRIVATE renderer reference codec Threads::Threads)
 
 add_executable(glserve-png png_bench.cpp)
-target_link_libraries(glserve-png PRIVATE renderer)
+target_link_libraries(glserve-png PRIVATE codec renderer reference)
 
 add_executable(glserve-ceiling ceiling_bench.cpp)
-target_link_libraries(glserve-ceiling PRIVATE renderer)
+target_link_libraries(glserve-ceiling PRIVATE renderer reference codec)

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "accuracy_views.h"
-#include "frame_error.h"
-#include "png_codec.h"
-#include "reference_renderer.h"
-#include "renderer.h"
+#include "reference/accuracy_views.h"
+#include "reference/frame_error.h"
+#include "codec/png_codec.h"
+#include "reference/reference_renderer.h"
+#include "renderer/renderer.h"
 
 namespace glserve {
 namespace {

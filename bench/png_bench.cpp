@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "accuracy_views.h"
-#include "png_codec.h"
-#include "renderer.h"
+#include "reference/accuracy_views.h"
+#include "codec/png_codec.h"
+#include "renderer/renderer.h"
 
 using namespace glserve;
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "shading_program.h"
-#include "texture_gen.h"
+#include "model/texture_gen.h"
 
 namespace glserve {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <array>
 
-#include "frame_spec.h"
+#include "model/frame_spec.h"
 #include "gl_objects.h"
-#include "mesh.h"
-#include "mip_chain.h"
+#include "model/mesh.h"
+#include "model/mip_chain.h"
 
 namespace glserve {
 

@@ -4,7 +4,7 @@
 #include "gl_objects.h"
 #include <vector>
 
-#include "image.h"
+#include "model/image.h"
 
 namespace glserve {
 

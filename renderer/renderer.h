@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "frame_spec.h"
+#include "model/frame_spec.h"
 #include "gl_context.h"
 #include "gpu_scene.h"
-#include "image.h"
-#include "mesh.h"
+#include "model/image.h"
+#include "model/mesh.h"
 #include "offscreen_target.h"
 #include "shading_program.h"
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "frame_spec.h"
+#include "model/frame_spec.h"
 #include "gl_objects.h"
 
 namespace glserve {

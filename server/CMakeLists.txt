@@ -18,10 +18,10 @@ add_library(server
   serve_command.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h")
 target_include_directories(server
-  PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
+  PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(server
-  PUBLIC renderer nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC renderer codec model nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::HTTPLIB)
 
 add_executable(glserve main.cpp)

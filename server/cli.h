@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "api_json.h"
-#include "frame_spec.h"
-#include "gl_context.h"
-#include "png_codec.h"
+#include "model/frame_spec.h"
+#include "renderer/gl_context.h"
+#include "codec/png_codec.h"
 
 namespace glserve {
 

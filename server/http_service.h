@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli.h"
-#include "mesh.h"
+#include "model/mesh.h"
 #include "metrics.h"
 #include "render_pool.h"
 

@@ -6,9 +6,9 @@
 
 #include "api_json.h"
 #include "log.h"
-#include "renderer.h"
+#include "renderer/renderer.h"
 #include "scene_setup.h"
-#include "texture_gen.h"
+#include "model/texture_gen.h"
 
 namespace glserve {
 namespace {

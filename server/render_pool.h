@@ -13,10 +13,10 @@
 #include <thread>
 #include <vector>
 
-#include "frame_spec.h"
-#include "gl_context.h"
-#include "mesh.h"
-#include "renderer.h"
+#include "model/frame_spec.h"
+#include "renderer/gl_context.h"
+#include "model/mesh.h"
+#include "renderer/renderer.h"
 
 namespace glserve {
 

@@ -5,10 +5,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "camera.h"
-#include "frame_spec.h"
-#include "mesh.h"
-#include "png_codec.h"
+#include "model/camera.h"
+#include "model/frame_spec.h"
+#include "model/mesh.h"
+#include "codec/png_codec.h"
 
 namespace glserve {
 

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "gl_context.h"
-#include "mesh.h"
+#include "renderer/gl_context.h"
+#include "model/mesh.h"
 
 namespace glserve {
 

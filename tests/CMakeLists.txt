@@ -8,7 +8,7 @@ set(GLSERVE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 
 function(glserve_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE server GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE server reference GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
     GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "mesh.h"
+#include "model/mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {

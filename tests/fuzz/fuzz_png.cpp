@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "png_codec.h"
+#include "codec/png_codec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api_json.h"
+#include "server/api_json.h"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <memory>
 #include <random>
 
-#include "frame_error.h"
-#include "reference_renderer.h"
-#include "renderer.h"
+#include "reference/frame_error.h"
+#include "reference/reference_renderer.h"
+#include "renderer/renderer.h"
 
 namespace glserve {
 namespace {

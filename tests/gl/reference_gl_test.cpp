@@ -3,10 +3,10 @@
 
 #include <memory>
 
-#include "accuracy_views.h"
-#include "frame_error.h"
-#include "reference_renderer.h"
-#include "renderer.h"
+#include "reference/accuracy_views.h"
+#include "reference/frame_error.h"
+#include "reference/reference_renderer.h"
+#include "renderer/renderer.h"
 
 namespace glserve {
 namespace {

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <memory>
 
-#include "camera.h"
-#include "png_codec.h"
-#include "renderer.h"
+#include "model/camera.h"
+#include "codec/png_codec.h"
+#include "renderer/renderer.h"
 
 namespace glserve {
 namespace {

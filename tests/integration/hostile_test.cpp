@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "png_codec.h"
+#include "codec/png_codec.h"
 #include "server_process.h"
 
 namespace glserve {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include "camera.h"
-#include "mesh.h"
+#include "model/camera.h"
+#include "model/mesh.h"
 
 namespace glserve {
 namespace {

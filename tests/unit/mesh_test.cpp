@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "mesh.h"
+#include "model/mesh.h"
 
 namespace glserve {
 namespace {

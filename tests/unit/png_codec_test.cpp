@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "png_codec.h"
+#include "codec/png_codec.h"
 
 namespace glserve {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "phong_model.h"
-#include "texture_gen.h"
+#include "model/texture_gen.h"
 #include "texture_sampler.h"
 
 namespace glserve {

@@ -3,7 +3,7 @@
 
 #include <glm/glm.hpp>
 
-#include "frame_spec.h"
+#include "model/frame_spec.h"
 
 namespace glserve {
 

@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include "frame_spec.h"
-#include "mesh.h"
+#include "model/frame_spec.h"
+#include "model/mesh.h"
 
 namespace glserve {
 

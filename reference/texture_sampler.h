@@ -5,8 +5,8 @@
 
 #include <glm/glm.hpp>
 
-#include "frame_spec.h"
-#include "mip_chain.h"
+#include "model/frame_spec.h"
+#include "model/mip_chain.h"
 
 namespace glserve {
 

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <string>
 
-#include "image.h"
+#include "model/image.h"
 #include "reference_renderer.h"
 
 namespace glserve {

@@ -1,0 +1,8 @@
+# codec: image bytes (PNG); CPU only, no GL.
+add_library(codec
+  png_codec.cpp
+  png_deflate.cpp)
+target_include_directories(codec PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(codec
+  PUBLIC model
+  PRIVATE PkgConfig::LIBPNG PkgConfig::LIBDEFLATE)
