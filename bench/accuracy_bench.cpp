@@ -162,7 +162,7 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
     std::ofstream md(mdPath);
     md << "# Speed against error\n\n"
        << "Made by `" << command << "` in " << std::lround(seconds) << " s on " << machine << ".\n\n"
-       << "Each row: medians over " << viewCount << " views (renderer/accuracy_views.cpp) x " << o.reps
+       << "Each row: medians over " << viewCount << " views (reference/accuracy_views.cpp) x " << o.reps
        << " renders. Errors are in 1/255 of full scale.\n\n"
        << "- **own ref**: GL against the double-precision reference of the same formula (same shading and filter, 1 "
           "sample at each pixel center), over interior pixels (fully covered by one face, eroded by one pixel): the "
