@@ -20,7 +20,7 @@ done
 packages=(
   build-essential cmake ninja-build pkg-config
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
-  libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev zlib1g-dev
+  libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   curl
 )

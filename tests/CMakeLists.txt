@@ -20,6 +20,7 @@ glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
   unit/mesh_test.cpp
+  unit/jpeg_codec_test.cpp
   unit/png_codec_test.cpp)
 
 glserve_test(gl_tests
