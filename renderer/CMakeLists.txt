@@ -10,6 +10,7 @@ add_library(renderer
   offscreen_target.cpp
   renderer.cpp
   shading_program.cpp
+  target_cache.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h")
 target_include_directories(renderer
   PUBLIC "${PROJECT_SOURCE_DIR}"

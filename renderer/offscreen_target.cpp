@@ -54,6 +54,12 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
     gl::checkError("OffscreenTarget: allocating");
 }
 
+std::size_t OffscreenTarget::bytes() const {
+    const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const std::size_t perSample = (floatColor_ ? 16 : 4) + 4;  // color + 24-bit depth, padded
+    return pixels * perSample * std::max(samples_, 1) + (samples_ > 1 ? pixels * 4 : 0);
+}
+
 void OffscreenTarget::bindForDrawing() const {
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
     glViewport(0, 0, width_, height_);

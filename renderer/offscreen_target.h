@@ -18,6 +18,8 @@ public:
     int height() const { return height_; }
     int samples() const { return samples_; }
     bool floatColor() const { return floatColor_; }
+    // Storage this target holds: color and depth per sample, plus the resolve target.
+    std::size_t bytes() const;
 
     // Binds the framebuffer to draw into and sets the viewport.
     void bindForDrawing() const;

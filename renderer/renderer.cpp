@@ -25,11 +25,15 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh)
       scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
     maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
-    // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe); pay it now, not in a request.
+    // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe), and
+    // the first frame of a shape allocates its target (about 40 ms with MSAA):
+    // pay both now for the default frame, with and without MSAA, not in a request.
     FrameSpec warmUp;
-    warmUp.width = warmUp.height = 16;
     warmUp.camera = cameraMatrices(View{}, mesh.bounds, 1.0);
-    render(warmUp);
+    for (const int samples : {0, 4}) {  // the page's drag and rest frames, the request's default
+        warmUp.msaaSamples = std::min(samples, maxSamples_);
+        render(warmUp);
+    }
     warmUp.shading = Shading::Gouraud;
     render(warmUp);
 }
@@ -49,12 +53,7 @@ void Renderer::validate(const FrameSpec& frame) const {
 
 OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
     const int samples = frame.msaaSamples > 1 && !frame.floatColor ? frame.msaaSamples : 0;
-    if (!target_ || target_->width() != frame.width || target_->height() != frame.height ||
-        target_->samples() != samples || target_->floatColor() != frame.floatColor) {
-        target_.reset();  // free the old storage before allocating the new
-        target_.emplace(frame.width, frame.height, samples, frame.floatColor);
-    }
-    return *target_;
+    return targets_.acquire(frame.width, frame.height, samples, frame.floatColor);
 }
 
 RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {

@@ -14,6 +14,7 @@
 #include "model/mesh.h"
 #include "offscreen_target.h"
 #include "shading_program.h"
+#include "target_cache.h"
 
 namespace glserve {
 
@@ -43,6 +44,8 @@ public:
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }
     int maxSide() const { return maxSide_; }
+    // Render targets allocated so far: switching between cached shapes adds none.
+    long targetAllocations() const { return targets_.allocations(); }
 
 private:
     void validate(const FrameSpec& frame) const;
@@ -51,7 +54,7 @@ private:
     EglContext context_;
     ShadingProgram phong_, gouraud_;
     GpuScene scene_;
-    std::optional<OffscreenTarget> target_;  // reused while size and samples repeat
+    TargetCache targets_;  // by size, samples and format: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;
 };
 
