@@ -7,6 +7,7 @@ add_library(server
   api_json.cpp
   cli.cpp
   connection_pool.cpp
+  frame_encoding.cpp
   frame_etag.cpp
   http_service.cpp
   log.cpp

@@ -156,6 +156,32 @@ Enum readName(const ObjectReader& r, std::string_view key, std::optional<Enum> (
     return *value;
 }
 
+std::optional<FrameFormat> parseFrameFormat(std::string_view name) {
+    if (name == "png") return FrameFormat::Png;
+    if (name == "jpeg") return FrameFormat::Jpeg;
+    return std::nullopt;
+}
+
+// `format`, and JPEG's `quality` and `subsampling`, which mean nothing to a
+// PNG: given with one, they are a mistake worth saying.
+void readFormat(const ObjectReader& r, RenderRequest& request) {
+    if (r.has("format")) request.format = readName(r, "format", parseFrameFormat, "png, jpeg");
+    for (const char* key : {"quality", "subsampling"})
+        if (r.has(key) && request.format != FrameFormat::Jpeg)
+            throw RequestError(std::string(key) + " applies to \"format\": \"jpeg\" only", key);
+    r.integer("quality", request.jpeg.quality, 1, 100);
+    if (const json* v = r.find("subsampling")) {
+        // "420" in JSON; a query's subsampling=420 arrives as a number.
+        const auto s = v->is_number_integer() ? parseChromaSubsampling(std::to_string(v->get<long long>()))
+                       : v->is_string()       ? parseChromaSubsampling(v->get<std::string>())
+                                              : std::nullopt;
+        if (!s) throw RequestError("subsampling must be \"420\" or \"444\"", "subsampling");
+        request.jpeg.subsampling = *s;
+    }
+    if (request.format == FrameFormat::Jpeg && r.has("png"))
+        throw RequestError("png options apply to \"format\": \"png\" only", "png");
+}
+
 std::optional<TextureFilter> parseSampling(std::string_view name) {
     if (name == "nearest") return TextureFilter::Nearest;
     if (name == "bilinear") return TextureFilter::Bilinear;
@@ -216,7 +242,7 @@ RenderRequest parseRenderRequest(std::string_view body, const RequestPolicy& pol
 RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& policy) {
     const ObjectReader r(body, "");
     r.allowOnly({"width", "height", "view", "rotate", "pan", "zoom", "light", "material", "texture", "shading",
-                 "sampling", "msaa", "background", "png"});
+                 "sampling", "msaa", "background", "png", "format", "quality", "subsampling"});
     RenderRequest request;
     request.png = policy.png;
     r.integer("width", request.width, 1, policy.maxSide);
@@ -242,6 +268,7 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
     }
     r.vector<3>("background", request.background, 0.0, 1.0);
     if (r.has("png")) readPng(r.child("png"), request.png);
+    readFormat(r, request);
     return request;
 }
 

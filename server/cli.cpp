@@ -61,7 +61,7 @@ RenderCommand parseRender(const std::vector<std::string>& args) {
     handlers["--request"] = [&](const std::string& v) { command.requestPath = v; };
     handlers["--out"] = [&](const std::string& v) { command.outPath = v; };
     parseFlags(args, 1, handlers);
-    if (command.outPath.empty()) throw UsageError("render needs --out FILE.png");
+    if (command.outPath.empty()) throw UsageError("render needs --out FILE.png (or FILE.jpg with \"format\": \"jpeg\")");
     return command;
 }
 
@@ -138,7 +138,7 @@ std::string usageText() {
 
 Usage:
   glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /healthz, /metrics)
-  glserve render --request FILE|- --out FILE.png [flags]
+  glserve render --request FILE|- --out FILE.png|FILE.jpg [flags]
                                               render one frame from a JSON request (DESIGN.md schema)
   glserve texture brick|wood|none --out FILE.png
                                               write a built-in texture (row 0 of the file is t = 1)

@@ -50,7 +50,8 @@ std::string frameETag(const RenderRequest& r, const View& view, std::string_view
     for (long long e : {static_cast<long long>(r.texture), static_cast<long long>(r.shading), static_cast<long long>(r.filter),
                         static_cast<long long>(r.msaa), static_cast<long long>(r.png.level),
                         static_cast<long long>(r.png.filter), static_cast<long long>(r.png.engine),
-                        static_cast<long long>(r.png.dropOpaqueAlpha)})
+                        static_cast<long long>(r.png.dropOpaqueAlpha), static_cast<long long>(r.format),
+                        static_cast<long long>(r.jpeg.quality), static_cast<long long>(r.jpeg.subsampling)})
         h.integer(e);
     char text[24];
     std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h.value()));

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "api_json.h"
+#include "frame_encoding.h"
 #include "log.h"
 #include "renderer/renderer.h"
 #include "scene_setup.h"
@@ -31,19 +32,35 @@ void writeAll(const std::string& path, const std::string& bytes) {
     if (!out) throw std::runtime_error("cannot write " + path);
 }
 
+bool endsWith(const std::string& text, std::string_view suffix) {
+    return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A frame.png that holds a JPEG confuses every viewer; say so before rendering.
+void requireMatchingExtension(const std::string& path, FrameFormat format) {
+    const bool jpegName = endsWith(path, ".jpg") || endsWith(path, ".jpeg");
+    const bool pngName = endsWith(path, ".png");
+    if (format == FrameFormat::Jpeg && pngName)
+        throw std::runtime_error("--out " + path + " ends in .png but the request asks for \"format\": \"jpeg\"; name it .jpg");
+    if (format == FrameFormat::Png && jpegName)
+        throw std::runtime_error("--out " + path + " ends in .jpg but the request's format is png; add \"format\": \"jpeg\" to the request");
+}
+
 }  // namespace
 
 int runRenderCommand(const RenderCommand& command) {
     const RenderRequest request = parseRenderRequest(readAll(command.requestPath), RequestPolicy{});
+    requireMatchingExtension(command.outPath, request.format);
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
     Renderer renderer(openDisplay(command.common.eglPlatform), mesh);
     logInfo("GL_RENDERER " + renderer.context().glRenderer() + ", GL_VERSION " + renderer.context().glVersion());
 
     const View view = resultingView(request, mesh.bounds);
     const RenderedFrame frame = renderer.render(frameSpecFor(request, view, mesh.bounds));
-    const std::string png = encodePng(frame.image, request.png);
-    writeAll(command.outPath, png);
-    std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << png.size()
+    const EncodedFrame encoded = encodeFrame(frame.image, request);
+    writeAll(command.outPath, encoded.bytes);
+    std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << encoded.contentType
+              << ", " << encoded.bytes.size()
               << " bytes)\nview: " << viewToJson(view) << "\n";
     return 0;
 }

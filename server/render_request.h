@@ -8,6 +8,7 @@
 #include "model/camera.h"
 #include "model/frame_spec.h"
 #include "model/mesh.h"
+#include "codec/jpeg_codec.h"
 #include "codec/png_codec.h"
 
 namespace glserve {
@@ -18,6 +19,9 @@ struct ViewChange {
     double panDx = 0.0, panDy = 0.0;        // pixels
     double zoom = 0.0;                      // distance step; the paper's PgUp = -0.1, PgDn = +0.1
 };
+
+// PNG is the exact frame (the default); JPEG the cheap one for interaction.
+enum class FrameFormat { Png, Jpeg };
 
 struct RenderRequest {
     int width = 512;
@@ -31,7 +35,9 @@ struct RenderRequest {
     TextureFilter filter = TextureFilter::Trilinear;
     int msaa = 4;
     glm::dvec3 background{0.1, 0.1, 0.15};
+    FrameFormat format = FrameFormat::Png;
     PngOptions png;
+    JpegOptions jpeg;
 };
 
 // A field the client got wrong: `field` is its dotted path ("light.position[1]"), empty for the whole body.

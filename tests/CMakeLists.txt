@@ -20,6 +20,7 @@ glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
   unit/mesh_test.cpp
+  unit/frame_format_test.cpp
   unit/jpeg_codec_test.cpp
   unit/png_codec_test.cpp)
 
@@ -35,6 +36,9 @@ add_test(NAME cli.bad_flag COMMAND glserve serve --workers zero)
 set_tests_properties(cli.bad_flag PROPERTIES PASS_REGULAR_EXPRESSION "--workers wants a whole number")
 add_test(NAME cli.damaged_mesh COMMAND glserve render --mesh "${GLSERVE_TEST_DATA_DIR}/paper_house_damaged.json"
                                    --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
+add_test(NAME cli.jpeg_needs_jpg_name COMMAND glserve render --request "${GLSERVE_TEST_DATA_DIR}/jpeg_request.json"
+                                         --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
+set_tests_properties(cli.jpeg_needs_jpg_name PROPERTIES PASS_REGULAR_EXPRESSION "ends in .png but the request asks for")
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
 
 glserve_test(http_tests
