@@ -14,6 +14,7 @@
 #include "api_json.h"
 #include "connection_pool.h"
 #include "embedded_web.h"
+#include "frame_encoding.h"
 #include "frame_etag.h"
 #include "log.h"
 
@@ -284,7 +285,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     // Encoding runs here, on the HTTP thread: the GL worker is already drawing the next frame.
     const auto encodeStart = Clock::now();
-    std::string png = encodePng(outcome.frame.image, parsed.png);
+    EncodedFrame encoded = encodeFrame(outcome.frame.image, parsed);
     const double encodeMs = millisecondsSince(encodeStart);
     pool_.recycle(std::move(outcome.frame.image));
 
@@ -297,7 +298,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame.drawMs, outcome.frame.readbackMs, encodeMs));
     response.set_header("Cache-Control", "no-cache");  // keep it, but ask again (If-None-Match)
-    response.set_content(std::move(png), "image/png");
+    response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }
 
 }  // namespace glserve

@@ -42,6 +42,7 @@ set_tests_properties(cli.jpeg_needs_jpg_name PROPERTIES PASS_REGULAR_EXPRESSION 
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
 
 glserve_test(http_tests
+  integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp
   integration/server_process.cpp)
