@@ -7,3 +7,6 @@ target_link_libraries(glserve-png PRIVATE codec renderer reference)
 
 add_executable(glserve-ceiling ceiling_bench.cpp)
 target_link_libraries(glserve-ceiling PRIVATE renderer reference codec)
+
+add_executable(glserve-formats formats_bench.cpp)
+target_link_libraries(glserve-formats PRIVATE codec renderer)
