@@ -19,8 +19,13 @@ endfunction()
 glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/frame_error_test.cpp
   unit/mesh_test.cpp
-  unit/png_codec_test.cpp)
+  unit/mip_chain_test.cpp
+  unit/phong_model_test.cpp
+  unit/png_codec_test.cpp
+  unit/reference_renderer_test.cpp
+  unit/texture_sampler_test.cpp)
 
 glserve_test(gl_tests
   gl/hard_cases_gl_test.cpp

@@ -1,0 +1,117 @@
+// The reference renderer on a one-triangle scene whose pixels are known by hand.
+// Camera: model-view = identity, projection = identity, so clip = (x, y, z, 1), NDC = eye = model
+// coordinates, and on an 8x8 frame window x = (ndc.x + 1) * 0.5 * 8 = 4 (ndc.x + 1) (same for y, y up).
+// The triangle's window corners are chosen on pixel centers so that the fill rule decides:
+//   A = (0.5, 0.5), B = (6.5, 0.5), C = (0.5, 6.5)   (NDC: ndc = window / 4 - 1 -> -0.875 and 0.625),
+// counter-clockwise (cross(B - A, C - A) = 6 * 6 = 36 > 0), at eye z = -0.5.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reference/reference_renderer.h"
+
+namespace glserve {
+namespace {
+
+constexpr int kSize = 8;
+
+Mesh oneTriangle(bool clockwise, glm::dvec3 normal) {
+    Mesh m;
+    const glm::dvec3 a(-0.875, -0.875, -0.5), b(0.625, -0.875, -0.5), c(-0.875, 0.625, -0.5);
+    m.vertices = {{a, normal, {0, 0}}, {b, normal, {1, 0}}, {c, normal, {0, 1}}};
+    m.indices = clockwise ? std::vector<std::uint16_t>{0, 2, 1} : std::vector<std::uint16_t>{0, 1, 2};
+    m.bounds = {glm::dvec3(-0.875, -0.875, -0.5), glm::dvec3(0.625, 0.625, -0.5)};
+    return m;
+}
+
+FrameSpec identityFrame() {
+    FrameSpec f;
+    f.width = f.height = kSize;
+    f.camera.modelView = glm::dmat4(1.0);
+    f.camera.projection = glm::dmat4(1.0);
+    f.camera.normalMatrix = glm::dmat3(1.0);
+    f.texture = TextureName::None;  // white
+    f.background = {0.25, 0.5, 0.75};
+    // The light straight above the center of pixel (1, 1) (window y up): NDC (1.5/4 - 1) = -0.625.
+    f.light.position = {-0.625, -0.625, 1.5};
+    f.light.ambient = glm::dvec3(0.1);
+    f.light.diffuse = glm::dvec3(0.5);
+    f.light.specular = glm::dvec3(0.3);
+    f.material.shininess = 1;
+    return f;
+}
+
+// Pixel (px, py) with py counted from the bottom as in GL's window coordinates; ReferenceFrame rows run top down.
+std::size_t index(int px, int py) { return static_cast<std::size_t>(kSize - 1 - py) * kSize + px; }
+
+TEST(ReferenceRenderer, CoversThePixelCentersTheTopLeftRuleGivesIt) {
+    // A pixel (px, py) is covered when its center (px + 0.5, py + 0.5) is inside, or on an edge it owns:
+    //   left edge C->A (x = 0.5, going down): owned -> px = 0 is in;
+    //   bottom edge A->B (y = 0.5): not owned -> py = 0 is out;
+    //   hypotenuse B->C (x + y = 7, going up-left: a right edge): not owned -> px + py + 1 < 7, px + py <= 5.
+    // So py = 1..5 with px = 0..5-py: 5 + 4 + 3 + 2 + 1 = 15 pixels.
+    const ReferenceFrame r = renderReference(oneTriangle(false, {0, 0, 1}), identityFrame());
+    int covered = 0;
+    for (int py = 0; py < kSize; ++py)
+        for (int px = 0; px < kSize; ++px) {
+            const bool expected = py >= 1 && px + py <= 5;
+            const bool actual = r.coverage[index(px, py)] == 1.0;
+            covered += actual;
+            EXPECT_EQ(actual, expected) << "pixel " << px << "," << py;
+            if (!expected) {
+                EXPECT_EQ(r.color[index(px, py)], glm::dvec3(0.25, 0.5, 0.75)) << px << "," << py;
+            }
+        }
+    EXPECT_EQ(covered, 15);
+}
+
+TEST(ReferenceRenderer, PixelColorIsThePhongFormulaAtItsCenter) {
+    // Pixel (1, 1): center window (1.5, 1.5) -> NDC -0.625 -> eye p = (-0.625, -0.625, -0.5). N = (0, 0, 1).
+    // light (-0.625, -0.625, 1.5): L = (0, 0, 2)/2 = (0, 0, 1), N.L = 1.
+    // V = -p/|p| = (0.625, 0.625, 0.5)/sqrt(0.390625 + 0.390625 + 0.25) = (...)/1.0155048, V.z = 0.4923660.
+    // R = reflect(-L, N) = (0, 0, 1); R.V = 0.4923660; n = 1.
+    // color = 0.1*1 + 0.5*1*1 + 0.3*1*0.4923660 = 0.7477098, texture white, no clamp needed.
+    const ReferenceFrame r = renderReference(oneTriangle(false, {0, 0, 1}), identityFrame());
+    const glm::dvec3 c = r.color[index(1, 1)];
+    EXPECT_NEAR(c.r, 0.7477098, 1e-6);
+    EXPECT_NEAR(c.g, 0.7477098, 1e-6);
+    EXPECT_NEAR(c.b, 0.7477098, 1e-6);
+}
+
+TEST(ReferenceRenderer, BackFaceIsLitWithItsNormalTurnedToTheViewer) {
+    // The same triangle wound clockwise (seen from behind) with its outward normal (0, 0, -1) pointing
+    // away from the eye: two-sided lighting turns it to (0, 0, 1), so pixel (1, 1) gets the same 0.7477098.
+    // Coverage is the same 15 pixels: the left edge is still the one owned.
+    const ReferenceFrame r = renderReference(oneTriangle(true, {0, 0, -1}), identityFrame());
+    const glm::dvec3 c = r.color[index(1, 1)];
+    EXPECT_NEAR(c.r, 0.7477098, 1e-6);
+    int covered = 0;
+    for (double v : r.coverage) covered += v == 1.0;
+    EXPECT_EQ(covered, 15);
+}
+
+TEST(ReferenceRenderer, ColorIsClampedToZeroOne) {
+    // Ambient only (Id = Is = 0), Ia = (1.5, -0.5, 0.25), Ka = 1: unclamped (1.5, -0.5, 0.25) -> (1, 0, 0.25).
+    FrameSpec f = identityFrame();
+    f.light.ambient = {1.5, -0.5, 0.25};
+    f.light.diffuse = glm::dvec3(0.0);
+    f.light.specular = glm::dvec3(0.0);
+    const ReferenceFrame r = renderReference(oneTriangle(false, {0, 0, 1}), f);
+    EXPECT_EQ(r.color[index(2, 2)], glm::dvec3(1.0, 0.0, 0.25));
+}
+
+TEST(ReferenceRenderer, SupersamplingCountsTheCoveredShareOfAnEdgePixel) {
+    // 2x2 samples at (px + 0.25 | 0.75, py + 0.25 | 0.75). Pixel (0, 0): corner A = (0.5, 0.5).
+    //   (0.25, *) are left of x = 0.5: out. (0.75, 0.25) is below y = 0.5: out.
+    //   (0.75, 0.75): inside (x > 0.5, y > 0.5, x + y = 1.5 < 7): in. Coverage 1/4.
+    // Pixel (3, 3) (center x + y = 7 exactly on the hypotenuse): samples x + y = 6.5, 7, 7, 7.5 -> only the
+    //   first strictly inside; the two on the edge are not owned: 1/4.
+    const ReferenceFrame r = renderReference(oneTriangle(false, {0, 0, 1}), identityFrame(), 2);
+    EXPECT_EQ(r.coverage[index(0, 0)], 0.25);
+    EXPECT_EQ(r.coverage[index(3, 3)], 0.25);
+    EXPECT_EQ(r.face[index(3, 3)], ReferenceFrame::kMixedFaces);
+    EXPECT_EQ(r.coverage[index(1, 1)], 1.0);
+}
+
+}  // namespace
+}  // namespace glserve
