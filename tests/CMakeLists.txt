@@ -30,7 +30,8 @@ glserve_test(unit_tests
 glserve_test(gl_tests
   gl/hard_cases_gl_test.cpp
   gl/reference_gl_test.cpp
-  gl/render_gl_test.cpp)
+  gl/render_gl_test.cpp
+  support/image_expect.cpp)
 
 add_test(NAME cli.help COMMAND glserve --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")

@@ -7,6 +7,7 @@
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
+#include "tests/support/image_expect.h"
 
 namespace glserve {
 namespace {
@@ -26,6 +27,9 @@ TEST_F(ReferenceGLTest, PhongBilinearNoMsaaMatchesTheReferenceOverEveryView) {
         const Image gl = renderer_->render(f).image;
         const ReferenceFrame single = renderReference(builtinHouse(), f, 1);
         const FrameError e = compareWithReference(gl, single, single);
+        // On a failure below: build/<preset>/test-output/ReferenceGLTest.<test>.<view>.{actual,expected,diff}.png
+        const Image expected = test_support::imageFromColors(single.width, single.height, single.color);
+        const test_support::ImageFailureDump dump(name, gl, expected);
         SCOPED_TRACE(name + ": interior " + describe(e.interior) + "; edge " + describe(e.edge));
         ASSERT_GT(e.interior.pixels, 100u);
         EXPECT_LE(e.interior.maxAbs, 2.0 / 255 + 1e-9);
