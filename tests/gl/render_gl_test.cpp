@@ -175,10 +175,77 @@ TEST_F(RenderGLTest, RowsComeInImageOrder) {
 }
 
 TEST_F(RenderGLTest, NonSquareFramesKeepTheAspect) {
-    const Image wide = render(frame(View{}, 400, 200), "wide");
-    EXPECT_EQ(wide.width, 400);
-    EXPECT_EQ(wide.height, 200);
-    EXPECT_EQ(wide.pixels.size(), 400u * 200 * 4);
+    // The projection scales x by f / aspect and y by f (f = 1 / tan(fov / 2)); in pixels that is
+    // (f / aspect) * W / 2 = f * H / 2 on both axes, so a house must keep its width-to-height ratio
+    // in a wide and a tall frame alike. Front view (default: distance 8, fov 45): the silhouette is the
+    // front pentagon, 2 wide (x -1..1) and 3 tall (y -1..2) at eye depth 8 - 2 = 6 (the back face is
+    // farther, smaller and hidden behind it), so width / height = 2 / 3 in any frame, and the pentagon
+    // spans 2 s by 3 s pixels with s = f H / (2 * 6) = 2.41421 H / 12:
+    //   400x200: s = 40.237 -> 80.5 x 120.7 px;   200x400: s = 80.474 -> 160.9 x 241.4 px.
+    // A renderer that ignored the aspect would draw the wide one 161 x 121 (ratio 4/3, not 2/3).
+    // Tolerances: the measured box counts covered pixel centers, within 1 px of the true extent on each
+    // axis, so each extent within 1.5 px, and the ratio within 1/80 + 1/120 ~ 2.1% -> 3%.
+    // A turned view (yaw 30, pitch 20, distance 12 so that it fits the 200 px side) checks the same against the extents the frame's own projection
+    // predicts for the house's vertices, and that both frames' ratios agree.
+    const double f = 1.0 / std::tan(22.5 * 3.14159265358979323846 / 180.0);
+    struct Box {
+        double width, height;
+    };
+    auto measured = [](const Image& image) {
+        const std::vector<bool> mask = houseMask(image);
+        int x0 = image.width, x1 = -1, y0 = image.height, y1 = -1;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x)
+                if (mask[std::size_t(y) * image.width + x]) {
+                    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+                }
+        return Box{double(x1 - x0 + 1), double(y1 - y0 + 1)};
+    };
+    auto predicted = [](const FrameSpec& fs) {  // the projected vertices' window extents
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        for (const Vertex& v : builtinHouse().vertices) {
+            const glm::dvec4 clip = fs.camera.projection * fs.camera.modelView * glm::dvec4(v.position, 1.0);
+            const double x = (clip.x / clip.w * 0.5 + 0.5) * fs.width, y = (clip.y / clip.w * 0.5 + 0.5) * fs.height;
+            x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
+        return Box{x1 - x0, y1 - y0};
+    };
+    for (const auto& [name, view] : {std::pair<const char*, View>{"front", View{}},
+                                     std::pair<const char*, View>{"turned", View{fromYawPitchRoll({30, 20, 0}), 12.0}}}) {
+        FrameSpec wideSpec = frame(view, 400, 200), tallSpec = frame(view, 200, 400);
+        wideSpec.texture = tallSpec.texture = TextureName::None;  // white * at least ambient 0.2: never background-like
+        const Image wide = render(wideSpec, std::string(name) + "-wide");
+        const Image tall = render(tallSpec, std::string(name) + "-tall");
+        ASSERT_EQ(wide.width, 400);
+        ASSERT_EQ(wide.height, 200);
+        ASSERT_EQ(wide.pixels.size(), 400u * 200 * 4);
+        ASSERT_EQ(tall.width, 200);
+        ASSERT_EQ(tall.height, 400);
+        const Box w = measured(wide), t = measured(tall);
+        const Box pw = predicted(wideSpec), pt = predicted(tallSpec);
+        SCOPED_TRACE(std::string(name) + ": wide " + std::to_string(w.width) + "x" + std::to_string(w.height) +
+                     " (predicted " + std::to_string(pw.width) + "x" + std::to_string(pw.height) + "), tall " +
+                     std::to_string(t.width) + "x" + std::to_string(t.height) + " (predicted " +
+                     std::to_string(pt.width) + "x" + std::to_string(pt.height) + ")");
+        EXPECT_NEAR(w.width, pw.width, 1.5);
+        EXPECT_NEAR(w.height, pw.height, 1.5);
+        EXPECT_NEAR(t.width, pt.width, 1.5);
+        EXPECT_NEAR(t.height, pt.height, 1.5);
+        const double wideRatio = w.width / w.height, tallRatio = t.width / t.height;
+        EXPECT_NEAR(wideRatio / (pw.width / pw.height), 1.0, 0.03);
+        EXPECT_NEAR(tallRatio / (pt.width / pt.height), 1.0, 0.03);
+        EXPECT_NEAR(wideRatio / tallRatio, 1.0, 0.03);
+        if (std::string(name) == "front") {
+            // The hand values above, not the projection's.
+            const double sWide = f * 200 / 12, sTall = f * 400 / 12;
+            EXPECT_NEAR(w.width, 2 * sWide, 1.5);
+            EXPECT_NEAR(w.height, 3 * sWide, 1.5);
+            EXPECT_NEAR(t.width, 2 * sTall, 1.5);
+            EXPECT_NEAR(t.height, 3 * sTall, 1.5);
+            EXPECT_NEAR(wideRatio / (2.0 / 3.0), 1.0, 0.03);
+            EXPECT_NEAR(tallRatio / (2.0 / 3.0), 1.0, 0.03);
+        }
+    }
 }
 
 TEST_F(RenderGLTest, RefusesFramesBeyondTheContextsLimits) {
