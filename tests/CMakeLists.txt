@@ -30,6 +30,7 @@ glserve_test(unit_tests
 glserve_test(gl_tests
   gl/hard_cases_gl_test.cpp
   gl/reference_gl_test.cpp
+  gl/independent_raycast_gl_test.cpp
   gl/render_gl_test.cpp
   support/image_expect.cpp)
 
