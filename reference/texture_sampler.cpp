@@ -36,6 +36,9 @@ glm::dvec3 TextureSampler::bilinear(const TextureLevel& level, glm::dvec2 uv) co
 glm::dvec3 TextureSampler::sample(glm::dvec2 uv, double lod, TextureFilter filter) const {
     // Far outside [0, 1] the repeat would lose precision; the fraction is what repeats.
     uv -= glm::floor(uv);
+    // A tiny negative s (-1e-17) reduces to 1 - 1e-17, which rounds to exactly 1.0; s * w = w would wrap to
+    // texel 0, where GL's floor(s * w) = -1 wraps to texel w - 1. The largest double below 1 keeps that.
+    uv = glm::min(uv, glm::dvec2(std::nextafter(1.0, 0.0)));
     if (filter == TextureFilter::Nearest) return nearest(levels_.front(), uv);
     if (filter == TextureFilter::Bilinear || !(lod > 0.0)) return bilinear(levels_.front(), uv);
     // GL_LINEAR_MIPMAP_LINEAR: bilinear in the two nearest levels, mixed by the fraction of lambda.

@@ -64,6 +64,19 @@ TEST(TextureSampler, NearestRepeatsOutsideZeroToOne) {
     EXPECT_NEAR(red(-3.875, 7.25, TextureFilter::Nearest), 0.00, kFloatTol);
 }
 
+TEST(TextureSampler, NearestJustBelowZeroWrapsToTheLastTexel) {
+    // s = -1e-17: u = s * 4 = -4e-17, floor = -1, wrap(-1) = 3 (the spec, and what GL computes from a float s).
+    // t = -1e-17: v = -2e-17 -> j = wrap(-1) = 1. Texel (3, 1) = 0.13, not (0, 0) = 0.00.
+    // (Reducing s to its fraction first, s - floor(s) = -1e-17 + 1, rounds to exactly 1.0 in double, and
+    // 1.0 * 4 = 4 wraps to 0: the reference sampled the opposite edge of the texture.)
+    EXPECT_NEAR(red(-1e-17, -1e-17, TextureFilter::Nearest), 0.13, kFloatTol);
+    EXPECT_NEAR(red(-1e-17, 0.75, TextureFilter::Nearest), 0.13, kFloatTol);  // (3, 1)
+    EXPECT_NEAR(red(0.125, -1e-17, TextureFilter::Nearest), 0.10, kFloatTol);  // (0, 1)
+    // Bilinear there: u - 1/2 = -0.5 - 4e-17 -> i0 = -1 -> 3, i1 = 0, alpha = 0.5 (to 1e-16); t = 0.25: j0 = 0,
+    // beta = 0: (t(3,0) + t(0,0)) / 2 = 0.015, the same as at s = 0.
+    EXPECT_NEAR(red(-1e-17, 0.25, TextureFilter::Bilinear), 0.015, kFloatTol);
+}
+
 TEST(TextureSampler, BilinearAtTexelCentersIsExactlyThatTexel) {
     // s = 0.625: u - 1/2 = 2.5 - 0.5 = 2.0 -> i0 = 2, alpha = 0; t = 0.75: v - 1/2 = 1.0 -> j0 = 1, beta = 0.
     EXPECT_NEAR(red(0.625, 0.75, TextureFilter::Bilinear), 0.12, kFloatTol);
