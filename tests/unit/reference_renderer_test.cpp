@@ -113,5 +113,35 @@ TEST(ReferenceRenderer, SupersamplingCountsTheCoveredShareOfAnEdgePixel) {
     EXPECT_EQ(r.coverage[index(1, 1)], 1.0);
 }
 
+TEST(ReferenceRenderer, InterpolatesThePositionPerspectiveCorrectly) {
+    // A perspective camera (fov 90: x_ndc = x / -z, y_ndc = y / -z; near 0.5, far 4) and a triangle slanted
+    // in depth, in the plane x + z = -2 (normal (1, 0, 1)/sqrt 2, facing the eye):
+    //   A = (-0.5, -0.5, -1.5) -> NDC (-1/3, -1/3);  B = (1, -0.5, -3) -> (1/3, -1/6);  C = (-0.5, 1, -1.5) -> (-1/3, 2/3).
+    // Pixel (3, 4): center (3.5, 4.5) -> NDC (3.5/4 - 1, 4.5/4 - 1) = (-0.125, 0.125), inside ABC.
+    // Its ray t (-0.125, 0.125, -1) meets the plane where -t = -2 + 0.125 t: t = 2 / 1.125 = 1.777778,
+    //   p = (-0.222222, 0.222222, -1.777778), |p| = sqrt(3.259259) = 1.805342.
+    // Light at the eye: L = V = -p/|p|; N.(-p) = (0.222222 + 1.777778)/sqrt 2 = sqrt 2, N.L = 1.414214/1.805342
+    //   = 0.783349; R.V = 2 (N.L)(N.V) - L.V = 2 * 0.613636 - 1 = 0.227273; n = 1.
+    // color = 0.1 + 0.5 * 0.783349 + 0.3 * 0.227273 = 0.1 + 0.391675 + 0.068182 = 0.559857.
+    // Screen-linear (affine) interpolation would put p at A + 0.3125 (B - A) + 0.40625 (C - A)
+    //   = (-0.03125, 0.109375, -1.96875): N.L = 0.717134, color 0.467137, 0.09 lower.
+    const double h = std::sqrt(0.5);
+    Mesh m;
+    m.vertices = {{{-0.5, -0.5, -1.5}, {h, 0, h}, {0, 0}}, {{1, -0.5, -3}, {h, 0, h}, {1, 0}}, {{-0.5, 1, -1.5}, {h, 0, h}, {0, 1}}};
+    m.indices = {0, 1, 2};
+    m.bounds = {glm::dvec3(-0.5, -0.5, -3), glm::dvec3(1, 1, -1.5)};
+    FrameSpec f = identityFrame();
+    const double n = 0.5, fa = 4.0;
+    f.camera.projection = glm::dmat4(0.0);
+    f.camera.projection[0][0] = f.camera.projection[1][1] = 1.0;
+    f.camera.projection[2][2] = (fa + n) / (n - fa);
+    f.camera.projection[2][3] = -1.0;
+    f.camera.projection[3][2] = 2.0 * fa * n / (n - fa);
+    f.light.position = {0, 0, 0};
+    const ReferenceFrame r = renderReference(m, f);
+    ASSERT_EQ(r.coverage[index(3, 4)], 1.0);
+    EXPECT_NEAR(r.color[index(3, 4)].r, 0.559857, 1e-6);
+}
+
 }  // namespace
 }  // namespace glserve
