@@ -8,6 +8,9 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <iostream>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 namespace glserve {
@@ -25,7 +28,29 @@ void onError(png_structp png, png_const_charp message) {
     png_longjmp(png, 1);
 }
 
-void onWarning(png_structp, png_const_charp) {}  // warnings (e.g. unknown chunks) are not errors for us
+struct WarningSink {
+    std::mutex mutex;
+    PngWarningSink sink = [](std::string_view message) { std::cerr << message << "\n"; };
+};
+
+WarningSink& warningSink() {
+    static auto* sink = new WarningSink;  // leaked: a codec used while statics die still finds it
+    return *sink;
+}
+
+// Warnings are not errors for us, but they are said: a damaged chunk in a
+// texture should not pass unnoticed. No exception may leave this C callback.
+void onWarning(png_structp, png_const_charp message) noexcept {
+    try {
+        PngWarningSink sink;
+        {
+            const std::lock_guard lock(warningSink().mutex);
+            sink = warningSink().sink;
+        }
+        if (sink) sink(std::string("libpng: ") + (message ? message : "(no message)"));
+    } catch (...) {
+    }
+}
 
 // Owns the libpng write structs; destroyed on every path, longjmp included.
 struct WriteStructs {
@@ -79,6 +104,11 @@ bool alphaIsOpaque(const Image& image) {
 }
 
 }  // namespace
+
+PngWarningSink setPngWarningSink(PngWarningSink sink) {
+    const std::lock_guard lock(warningSink().mutex);
+    return std::exchange(warningSink().sink, std::move(sink));
+}
 
 std::optional<PngFilter> parsePngFilter(std::string_view name) {
     for (auto f : {PngFilter::None, PngFilter::Sub, PngFilter::Up, PngFilter::Average, PngFilter::Paeth,

@@ -1,6 +1,7 @@
 // PNG encoding of rendered frames and decoding of textures and test images, with libpng; no GL.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,13 @@ struct PngOptions {
 struct PngError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+
+// Where libpng's warnings go (a damaged ancillary chunk, an odd iCCP profile):
+// not errors, but worth a log line. Default: a line on stderr. The server sets
+// its log here; codec/ cannot depend on server/. Safe from any thread; returns
+// the previous sink, so a test can put it back.
+using PngWarningSink = std::function<void(std::string_view)>;
+PngWarningSink setPngWarningSink(PngWarningSink sink);
 
 // Encodes an RGBA or RGB image; throws PngError on a libpng failure.
 std::string encodePng(const Image& image, const PngOptions& options = {});

@@ -4,11 +4,15 @@
 #include <vector>
 
 #include "cli.h"
+#include "codec/png_codec.h"
+#include "log.h"
 #include "render_command.h"
 #include "serve_command.h"
 
 int main(int argc, char** argv) {
     using namespace glserve;
+    // libpng's warnings (a damaged chunk in a PNG we read) become log lines.
+    setPngWarningSink([](std::string_view message) { logWarning(message); });
     try {
         const Command command = parseCommandLine(std::vector<std::string>(argv + 1, argv + argc));
         if (const auto* help = std::get_if<HelpCommand>(&command)) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 #include "codec/png_codec.h"
 
@@ -75,6 +77,25 @@ TEST(PngCodec, ParsesFilterNames) {
     EXPECT_EQ(parsePngFilter("paeth"), PngFilter::Paeth);
     EXPECT_EQ(parsePngFilter("all"), PngFilter::All);
     EXPECT_FALSE(parsePngFilter("fast"));
+}
+
+TEST(PngCodec, LibpngWarningsReachTheSink) {
+    // An ancillary chunk (tEXt) with a wrong CRC right after IHDR: libpng
+    // discards it with a warning, and the image still decodes.
+    const Image image = noiseImage(8, 8, true);
+    std::string png = encodePng(image);
+    const std::string text = "a\0b";
+    std::string chunk = {0, 0, 0, static_cast<char>(text.size())};
+    chunk += "tEXt" + text + std::string(4, '\0');  // CRC 0: wrong
+    png.insert(8 + 25, chunk);                      // signature, then IHDR (4 + 4 + 13 + 4 bytes)
+
+    std::vector<std::string> warnings;
+    const PngWarningSink previous = setPngWarningSink([&](std::string_view w) { warnings.emplace_back(w); });
+    const Image back = decodePng(png);
+    setPngWarningSink(previous);
+    EXPECT_EQ(back, image);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("tEXt: CRC error"), std::string::npos) << warnings[0];
 }
 
 }  // namespace
