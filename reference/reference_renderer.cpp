@@ -193,8 +193,10 @@ private:
             const glm::dvec3 position = interpolate(a, b, c, l, &ClipVertex::eye);
             const glm::dvec3 face = safeNormalize(glm::dot(faceNormal, position) > 0.0 ? -faceNormal : faceNormal,
                                                   glm::dvec3(0, 0, 1));
-            glm::dvec3 n = safeNormalize(interpolate(a, b, c, l, &ClipVertex::normal), face);
-            if (!frontFacing) n = -n;
+            // As phong.frag: only the interpolated normal is turned for a back
+            // face; the fallback already faces the eye.
+            const glm::dvec3 normal = interpolate(a, b, c, l, &ClipVertex::normal);
+            const glm::dvec3 n = safeNormalize(frontFacing ? normal : -normal, face);
             light = phongLighting(frame_.light, frame_.material, position, n);
         }
         return glm::clamp(texel * light, 0.0, 1.0);

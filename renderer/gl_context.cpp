@@ -3,7 +3,10 @@
 #include <EGL/eglext.h>
 #include <GLES3/gl3.h>
 
+#include <atomic>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -24,6 +27,27 @@ bool hasToken(const char* list, std::string_view token) {
     }
     return false;
 }
+
+// One owner per EGLDisplay handle. The mutex also orders eglInitialize in
+// open() against eglTerminate in ~EglDisplay, so that a handle being reopened
+// while its last owner dies is never terminated under the new owner.
+struct DisplayRegistry {
+    struct Entry {
+        std::weak_ptr<EglDisplay> owner;
+        const EglDisplay* raw;  // which owner the entry is, even once `owner` expired
+    };
+    std::mutex mutex;
+    std::map<EGLDisplay, Entry> owners;
+};
+
+DisplayRegistry& displayRegistry() {
+    // Leaked on purpose: a display held by a static must find it alive at exit.
+    static auto* registry = new DisplayRegistry;
+    return *registry;
+}
+
+std::atomic<bool> failNextMakeCurrent{false};
+std::atomic<EGLContext> lastCreatedContext{EGL_NO_CONTEXT};
 
 template <typename Fn>
 Fn loadProc(const char* name) {
@@ -138,6 +162,8 @@ std::string eglErrorName(EGLint error) {
 }
 
 std::shared_ptr<EglDisplay> EglDisplay::open(EglPlatform platform) {
+    DisplayRegistry& registry = displayRegistry();
+    const std::lock_guard lock(registry.mutex);
     std::string description, deviceWhy, surfacelessWhy;
     EGLDisplay display = EGL_NO_DISPLAY;
     EglPlatform used = platform;
@@ -157,10 +183,36 @@ std::shared_ptr<EglDisplay> EglDisplay::open(EglPlatform platform) {
         if (!surfacelessWhy.empty()) reasons += (reasons.empty() ? "" : "; ") + std::string("surfaceless: ") + surfacelessWhy;
         throw GlContextError("EglDisplay::open(): no headless EGL display (" + reasons + "); " + kInstallHint);
     }
-    return std::shared_ptr<EglDisplay>(new EglDisplay(display, used, description));
+    // eglInitialize of an initialized display is a no-op that returns the same
+    // handle: hand out its live owner rather than a second one whose
+    // destructor would terminate it under the first.
+    auto& entry = registry.owners[display];
+    if (auto live = entry.owner.lock()) return live;
+    std::shared_ptr<EglDisplay> owner(new EglDisplay(display, used, description));
+    entry = {owner, owner.get()};
+    return owner;
 }
 
-EglDisplay::~EglDisplay() { eglTerminate(display_); }
+EglDisplay::~EglDisplay() {
+    DisplayRegistry& registry = displayRegistry();
+    const std::lock_guard lock(registry.mutex);
+    const auto it = registry.owners.find(display_);
+    // A newer owner took over the handle while this one was dying: it is in use.
+    if (it != registry.owners.end() && it->second.raw != this) return;
+    if (it != registry.owners.end()) registry.owners.erase(it);
+    eglTerminate(display_);
+}
+
+void failNextEglMakeCurrentForTesting() { failNextMakeCurrent = true; }
+EGLContext lastCreatedEglContextForTesting() { return lastCreatedContext; }
+
+EglContext::Handle::~Handle() {
+    if (context_ == EGL_NO_CONTEXT) return;
+    // A current context is only destroyed once released: release it first.
+    if (eglGetCurrentContext() == context_)
+        eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display_, context_);
+}
 
 EglContext::EglContext(std::shared_ptr<EglDisplay> display) : display_(std::move(display)) {
     const EGLDisplay dpy = display_->handle();
@@ -172,9 +224,13 @@ EglContext::EglContext(std::shared_ptr<EglDisplay> display) : display_(std::move
     if (eglBindAPI(EGL_OPENGL_ES_API) != EGL_TRUE)
         throw GlContextError("EglContext: cannot bind OpenGL ES: " + eglErrorName(eglGetError()));
     const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
-    context_ = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
-    if (context_ == EGL_NO_CONTEXT)
+    const EGLContext created = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
+    if (created == EGL_NO_CONTEXT)
         throw GlContextError("EglContext: cannot create an OpenGL ES 3.0 context: " + eglErrorName(eglGetError()));
+    context_ = Handle(dpy, created);
+    lastCreatedContext = created;
+    if (failNextMakeCurrent.exchange(false))
+        throw GlContextError("EglContext::makeCurrent(): failure injected for testing");
     makeCurrent();
     auto str = [](GLenum name) {
         const auto* s = reinterpret_cast<const char*>(glGetString(name));
@@ -187,25 +243,20 @@ EglContext::EglContext(std::shared_ptr<EglDisplay> display) : display_(std::move
 
 EglContext::EglContext(EglContext&& other) noexcept
     : display_(std::move(other.display_)),
-      context_(std::exchange(other.context_, EGL_NO_CONTEXT)),
+      context_(std::move(other.context_)),
       renderer_(std::move(other.renderer_)),
       version_(std::move(other.version_)),
       extensions_(std::move(other.extensions_)) {}
 
-EglContext::~EglContext() {
-    if (context_ == EGL_NO_CONTEXT) return;
-    if (eglGetCurrentContext() == context_)
-        eglMakeCurrent(display_->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(display_->handle(), context_);
-}
+EglContext::~EglContext() = default;  // context_ goes before display_
 
 void EglContext::makeCurrent() const {
-    if (eglMakeCurrent(display_->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE)
+    if (eglMakeCurrent(display_->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, context_.get()) != EGL_TRUE)
         throw GlContextError("EglContext::makeCurrent(): " + eglErrorName(eglGetError()));
 }
 
 void EglContext::ensureCurrent() const {
-    if (eglGetCurrentContext() != context_) makeCurrent();
+    if (eglGetCurrentContext() != context_.get()) makeCurrent();
 }
 
 bool EglContext::hasExtension(std::string_view name) const { return hasToken(extensions_.c_str(), name); }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <EGL/egl.h>
 
@@ -22,6 +23,9 @@ struct GlContextError : std::runtime_error {
 };
 
 // An initialized EGLDisplay, shared by every context made on it; terminated with the last.
+// EGL hands back the same handle for the same platform and device, and
+// eglTerminate is not counted, so there is one owner per handle in the
+// process: open() returns the live owner of a handle if there is one.
 class EglDisplay {
 public:
     static std::shared_ptr<EglDisplay> open(EglPlatform platform);
@@ -55,15 +59,45 @@ public:
     // Makes it current unless it already is (another context on this thread may have taken over).
     void ensureCurrent() const;
     const EglDisplay& display() const { return *display_; }
+    EGLContext handle() const { return context_.get(); }
     const std::string& glRenderer() const { return renderer_; }  // GL_RENDERER
     const std::string& glVersion() const { return version_; }    // GL_VERSION
     bool hasExtension(std::string_view name) const;
 
 private:
-    std::shared_ptr<EglDisplay> display_;
-    EGLContext context_ = EGL_NO_CONTEXT;
+    // Owns the EGLContext name alone, so that a constructor that throws after
+    // eglCreateContext (makeCurrent refused) still destroys it.
+    class Handle {
+    public:
+        Handle() = default;
+        Handle(EGLDisplay display, EGLContext context) : display_(display), context_(context) {}
+        ~Handle();
+        Handle(Handle&& other) noexcept
+            : display_(other.display_), context_(std::exchange(other.context_, EGL_NO_CONTEXT)) {}
+        Handle& operator=(Handle&& other) noexcept {
+            std::swap(display_, other.display_);
+            std::swap(context_, other.context_);
+            return *this;
+        }
+        Handle(const Handle&) = delete;
+        Handle& operator=(const Handle&) = delete;
+        EGLContext get() const { return context_; }
+
+    private:
+        EGLDisplay display_ = EGL_NO_DISPLAY;
+        EGLContext context_ = EGL_NO_CONTEXT;
+    };
+
+    std::shared_ptr<EglDisplay> display_;  // declared first: outlives the context on it
+    Handle context_;
     std::string renderer_, version_, extensions_;
 };
+
+// Testing only: the next EglContext fails in makeCurrent after eglCreateContext,
+// as a driver refusing the new context would; a test then checks that the
+// context it had created (lastCreatedEglContext) was destroyed.
+void failNextEglMakeCurrentForTesting();
+EGLContext lastCreatedEglContextForTesting();
 
 // "EGL_BAD_ALLOC" and the like, for messages.
 std::string eglErrorName(EGLint error);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,12 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    if (floatColor_) {
+        allocate(unclampedColor_, 0, GL_RGBA32F, width, height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, unclampedColor_.id());
+        const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+        glDrawBuffers(2, buffers);
+    }
     requireComplete("draw");
     if (samples_ > 1) {
         allocate(resolveColor_, 0, GL_RGBA8, width, height);
@@ -82,13 +89,17 @@ void OffscreenTarget::readPixels(Image& out) const {
     gl::checkError("OffscreenTarget::readPixels()");
 }
 
-void OffscreenTarget::readPixels(std::vector<float>& out) const {
+void OffscreenTarget::readPixels(std::vector<float>& clamped, std::vector<float>& unclamped) const {
     if (!floatColor_) throw gl::GlError("OffscreenTarget::readPixels(): the target is 8-bit; read an Image");
     bindForReading();
-    out.resize(static_cast<std::size_t>(width_) * height_ * 4);
-    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, out.data());
+    for (auto [attachment, out] : {std::pair{GL_COLOR_ATTACHMENT0, &clamped}, std::pair{GL_COLOR_ATTACHMENT1, &unclamped}}) {
+        glReadBuffer(attachment);
+        out->resize(static_cast<std::size_t>(width_) * height_ * 4);
+        glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, out->data());
+        flipRows(out->data(), static_cast<std::size_t>(width_) * 4, height_);
+    }
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
     gl::checkError("OffscreenTarget::readPixels(float)");
-    flipRows(out.data(), static_cast<std::size_t>(width_) * 4, height_);
 }
 
 }  // namespace glserve

@@ -24,8 +24,9 @@ public:
     // Resolves MSAA if any and reads RGBA8 into `out` (bottom row first, as
     // GL stores it; reusing its buffer when the size matches).
     void readPixels(Image& out) const;
-    // Reads the RGBA32F target into `out` (4 floats a pixel), rows top to bottom.
-    void readPixels(std::vector<float>& out) const;
+    // Reads the RGBA32F target (4 floats a pixel, rows top to bottom): the
+    // clamped color as 8-bit frames get it, and the shader's color before the clamp.
+    void readPixels(std::vector<float>& clamped, std::vector<float>& unclamped) const;
 
 private:
     void bindForReading() const;
@@ -34,6 +35,7 @@ private:
     bool floatColor_;
     gl::Framebuffer drawFramebuffer_;
     gl::Renderbuffer color_, depth_;
+    gl::Renderbuffer unclampedColor_;  // float targets only: the shader's o_unclamped
     // Only with MSAA: the single-sample target the blit resolves into.
     gl::Framebuffer resolveFramebuffer_;
     gl::Renderbuffer resolveColor_;

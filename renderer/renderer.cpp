@@ -19,9 +19,9 @@ GLint glInteger(GLenum name) {
 
 }  // namespace
 
-Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh)
-    : context_(std::move(display)), phong_(Shading::Phong),
-      gouraud_(Shading::Gouraud),
+Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines)
+    : context_(std::move(display)), phong_(Shading::Phong, testShaderDefines),
+      gouraud_(Shading::Gouraud, testShaderDefines),
       scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
     maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
@@ -32,6 +32,26 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh)
     render(warmUp);
     warmUp.shading = Shading::Gouraud;
     render(warmUp);
+}
+
+Renderer::~Renderer() {
+    restore_ = {eglGetCurrentDisplay(), eglGetCurrentSurface(EGL_DRAW), eglGetCurrentSurface(EGL_READ),
+                eglGetCurrentContext()};
+    if (restore_.context == context_.handle()) restore_.context = EGL_NO_CONTEXT;  // it dies with us
+    try {
+        context_.ensureCurrent();
+    } catch (const GlContextError&) {
+        // Ours cannot be made current: release the thread's context, so that the
+        // deletes below are no-ops rather than deletes of another context's
+        // names; destroying our context frees our objects anyway.
+        eglMakeCurrent(context_.display().handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+}
+
+Renderer::RestoreCurrent::~RestoreCurrent() {
+    // By now the renderer's own context is destroyed (and was released first).
+    if (context != EGL_NO_CONTEXT && eglGetCurrentContext() != context)
+        eglMakeCurrent(display, draw, read, context);
 }
 
 void Renderer::validate(const FrameSpec& frame) const {
@@ -79,7 +99,7 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     out.drawMs = millisecondsSince(start);
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)
-        target.readPixels(out.floatPixels);
+        target.readPixels(out.floatPixels, out.unclampedPixels);
     else
         target.readPixels(out.image);
     out.readbackMs = millisecondsSince(readStart);

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/frame_spec.h"
@@ -26,7 +27,8 @@ struct RenderError : std::invalid_argument {
 
 struct RenderedFrame {
     Image image;                     // RGBA8 (empty for a float frame)
-    std::vector<float> floatPixels;  // RGBA32F, rows top to bottom, when FrameSpec::floatColor
+    std::vector<float> floatPixels;      // RGBA32F, rows top to bottom, when FrameSpec::floatColor
+    std::vector<float> unclampedPixels;  // the same before the shader's clamp: NaN and Inf show here
     double drawMs = 0.0;      // clear + draw + resolve, until the GPU finished
     double readbackMs = 0.0;  // glReadPixels + flip
 };
@@ -35,7 +37,14 @@ class Renderer {
 public:
     // Makes its own context current on the calling thread, which must be the
     // only thread that uses it; compiles, uploads and renders one warm-up frame.
-    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh);
+    // `testShaderDefines`: tests only, see ShadingProgram.
+    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines = {});
+    // Makes its own context current before its GL objects are deleted (GL
+    // deletes names on whatever context is current: another renderer's, else),
+    // then gives the thread back the context that was current before.
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
 
     // `reuse`: a spent frame's image, whose buffer the readback fills if the size matches.
     RenderedFrame render(const FrameSpec& frame, Image reuse = {});
@@ -48,6 +57,15 @@ private:
     void validate(const FrameSpec& frame) const;
     OffscreenTarget& targetFor(const FrameSpec& frame);
 
+    // The context current when destruction began; restored last, after
+    // context_ is gone (declared first, so destroyed last).
+    struct RestoreCurrent {
+        EGLDisplay display = EGL_NO_DISPLAY;
+        EGLSurface draw = EGL_NO_SURFACE, read = EGL_NO_SURFACE;
+        EGLContext context = EGL_NO_CONTEXT;
+        ~RestoreCurrent();
+    };
+    RestoreCurrent restore_;
     EglContext context_;
     ShadingProgram phong_, gouraud_;
     GpuScene scene_;

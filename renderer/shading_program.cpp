@@ -9,17 +9,22 @@ namespace {
 
 constexpr std::string_view kIncludeLine = "#pragma include \"lighting.glsl\"";
 
-gl::Program build(Shading shading) {
-    const bool phong = shading == Shading::Phong;
-    const std::string name(shadingString(shading));
-    const auto vertex = gl::compileShader(
-        GL_VERTEX_SHADER, expandIncludes(phong ? shaders::phong_vert : shaders::gouraud_vert), name + ".vert");
-    const auto fragment = gl::compileShader(
-        GL_FRAGMENT_SHADER, expandIncludes(phong ? shaders::phong_frag : shaders::gouraud_frag), name + ".frag");
+gl::Program build(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource) {
+    const auto vertex = gl::compileShader(GL_VERTEX_SHADER, expandIncludes(vertexSource), name + ".vert");
+    const auto fragment = gl::compileShader(GL_FRAGMENT_SHADER, expandIncludes(fragmentSource), name + ".frag");
     return gl::linkProgram(vertex, fragment, name + " program",
                            {{kPositionAttribute, "a_position"},
                             {kNormalAttribute, "a_normal"},
                             {kTexCoordAttribute, "a_texCoord"}});
+}
+
+// Puts `defines` after the #version line (which must stay the first line).
+std::string withDefines(std::string_view source, std::string_view defines) {
+    std::string out(source);
+    if (defines.empty()) return out;
+    const auto eol = out.find('\n');
+    out.insert(eol == std::string::npos ? out.size() : eol + 1, defines);
+    return out;
 }
 
 void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(v.x), float(v.y), float(v.z)); }
@@ -33,9 +38,22 @@ std::string expandIncludes(std::string_view source) {
     return out;
 }
 
-ShadingProgram::ShadingProgram(Shading shading) : program_(build(shading)) {
+ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines)
+    : ShadingProgram(std::string(shadingString(shading)),
+                     withDefines(shading == Shading::Phong ? shaders::phong_vert : shaders::gouraud_vert, testDefines),
+                     withDefines(shading == Shading::Phong ? shaders::phong_frag : shaders::gouraud_frag, testDefines)) {}
+
+ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource)
+    : program_(build(name, vertexSource, fragmentSource)) {
     const GLuint id = program_.id();
-    auto location = [id](const char* name) { return glGetUniformLocation(id, name); };
+    // glGetUniformLocation gives -1 for a uniform the program lacks, and
+    // glUniform* on -1 is a silent no-op: collect them and refuse the program.
+    std::string missing;
+    auto location = [id, &missing](const char* uniform) {
+        const GLint at = glGetUniformLocation(id, uniform);
+        if (at == -1) missing += (missing.empty() ? "" : ", ") + std::string(uniform);
+        return at;
+    };
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
     normalMatrix_ = location("u_normalMatrix");
@@ -48,6 +66,9 @@ ShadingProgram::ShadingProgram(Shading shading) : program_(build(shading)) {
     materialDiffuse_ = location("u_materialDiffuse");
     materialSpecular_ = location("u_materialSpecular");
     shininess_ = location("u_shininess");
+    if (!missing.empty())
+        throw gl::GlError("ShadingProgram: the " + name + " program has no active uniform " + missing +
+                          ", which the renderer sets; declare and use it in the shader (GLSL drops unused uniforms)");
 }
 
 void ShadingProgram::use(const FrameSpec& frame) const {

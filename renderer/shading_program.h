@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "model/frame_spec.h"
 #include "gl_objects.h"
@@ -17,7 +18,13 @@ std::string expandIncludes(std::string_view source);
 
 class ShadingProgram {
 public:
-    explicit ShadingProgram(Shading shading);
+    // `testDefines`: lines such as "#define GLSERVE_TEST_NO_ZERO_VECTOR_GUARD\n"
+    // put after #version; tests only (they switch a guard off), empty in the service.
+    explicit ShadingProgram(Shading shading, std::string_view testDefines = {});
+    // From sources (the #pragma include expanded); `name` goes into every error.
+    // Throws GlError if the linked program lacks a uniform that use() sets: a
+    // renamed or optimized-out uniform would otherwise be silently left unset.
+    ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource);
 
     // Binds the program and sets every uniform of the frame.
     void use(const FrameSpec& frame) const;

@@ -8,10 +8,13 @@ in vec3 v_colorFront;
 in vec3 v_colorBack;
 in vec2 v_texCoord;
 
-out vec4 o_color;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec4 o_unclamped;  // float frames only, as in phong.frag
 
 void main() {
     vec3 light = gl_FrontFacing ? v_colorFront : v_colorBack;
     vec4 texel = texture(u_texture, v_texCoord);
-    o_color = vec4(clamp(texel.rgb * light, 0.0, 1.0), 1.0);
+    vec3 lit = texel.rgb * light;
+    o_unclamped = vec4(lit, 1.0);
+    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

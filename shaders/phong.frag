@@ -11,16 +11,25 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_texCoord;
 
-out vec4 o_color;
+layout(location = 0) out vec4 o_color;
+// Float frames (tests) also store the color before the clamp, so that a NaN or
+// an Inf the lighting made is seen, not hidden by clamp(); 8-bit frames have
+// no buffer at location 1 and GL discards it.
+layout(location = 1) out vec4 o_unclamped;
 
 void main() {
-    // Where opposite vertex normals interpolate to zero, fall back to the
-    // face's own normal, turned towards the eye.
+    // The face's own normal, turned towards the eye: the fallback where
+    // opposite vertex normals interpolate to zero.
     vec3 face = cross(dFdx(v_position), dFdy(v_position));
     face = safeNormalize(dot(face, v_position) > 0.0 ? -face : face, vec3(0.0, 0.0, 1.0));
-    vec3 n = safeNormalize(v_normal, face);
-    // The house has no floor: seen from inside, a wall is lit from its inner side.
-    if (!gl_FrontFacing) n = -n;
+    // The house has no floor: seen from inside, a wall is lit from its inner
+    // side. Only the interpolated normal is turned: the fallback already faces
+    // the eye, and turning it again would light the fragment from behind.
+    vec3 n = gl_FrontFacing ? v_normal : -v_normal;
+    n = safeNormalize(n, face);
     vec4 texel = texture(u_texture, v_texCoord);
-    o_color = vec4(clamp(texel.rgb * phongLighting(v_position, n), 0.0, 1.0), 1.0);
+    vec3 lit = texel.rgb * phongLighting(v_position, n);
+    o_unclamped = vec4(lit, 1.0);
+    // Ambient + diffuse + specular exceeds 1 at a highlight: clamp before 8 bits.
+    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

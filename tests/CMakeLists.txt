@@ -23,6 +23,7 @@ glserve_test(unit_tests
   unit/png_codec_test.cpp)
 
 glserve_test(gl_tests
+  gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/reference_gl_test.cpp
   gl/render_gl_test.cpp)

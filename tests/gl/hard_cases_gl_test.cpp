@@ -1,5 +1,6 @@
-// Numerical hard cases: each frame is rendered to a float target and must be
-// finite everywhere, then rendered to 8 bits and must match the CPU reference.
+// Numerical hard cases: each frame is rendered to a float target whose color
+// before the shader's clamp must be finite everywhere, then rendered to 8 bits
+// and must match the CPU reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,9 +48,14 @@ protected:
     static void expectFiniteAndMatching(Renderer& renderer, const Mesh& mesh, FrameSpec f, bool modelVisible = true) {
         f.floatColor = true;
         const RenderedFrame floats = renderer.render(f);
-        std::size_t bad = 0;
-        for (float v : floats.floatPixels) bad += !std::isfinite(v) || v < 0.0f || v > 1.0f;
-        EXPECT_EQ(bad, 0u) << "non-finite or out-of-range channels in the float frame";
+        // Before the clamp, values above 1 are a highlight, legitimately; NaN,
+        // Inf or a negative color is a defect that clamp() would have hidden.
+        EXPECT_EQ(nonFinite(floats.unclampedPixels), 0u) << "non-finite channels in the float frame before the clamp";
+        std::size_t negative = 0, outOfRange = 0;
+        for (float v : floats.unclampedPixels) negative += v < 0.0f;
+        for (float v : floats.floatPixels) outOfRange += !(v >= 0.0f && v <= 1.0f);
+        EXPECT_EQ(negative, 0u) << "negative channels in the float frame before the clamp";
+        EXPECT_EQ(outOfRange, 0u) << "channels outside [0, 1] after the shader's clamp";
 
         f.floatColor = false;
         const Image image = renderer.render(f).image;
@@ -62,6 +68,12 @@ protected:
         if (modelVisible) {
             EXPECT_GT(e.interior.pixels + e.edge.pixels, 0u) << "the model is not in the frame at all";
         }
+    }
+
+    static std::size_t nonFinite(const std::vector<float>& values) {
+        std::size_t n = 0;
+        for (float v : values) n += !std::isfinite(v);
+        return n;
     }
 
     static FrameSpec untextured(FrameSpec f) {
@@ -91,6 +103,62 @@ TEST_F(HardCasesGLTest, ZeroNormalsThatBypassTheLoader) {
     const Mesh mesh = withNormals([](auto& v) { v[0].normal = v[2].normal = v[12].normal = glm::dvec3(0.0); });
     Renderer renderer(display_, mesh);
     expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, turned(20, 10))));
+}
+
+// One triangle in the plane z = 0, counter-clockwise seen from +z, whose
+// vertex normals are all zero: every fragment takes the face-normal fallback.
+Mesh zeroNormalTriangle() {
+    Mesh mesh;
+    mesh.vertices = {{{-1, -1, 0}, glm::dvec3(0.0), {0, 0}},
+                     {{1, -1, 0}, glm::dvec3(0.0), {1, 0}},
+                     {{0, 1, 0}, glm::dvec3(0.0), {0.5, 1}}};
+    mesh.indices = {0, 1, 2};
+    mesh.bounds = {{-1, -1, 0}, {1, 1, 0}};
+    return mesh;
+}
+
+TEST_F(HardCasesGLTest, TheFallbackNormalFacesTheViewerFromEitherSide) {
+    // The fallback face normal is turned towards the eye; a back-facing
+    // fragment must not turn it away again (only ambient would remain).
+    const Mesh mesh = zeroNormalTriangle();
+    Renderer renderer(display_, mesh);
+    for (double yaw : {0.0, 180.0}) {
+        SCOPED_TRACE(yaw == 0.0 ? "from the front" : "from the back");
+        FrameSpec f = untextured(frameFor(mesh, turned(yaw, 0)));
+        f.material.specular = glm::dvec3(0.0);  // ambient + diffuse only: 0.2 + 0.4 N.L
+        expectFiniteAndMatching(renderer, mesh, f);
+        const Image image = renderer.render(f).image;
+        // At the center the light (eye space 0, 0, 2) is nearly head-on: N.L > 0.99.
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(64, 64)[c], (0.2 + 0.4 * 0.995) * 255, 2) << "channel " << c;
+    }
+}
+
+TEST_F(HardCasesGLTest, ZeroNormalsAreLitByTheirFaceUnderAnObliqueLight) {
+    // Seen at an angle, with the light off to one side, the face's normal and
+    // any fixed fallback (the eye's +Z) give different N.L everywhere.
+    const Mesh mesh = zeroNormalTriangle();
+    Renderer renderer(display_, mesh);
+    for (double yaw : {50.0, -50.0, 130.0}) {
+        SCOPED_TRACE("yaw " + std::to_string(yaw));
+        FrameSpec f = untextured(frameFor(mesh, turned(yaw, 0)));
+        f.light.position = glm::dvec3(6.0, 1.0, -3.0);
+        expectFiniteAndMatching(renderer, mesh, f);
+    }
+}
+
+TEST_F(HardCasesGLTest, WithThePowGuardOffTheFloatFrameShowsTheNaN) {
+    // The finiteness check can fire: the same shaders with specularWeight's
+    // guards compiled out (a test-only define) compute pow(R.V, 0.5), undefined
+    // in GLSL for R.V < 0 (NaN on llvmpipe), where N.L > 0: the left half of
+    // the front face under a light grazing it from the right.
+    const Mesh& mesh = builtinHouse();
+    Renderer unguarded(display_, mesh, "#define GLSERVE_TEST_NO_POW_GUARD\n");
+    FrameSpec f = untextured(frameFor(mesh, View{}));
+    f.light.position = glm::dvec3(10.0, 0.0, -5.5);
+    f.material.shininess = 0.5;
+    f.floatColor = true;
+    EXPECT_EQ(nonFinite(house_->render(f).unclampedPixels), 0u);
+    EXPECT_GT(nonFinite(unguarded.render(f).unclampedPixels), 100u) << "the NaN did not reach the float frame";
 }
 
 TEST_F(HardCasesGLTest, NonUnitNormals) {
@@ -163,6 +231,17 @@ TEST_F(HardCasesGLTest, LightBehindAFaceLeaksNoHighlight) {
     expectFiniteAndMatching(*house_, builtinHouse(), f);
     const Image image = house_->render(f).image;
     // Only ambient reaches the front face: 0.2 * 255 = 51.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(64, 64)[c], 51, 1);
+}
+
+TEST_F(HardCasesGLTest, LightBehindAFaceLeaksNoHighlightAtShininessZero) {
+    // Shininess 0 makes the specular weight 1 wherever it applies: a specular
+    // term outside the N.L > 0 branch would turn the unlit face white.
+    FrameSpec f = untextured(frameFor(builtinHouse(), View{}, 128, 128));
+    f.light.position = glm::dvec3(0.0, 0.0, -7.0);
+    f.material.shininess = 0.0;
+    expectFiniteAndMatching(*house_, builtinHouse(), f);
+    const Image image = house_->render(f).image;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(64, 64)[c], 51, 1);
 }
 
