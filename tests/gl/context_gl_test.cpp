@@ -27,7 +27,11 @@ TEST(ContextGLTest, DroppingOneOpenedDisplayLeavesTheOtherWorking) {
     auto second = EglDisplay::open(EglPlatform::Auto);
     EXPECT_EQ(first->handle(), second->handle());
     second.reset();
-    EXPECT_EQ(early.render(houseFrame()).image, expected);
+    // Released, so that the render must make it current again on the display.
+    eglMakeCurrent(first->handle(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    RenderedFrame again;
+    ASSERT_NO_THROW(again = early.render(houseFrame()));
+    EXPECT_EQ(again.image, expected);
     first.reset();  // `early` still holds the display
 
     auto third = EglDisplay::open(EglPlatform::Auto);
