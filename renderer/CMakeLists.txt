@@ -1,7 +1,11 @@
 # renderer: GL only: the EGL context, GL object owners, render targets, shading
 # programs, the uploaded scene, Renderer.
+# scripts/shader-mutants.sh points this at a mutated copy in its own build
+# folder; everyone else embeds shaders/ itself.
+set(GLSERVE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders" CACHE PATH "Folder the embedded shaders are read from")
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h" glserve::shaders
-  shaders/lighting.glsl shaders/phong.vert shaders/phong.frag shaders/gouraud.vert shaders/gouraud.frag)
+  "${GLSERVE_SHADER_DIR}/lighting.glsl" "${GLSERVE_SHADER_DIR}/phong.vert" "${GLSERVE_SHADER_DIR}/phong.frag"
+  "${GLSERVE_SHADER_DIR}/gouraud.vert" "${GLSERVE_SHADER_DIR}/gouraud.frag")
 
 add_library(renderer
   gl_context.cpp

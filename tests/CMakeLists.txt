@@ -6,9 +6,14 @@ include(GoogleTest)
 set(GLSERVE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(GLSERVE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 
+# glserve_test(<name> <source>... [LINK <library>...]): LINK defaults to server and reference.
 function(glserve_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE server reference GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LINK")
+  if(NOT arg_LINK)
+    set(arg_LINK server reference)
+  endif()
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
     GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"
@@ -22,11 +27,13 @@ glserve_test(unit_tests
   unit/mesh_test.cpp
   unit/png_codec_test.cpp)
 
+# No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/reference_gl_test.cpp
-  gl/render_gl_test.cpp)
+  gl/render_gl_test.cpp
+  LINK renderer reference codec)
 
 add_test(NAME cli.help COMMAND glserve --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
