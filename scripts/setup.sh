@@ -22,7 +22,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  curl
+  curl ca-certificates
 )
 if ((browser)); then
   packages+=(chromium)
@@ -49,9 +49,28 @@ if ((${#missing[@]})); then
   fi
 fi
 
-if ((browser)) && [ ! -d tests/browser/node_modules/playwright-core ]; then
-  echo "setup: installing playwright-core for the browser tests (npm)"
-  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+if ((browser)); then
+  # playwright-core is pinned (tests/browser/package-lock.json, the same in
+  # bench/peer) to a version whose `engines` accept Debian 12's nodejs (18.x).
+  # Check node against the pin before npm or the test fails obscurely.
+  read -r pw_version pw_node < <(node -e '
+    const p = require("./tests/browser/package-lock.json").packages["node_modules/playwright-core"];
+    console.log(p.version, (p.engines && p.engines.node) || "");')
+  node_version="$(node --version)"; node_version="${node_version#v}"
+  case "$pw_node" in
+    ">="[0-9]*)
+      need="${pw_node#>=}"
+      if [ "$(printf '%s\n%s\n' "$need" "$node_version" | sort -V | head -n1)" != "$need" ]; then
+        echo "setup: node $node_version is too old for playwright-core $pw_version (needs $pw_node): apt-get install nodejs from Debian 12 or newer" >&2
+        exit 1
+      fi ;;
+    *) echo "setup: warning: cannot check node $node_version against playwright-core $pw_version's engines \"$pw_node\"" >&2 ;;
+  esac
+  installed="$(node -p 'require("./tests/browser/node_modules/playwright-core/package.json").version' 2>/dev/null || true)"
+  if [ "$installed" != "$pw_version" ]; then
+    echo "setup: installing playwright-core $pw_version for the browser tests (npm ci${installed:+, replacing $installed})"
+    (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+  fi
 fi
 
 cmake --preset "$preset" >/dev/null
