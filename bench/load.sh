@@ -14,7 +14,12 @@ scripts/setup.sh --preset release --with-browser >/dev/null
 need=()
 command -v wrk >/dev/null || need+=(wrk)
 if ((${#need[@]})); then apt-get install -y -q --no-install-recommends "${need[@]}" >/dev/null; fi
-[ -d bench/peer/node_modules/three ] || (cd bench/peer && npm ci --no-audit --no-fund --loglevel=error)
+# npm ci when bench/peer/node_modules is missing or is not the locked playwright-core (it is pinned).
+want="$(node -p "require('./bench/peer/package-lock.json').packages['node_modules/playwright-core'].version")"
+have="$(node -p "require('./bench/peer/node_modules/playwright-core/package.json').version" 2>/dev/null || true)"
+if [ ! -d bench/peer/node_modules/three ] || [ "$have" != "$want" ]; then
+  (cd bench/peer && npm ci --no-audit --no-fund --loglevel=error)
+fi
 
 bin=build/release/glserve
 out=bench/results
