@@ -46,7 +46,8 @@ glserve_test(gl_tests
 
 # The independent ray cast takes the server's request path (JSON -> view -> frame spec).
 glserve_test(raycast_gl_tests
-  gl/independent_raycast_gl_test.cpp)
+  gl/independent_raycast_gl_test.cpp
+  support/image_expect.cpp)
 
 add_test(NAME cli.help COMMAND glserve --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
