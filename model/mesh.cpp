@@ -125,6 +125,26 @@ Bounds computeBounds(const std::vector<Vertex>& vertices) {
 
 }  // namespace
 
+std::uint64_t meshContentHash(const Mesh& mesh) {
+    std::uint64_t hash = 0xcbf29ce484222325ull;
+    auto bytes = [&hash](const void* data, std::size_t length) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < length; ++i) {
+            hash ^= p[i];
+            hash *= 0x100000001b3ull;
+        }
+    };
+    // Field by field, not the struct: padding bytes would make equal meshes differ.
+    for (const Vertex& v : mesh.vertices) {
+        for (double c : {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z, v.texCoord.x, v.texCoord.y})
+            bytes(&c, sizeof c);
+    }
+    const std::uint64_t count = mesh.indices.size();
+    bytes(&count, sizeof count);  // so that where the vertices end is part of the hash
+    bytes(mesh.indices.data(), mesh.indices.size() * sizeof mesh.indices[0]);
+    return hash;
+}
+
 Mesh parseMesh(std::string_view text) {
     json root;
     try {
@@ -164,6 +184,7 @@ Mesh parseMesh(std::string_view text) {
     rejectDegenerateTriangles(mesh);
     repairZeroNormals(mesh);
     reportFlippedNormals(mesh);
+    mesh.contentHash = meshContentHash(mesh);
     return mesh;
 }
 

@@ -30,7 +30,13 @@ struct Mesh {
     std::vector<std::uint16_t> indices;  // triangles, counter-clockwise seen from outside
     Bounds bounds;
     std::vector<std::string> warnings;   // what the loader repaired or noticed, for the log
+    // 64-bit FNV-1a over the loaded positions, normals, texture coordinates
+    // and indices (after repairs): two files that render alike hash alike.
+    std::uint64_t contentHash = 0;
 };
+
+// The content hash of `mesh` as it is now (parseMesh stores it in Mesh::contentHash).
+std::uint64_t meshContentHash(const Mesh& mesh);
 
 // A mesh file that cannot be used; the message names the field and index.
 struct MeshError : std::runtime_error {

@@ -34,10 +34,11 @@ constexpr long long kFormatVersion = 1;  // bump when the renderer's output chan
 
 }  // namespace
 
-std::string frameETag(const RenderRequest& r, const View& view, std::string_view rendererIdentity) {
+std::string frameETag(const RenderRequest& r, const View& view, std::string_view rendererIdentity, std::uint64_t modelHash) {
     Hasher h;
     h.integer(kFormatVersion);
     h.bytes(rendererIdentity.data(), rendererIdentity.size());
+    h.bytes(&modelHash, sizeof modelHash);
     h.integer(r.width);
     h.integer(r.height);
     for (double q : {view.orientation.w, view.orientation.x, view.orientation.y, view.orientation.z, view.distance,

@@ -260,7 +260,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     const View view = resultingView(parsed, mesh_.bounds);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
-    const std::string etag = frameETag(parsed, view, rendererIdentity_);
+    const std::string etag = frameETag(parsed, view, rendererIdentity_, mesh_.contentHash);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {

@@ -50,6 +50,8 @@ int runServeCommand(const ServeCommand& command) {
 
     HttpService service(command, mesh, pool);
     const int port = service.bind();
+    // Parseable: with --port 0 this is how a supervisor or a test learns the port.
+    logInfo("listening on " + command.host + " port " + std::to_string(port));
     if (!command.authToken.empty()) logInfo("/render and /metrics require a bearer token");
     if (command.host != "127.0.0.1" && command.host != "localhost" && command.authToken.empty())
         logWarning("listening on " + command.host + " without --auth-token: anyone who reaches it can render");

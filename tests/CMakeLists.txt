@@ -38,9 +38,11 @@ set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertex
 glserve_test(http_tests
   integration/hostile_test.cpp
   integration/http_test.cpp
+  integration/issue9_test.cpp
   integration/server_process.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)
+target_compile_definitions(http_tests PRIVATE GLSERVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(http_tests glserve)
 
 # The viewer in Debian's Chromium, WebGL off (./test installs chromium and playwright-core).

@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -17,38 +19,55 @@
 
 namespace glserve::testing {
 
-int freeLoopbackPort() {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = 0;
-    ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    socklen_t length = sizeof address;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-    ::close(fd);
-    return ntohs(address.sin_port);
+namespace {
+
+// A log file per server started by this test process.
+std::string nextLogPath() {
+    static std::atomic<int> started{0};
+    return std::string(GLSERVE_TEST_OUTPUT_DIR) + "/server-" + std::to_string(::getpid()) + "-" + std::to_string(++started) +
+           ".log";
 }
 
-ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::string> environment) {
-    port_ = freeLoopbackPort();
-    logPath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/server-" + std::to_string(port_) + ".log";
-    std::vector<std::string> args = {GLSERVE_BINARY, "serve", "--port", std::to_string(port_)};
-    args.insert(args.end(), flags.begin(), flags.end());
-    ::mkdir(GLSERVE_TEST_OUTPUT_DIR, 0755);
+}  // namespace
 
-    pid_ = ::fork();
-    if (pid_ == 0) {
-        const int log = ::open(logPath_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<std::string>& environment,
+                 const std::string& logPath) {
+    std::vector<std::string> args = {GLSERVE_BINARY};
+    args.insert(args.end(), arguments.begin(), arguments.end());
+    std::vector<std::string> env = environment;
+    ::mkdir(GLSERVE_TEST_OUTPUT_DIR, 0755);
+    const int pid = ::fork();
+    if (pid == 0) {
+        const int log = ::open(logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         ::dup2(log, STDERR_FILENO);
         ::dup2(log, STDOUT_FILENO);
-        for (auto& e : environment) ::putenv(e.data());
+        for (auto& e : env) ::putenv(e.data());
         std::vector<char*> argv;
         for (auto& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
         ::execv(argv[0], argv.data());
         ::_exit(127);
     }
+    return pid;
+}
+
+int portFromLog(const std::string& log) {
+    // The server's "listening on HOST port N" line, written once the socket is bound.
+    const std::string marker = " port ";
+    const auto line = log.find("listening on ");
+    if (line == std::string::npos) return 0;
+    const auto at = log.find(marker, line);
+    const auto end = log.find('\n', line);
+    if (at == std::string::npos || (end != std::string::npos && at > end)) return 0;
+    return std::atoi(log.c_str() + at + marker.size());
+}
+
+ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::string> environment) {
+    // Port 0: the server binds a free port itself, so no other process can take it in between.
+    logPath_ = nextLogPath();
+    std::vector<std::string> args = {"serve", "--port", "0"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    pid_ = spawnGlserve(args, environment, logPath_);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (std::chrono::steady_clock::now() < deadline) {
         int status = 0;
@@ -56,10 +75,11 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
             pid_ = -1;
             throw std::runtime_error("glserve exited during start-up:\n" + log());
         }
-        httplib::Client probe = client();
-        probe.set_connection_timeout(0, 200000);
-        if (auto res = probe.Get("/healthz"); res && res->status == 200) {
-            if (log().find("serving http://") != std::string::npos) return;
+        if (port_ == 0) port_ = portFromLog(log());
+        if (port_ != 0) {
+            httplib::Client probe = client();
+            probe.set_connection_timeout(0, 200000);
+            if (auto res = probe.Get("/healthz"); res && res->status == 200) return;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

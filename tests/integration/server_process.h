@@ -1,4 +1,4 @@
-// Starts the real `glserve serve` on a free loopback port for a test, and stops it (SIGTERM) after.
+// Starts the real `glserve serve` on a port it binds itself (--port 0) for a test, and stops it (SIGTERM) after.
 #pragma once
 
 #include <string>
@@ -10,7 +10,7 @@ namespace glserve::testing {
 
 class ServerProcess {
 public:
-    // Starts glserve with `flags` (after `serve --port N`) and extra NAME=VALUE
+    // Starts glserve with `flags` (after `serve --port 0`) and extra NAME=VALUE
     // `environment`, and waits until /healthz answers.
     explicit ServerProcess(std::vector<std::string> flags = {}, std::vector<std::string> environment = {});
     ~ServerProcess();
@@ -33,7 +33,10 @@ private:
     std::string logPath_;
 };
 
-// A port that was free a moment ago.
-int freeLoopbackPort();
+// Starts GLSERVE_BINARY with `arguments`, stdout and stderr into `logPath`; returns its pid.
+int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<std::string>& environment,
+                 const std::string& logPath);
+// The port of the server's "listening on HOST port N" log line; 0 before that line.
+int portFromLog(const std::string& log);
 
 }  // namespace glserve::testing

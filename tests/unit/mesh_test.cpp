@@ -62,6 +62,19 @@ TEST(Mesh, AcceptsAValidTriangle) {
     EXPECT_TRUE(mesh.warnings.empty());
 }
 
+TEST(Mesh, TheContentHashFollowsTheGeometry) {
+    const Mesh a = parseMesh(kTriangle);
+    EXPECT_NE(a.contentHash, 0u);
+    EXPECT_EQ(a.contentHash, parseMesh(kTriangle).contentHash);
+    const Mesh moved = parseMesh(R"({"vertexPositions":[0,0,0, 1,0,0, 0,2,0],
+      "vertexNormals":[0,0,1, 0,0,1, 0,0,1], "vertexTextureCoords":[0,0, 1,0, 0,1], "indices":[0,1,2]})");
+    EXPECT_NE(moved.contentHash, a.contentHash);
+    const Mesh retextured = parseMesh(R"({"vertexPositions":[0,0,0, 1,0,0, 0,1,0],
+      "vertexNormals":[0,0,1, 0,0,1, 0,0,1], "vertexTextureCoords":[0,0, 1,0, 0,0.5], "indices":[0,1,2]})");
+    EXPECT_NE(retextured.contentHash, a.contentHash);
+    EXPECT_EQ(builtinHouse().contentHash, meshContentHash(builtinHouse()));
+}
+
 TEST(Mesh, NamesEachStructuralError) {
     EXPECT_NE(expectMeshError("[1,2]").find("must be a JSON object"), std::string::npos);
     EXPECT_NE(expectMeshError("{").find("not valid JSON"), std::string::npos);

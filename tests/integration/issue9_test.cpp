@@ -1,0 +1,247 @@
+// Issue 9 against the real server: the mesh in the ETag, the resolve stage, bounded encoding,
+// 500s without internal text, an early SIGTERM, and the HTTP framing cases on raw sockets.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <future>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "codec/png_codec.h"
+#include "server_process.h"
+
+namespace glserve {
+namespace {
+
+using nlohmann::json;
+using testing::ServerProcess;
+using Clock = std::chrono::steady_clock;
+
+std::string describe(const httplib::Result& res) {
+    if (!res) return "no response: " + httplib::to_string(res.error());
+    return std::to_string(res->status) + " " + res->body.substr(0, 300);
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+    const std::string path = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string etagOf(ServerProcess& server) {
+    const auto res = server.client().Get("/render?width=32&height=32&msaa=0");
+    EXPECT_TRUE(res && res->status == 200) << describe(res);
+    return res ? res->get_header_value("ETag") : "";
+}
+
+TEST(Issue9ETag, TheMeshIsPartOfTheETag) {
+    const std::string house = writeFile("house-copy.json", readFile(GLSERVE_SOURCE_DIR "/assets/house.json"));
+    const std::string triangle = writeFile("triangle.json", R"({"vertexPositions":[0,0,0, 1,0,0, 0,1,0],
+        "vertexNormals":[0,0,1, 0,0,1, 0,0,1], "vertexTextureCoords":[0,0, 1,0, 0,1], "indices":[0,1,2]})");
+    ServerProcess builtin;
+    ServerProcess sameMesh({"--mesh", house});
+    ServerProcess otherMesh({"--mesh", triangle});
+    const std::string a = etagOf(builtin), b = etagOf(sameMesh), c = etagOf(otherMesh);
+    EXPECT_EQ(a, b) << "the built-in house and a copy of its file are the same content";
+    EXPECT_NE(a, c) << "a different mesh renders different bytes, so its ETag must differ";
+}
+
+TEST(Issue9Timing, DISABLED_ResolveIsItsOwnStage) {
+    ServerProcess server;
+    auto client = server.client();
+    const auto res = client.Post("/render", R"({"width": 128, "height": 128, "msaa": 4})", "application/json");
+    ASSERT_TRUE(res && res->status == 200) << describe(res);
+    const std::string timing = res->get_header_value("Server-Timing");
+    EXPECT_NE(timing.find("resolve;dur="), std::string::npos) << timing;
+    std::string body;
+    for (int i = 0; i < 100 && body.find("stage=\"resolve\"") == std::string::npos; ++i) {
+        if (i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        const auto metrics = client.Get("/metrics");
+        ASSERT_TRUE(metrics);
+        body = metrics->body;
+    }
+    EXPECT_NE(body.find("glserve_stage_seconds_count{stage=\"resolve\"} 1"), std::string::npos) << body;
+}
+
+TEST(Issue9Encoding, DISABLED_ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
+    ServerProcess server({"--deadline-ms", "3000"});
+    const std::string expensive = R"({"width": 2048, "height": 2048, "msaa": 0, "png": {"level": 9, "filter": "all"}})";
+    std::vector<std::future<httplib::Result>> burst;
+    for (int i = 0; i < 24; ++i)
+        burst.push_back(std::async(std::launch::async, [&] {
+            auto client = server.client();
+            client.set_read_timeout(120, 0);
+            return client.Post("/render", expensive, "application/json");
+        }));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the burst is in flight
+    for (int i = 0; i < 3; ++i) {
+        const auto start = Clock::now();
+        const auto res = server.client().Post("/render", json{{"width", 256}, {"height", 256}, {"view", {{"yaw", i}}}}.dump(),
+                                              "application/json");
+        const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        ASSERT_TRUE(res && res->status == 200) << describe(res);
+        EXPECT_LT(seconds, 0.5) << "a normal request waited " << seconds << " s behind the expensive encodes";
+    }
+    int encoded = 0;
+    for (auto& f : burst) {
+        const auto res = f.get();
+        ASSERT_TRUE(res) << describe(res);
+        if (res->status == 200) {
+            ++encoded;
+            continue;
+        }
+        ASSERT_EQ(res->status, 503) << describe(res);
+        EXPECT_EQ(res->get_header_value("Retry-After"), "1");
+        EXPECT_NE(json::parse(res->body).value("error", "").find("retry"), std::string::npos) << res->body;
+    }
+    EXPECT_GT(encoded, 0);
+    EXPECT_EQ(server.terminate(), 0) << server.log();
+}
+
+TEST(Issue9Errors, DISABLED_A500NamesARequestIdNotTheInternalText) {
+    ServerProcess server({"--fault-every", "2"});
+    auto client = server.client();
+    const std::string request = R"({"width": 32, "height": 32})";
+    const auto ok = client.Post("/render", request, "application/json");
+    ASSERT_TRUE(ok && ok->status == 200) << describe(ok);
+    EXPECT_FALSE(ok->get_header_value("X-Request-Id").empty());
+    const auto failed = client.Post("/render", request, "application/json");
+    ASSERT_TRUE(failed) << describe(failed);
+    EXPECT_EQ(failed->status, 500);
+    EXPECT_EQ(failed->body.find("injected"), std::string::npos) << failed->body;
+    EXPECT_EQ(failed->body.find("GL context"), std::string::npos) << failed->body;
+    const json body = json::parse(failed->body);
+    EXPECT_EQ(body.value("error", ""), "internal error while rendering");
+    const std::string id = body.value("request_id", "");
+    ASSERT_FALSE(id.empty()) << failed->body;
+    EXPECT_EQ(failed->get_header_value("X-Request-Id"), id);
+    EXPECT_NE(ok->get_header_value("X-Request-Id"), id);
+    const std::string log = server.log();
+    const auto line = log.find(id);
+    ASSERT_NE(line, std::string::npos) << log;
+    EXPECT_NE(log.find("injected fault", line), std::string::npos) << "the log keeps the reason, with the id:\n" << log;
+    EXPECT_EQ(server.terminate(), 0);
+}
+
+TEST(Issue9Shutdown, DISABLED_ASigtermDuringStartUpExitsCleanly) {
+    const std::string logPath = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/early-sigterm.log";
+    const int pid = testing::spawnGlserve({"serve", "--port", "0"}, {}, logPath);
+    // The first log line comes once the handlers are installed, before the GL contexts are made.
+    const auto started = Clock::now();
+    while (readFile(logPath).empty() && Clock::now() - started < std::chrono::seconds(10))
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ::kill(pid, SIGTERM);
+    const auto signalled = Clock::now();
+    int status = 0;
+    bool exited = false;
+    while (!exited && Clock::now() - signalled < std::chrono::seconds(5)) {
+        exited = ::waitpid(pid, &status, WNOHANG) == pid;
+        if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!exited) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+    }
+    const std::string log = readFile(logPath);
+    ASSERT_TRUE(exited) << "still running 5 s after an early SIGTERM:\n" << log;
+    ASSERT_TRUE(WIFEXITED(status)) << log;
+    EXPECT_EQ(WEXITSTATUS(status), 0) << log;
+}
+
+// Raw sockets: what a client, a proxy, or a smuggler puts on the wire.
+int connectTo(int port) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+        ::close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+// Sends the bytes, then reads until the server closes or 3 s pass.
+std::string exchange(int port, const std::string& bytes) {
+    const int fd = connectTo(port);
+    if (fd < 0) return "";
+    timeval tv{3, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+    std::string reply;
+    char buffer[4096];
+    ssize_t n;
+    while ((n = ::recv(fd, buffer, sizeof buffer, 0)) > 0) reply.append(buffer, std::size_t(n));
+    ::close(fd);
+    return reply;
+}
+
+int statusOf(const std::string& reply) { return reply.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(reply.c_str() + 9) : 0; }
+
+class Issue9Wire : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { server_ = new ServerProcess({"--read-timeout-ms", "1000"}); }
+    static void TearDownTestSuite() {
+        EXPECT_EQ(server_->terminate(), 0) << server_->log();
+        delete server_;
+    }
+    static inline ServerProcess* server_ = nullptr;
+};
+
+TEST_F(Issue9Wire, DISABLED_ContentLengthWithChunkedIs400) {
+    const std::string reply = exchange(server_->port(),
+                                       "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: 4\r\nTransfer-Encoding: chunked\r\n\r\n"
+                                       "2\r\n{}\r\n0\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+    EXPECT_EQ(statusOf(reply), 400) << reply.substr(0, 300);
+    EXPECT_NE(reply.find("Transfer-Encoding"), std::string::npos) << reply.substr(0, 300);
+    EXPECT_EQ(reply.find("HTTP/1.1 200"), std::string::npos) << "nothing may be served after an ambiguous length";
+}
+
+TEST_F(Issue9Wire, DISABLED_ANegativeContentLengthIs400) {
+    const std::string reply = exchange(server_->port(), "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: -5\r\n\r\n{}");
+    EXPECT_EQ(statusOf(reply), 400) << reply.substr(0, 300);
+    EXPECT_NE(reply.find("Content-Length"), std::string::npos) << reply;
+}
+
+TEST_F(Issue9Wire, DISABLED_AHugeContentLengthIs413) {
+    const std::string reply =
+        exchange(server_->port(), "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999999999999\r\n\r\n{}");
+    EXPECT_EQ(statusOf(reply), 413) << reply.substr(0, 300);
+}
+
+TEST_F(Issue9Wire, DISABLED_PipelinedRequestsAreAnsweredInOrder) {
+    const std::string reply = exchange(server_->port(),
+                                       "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
+                                       "GET /no-such-page HTTP/1.1\r\nHost: x\r\n\r\n"
+                                       "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: 27\r\n\r\n{\"width\": 8, \"height\": 8}  "
+                                       "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    const auto first = reply.find("HTTP/1.1 200");
+    const auto second = reply.find("HTTP/1.1 404", first);
+    const auto third = reply.find("HTTP/1.1 200", second);
+    const auto fourth = reply.find("HTTP/1.1 200", third + 1);
+    ASSERT_NE(first, std::string::npos) << reply.substr(0, 400);
+    ASSERT_NE(second, std::string::npos) << "the second pipelined request was dropped:\n" << reply.substr(0, 400);
+    ASSERT_NE(third, std::string::npos) << reply.substr(0, 400);
+    EXPECT_NE(reply.find("image/png", second), std::string::npos);
+    EXPECT_NE(fourth, std::string::npos) << reply.substr(0, 400);
+}
+
+}  // namespace
+}  // namespace glserve
