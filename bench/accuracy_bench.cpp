@@ -290,7 +290,7 @@ int run(int argc, char** argv) {
                         for (int r = 0; r < o.reps; ++r) {
                             frame = renderer.render(f);
                             draw.push_back(frame.drawMs);
-                            readback.push_back(frame.readbackMs);
+                            readback.push_back(frame.resolveMs + frame.readbackMs);  // as measured before resolve had its own stage
                         }
                         for (int level : o.pngLevels) {
                             const auto t = std::chrono::steady_clock::now();

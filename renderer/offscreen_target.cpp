@@ -59,15 +59,15 @@ void OffscreenTarget::bindForDrawing() const {
     glViewport(0, 0, width_, height_);
 }
 
+void OffscreenTarget::resolve() const {
+    if (samples_ <= 1) return;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+}
+
 void OffscreenTarget::bindForReading() const {
-    GLuint source = drawFramebuffer_.id();
-    if (samples_ > 1) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
-        glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-        source = resolveFramebuffer_.id();
-    }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, samples_ > 1 ? resolveFramebuffer_.id() : drawFramebuffer_.id());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
 }
 

@@ -21,8 +21,11 @@ public:
 
     // Binds the framebuffer to draw into and sets the viewport.
     void bindForDrawing() const;
-    // Resolves MSAA if any and reads RGBA8 into `out` (bottom row first, as
-    // GL stores it; reusing its buffer when the size matches).
+    // With MSAA, blits the samples into the single-sample target that
+    // readPixels reads; without, nothing. Returns before the GPU finishes.
+    void resolve() const;
+    // Reads RGBA8 into `out` (bottom row first, as GL stores it; reusing its
+    // buffer when the size matches). Call resolve() first.
     void readPixels(Image& out) const;
     // Reads the RGBA32F target into `out` (4 floats a pixel), rows top to bottom.
     void readPixels(std::vector<float>& out) const;

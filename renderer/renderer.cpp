@@ -77,6 +77,12 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     RenderedFrame out;
     out.image = std::move(reuse);
     out.drawMs = millisecondsSince(start);
+    // Finished on its own, so that readback times glReadPixels alone: on
+    // llvmpipe the blit is most of an MSAA frame's cost beyond drawing.
+    const auto resolveStart = std::chrono::steady_clock::now();
+    target.resolve();
+    glFinish();
+    out.resolveMs = millisecondsSince(resolveStart);
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)
         target.readPixels(out.floatPixels);

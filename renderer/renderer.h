@@ -27,8 +27,9 @@ struct RenderError : std::invalid_argument {
 struct RenderedFrame {
     Image image;                     // RGBA8 (empty for a float frame)
     std::vector<float> floatPixels;  // RGBA32F, rows top to bottom, when FrameSpec::floatColor
-    double drawMs = 0.0;      // clear + draw + resolve, until the GPU finished
-    double readbackMs = 0.0;  // glReadPixels + flip
+    double drawMs = 0.0;      // clear + draw, until the GPU finished
+    double resolveMs = 0.0;   // the MSAA resolve blit, until the GPU finished (0 without MSAA)
+    double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
 };
 
 class Renderer {

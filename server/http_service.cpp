@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +45,17 @@ void sendError(httplib::Response& response, int status, const std::string& messa
     if (!field.empty()) body["field"] = field;
     // Replace, not throw: a message may quote the client's invalid UTF-8.
     response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+}
+
+constexpr const char* kRequestIdHeader = "X-Request-Id";
+
+// A 500 tells the client only that it happened and which request it was; the
+// reason, which may name internals, goes to the log under the same id.
+void sendInternalError(httplib::Response& response, const std::string& requestId, std::string_view reason) {
+    logError("request " + requestId + ": " + std::string(reason));
+    response.status = 500;
+    const json body = {{"error", "internal error while rendering"}, {"request_id", requestId}};
+    response.set_content(body.dump(), "application/json");
 }
 
 // The route label for metrics: the known paths, and one bucket for the rest,
@@ -87,10 +99,10 @@ std::string accessLogLine(const httplib::Request& request, const httplib::Respon
     return line.str();
 }
 
-std::string serverTiming(double queueMs, double renderMs, double readbackMs, double encodeMs) {
-    char text[160];
-    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f", queueMs,
-                  renderMs, readbackMs, encodeMs);
+std::string serverTiming(double queueMs, const RenderedFrame& frame, double encodeMs) {
+    char text[200];
+    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
+                  queueMs, frame.drawMs, frame.resolveMs, frame.readbackMs, encodeMs);
     return text;
 }
 
@@ -101,6 +113,7 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
       mesh_(mesh),
       pool_(pool),
+      requestIdPrefix_(std::random_device{}()),
       server_(std::make_unique<BacklogServer>()) {
     // A connection holds a pool thread for its whole life (keep-alive
     // included), so size the pool for idle browser tabs and slow clients on
@@ -135,13 +148,20 @@ void HttpService::serve() { server_->listen_after_bind(); }
 
 void HttpService::stop() { server_->stop(); }
 
-bool HttpService::screen(const httplib::Request& request, httplib::Response& response) const {
+std::string HttpService::nextRequestId() {
+    char text[32];
+    std::snprintf(text, sizeof text, "%08x-%llu", requestIdPrefix_, static_cast<unsigned long long>(++requestCount_));
+    return text;
+}
+
+bool HttpService::screen(const httplib::Request& request, httplib::Response& response) {
+    response.set_header(kRequestIdHeader, nextRequestId());
     const std::string origin = request.get_header_value("Origin");
     const bool allowedOrigin = !options_.corsOrigin.empty() && origin == options_.corsOrigin;
     if (allowedOrigin) {
         response.set_header("Access-Control-Allow-Origin", origin);
         response.set_header("Vary", "Origin");
-        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag");
+        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id");
     }
     if (request.method == "OPTIONS") {
         if (!allowedOrigin) {
@@ -210,7 +230,7 @@ void HttpService::installRoutes() {
         else if (response.status == 413) sendError(response, 413, "request body over the 64 KiB limit");
         else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
     });
-    s.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
+    s.set_exception_handler([this](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
         std::string what = "unknown error";
         try {
             std::rethrow_exception(error);
@@ -218,8 +238,12 @@ void HttpService::installRoutes() {
             what = e.what();
         } catch (...) {
         }
-        logError("unhandled exception on " + request.method + " " + request.path + ": " + what);
-        sendError(response, 500, "internal error: " + what);
+        std::string id = response.get_header_value(kRequestIdHeader);
+        if (id.empty()) {
+            id = nextRequestId();
+            response.set_header(kRequestIdHeader, id);
+        }
+        sendInternalError(response, id, "unhandled exception on " + printable(request.method) + " " + printable(request.path) + ": " + what);
     });
     s.set_logger([this](const httplib::Request& request, const httplib::Response& response) {
         metrics_.countRequest(routeLabel(request.path), response.status);
@@ -279,7 +303,9 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
             response.set_header("Retry-After", "1");
             return sendError(response, 503, outcome.error);
         case RenderOutcome::Status::Invalid: return sendError(response, 400, outcome.error, outcome.field);
-        case RenderOutcome::Status::Failed: return sendError(response, 500, outcome.error);
+        case RenderOutcome::Status::Failed:
+            return sendInternalError(response, response.get_header_value(kRequestIdHeader), outcome.error);
+        case RenderOutcome::Status::Unavailable: return sendError(response, 503, outcome.error);
     }
 
     // Encoding runs here, on the HTTP thread: the GL worker is already drawing the next frame.
@@ -290,12 +316,13 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     metrics_.observe(Metrics::Stage::Queue, outcome.queueMs);
     metrics_.observe(Metrics::Stage::Render, outcome.frame.drawMs);
+    metrics_.observe(Metrics::Stage::Resolve, outcome.frame.resolveMs);
     metrics_.observe(Metrics::Stage::Readback, outcome.frame.readbackMs);
     metrics_.observe(Metrics::Stage::Encode, encodeMs);
     metrics_.observe(Metrics::Stage::Total, millisecondsSince(start));
     metrics_.countFrame();
 
-    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame.drawMs, outcome.frame.readbackMs, encodeMs));
+    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
     response.set_header("Cache-Control", "no-cache");  // keep it, but ask again (If-None-Match)
     response.set_content(std::move(png), "image/png");
 }

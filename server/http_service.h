@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -34,7 +35,10 @@ public:
 private:
     void installRoutes();
     // CORS headers, preflights, and the bearer token; true when it answered the request itself.
-    bool screen(const httplib::Request& request, httplib::Response& response) const;
+    // Also gives every routed answer its X-Request-Id.
+    bool screen(const httplib::Request& request, httplib::Response& response);
+    // Unique per process and, by its random prefix, across restarts and replicas.
+    std::string nextRequestId();
     void handleRender(const httplib::Request& request, httplib::Response& response);
     void handleHealth(httplib::Response& response) const;
 
@@ -43,6 +47,8 @@ private:
     const Mesh& mesh_;
     RenderPool& pool_;
     Metrics metrics_;
+    const unsigned requestIdPrefix_;
+    std::atomic<std::uint64_t> requestCount_{0};
     std::unique_ptr<BacklogServer> server_;
 };
 

@@ -5,7 +5,7 @@
 namespace glserve {
 namespace {
 
-constexpr const char* kStageNames[] = {"queue", "render", "readback", "encode", "total"};
+constexpr const char* kStageNames[] = {"queue", "render", "resolve", "readback", "encode", "total"};
 
 }  // namespace
 
@@ -39,7 +39,7 @@ std::string Metrics::render(std::size_t queueDepth, int queueCapacity, int worke
         << "# TYPE glserve_requests_total counter\n";
     for (const auto& [key, count] : requests_)
         out << "glserve_requests_total{route=\"" << key.first << "\",status=\"" << key.second << "\"} " << count << "\n";
-    out << "# HELP glserve_stage_seconds Time per render stage (queue, render, readback, encode, total).\n"
+    out << "# HELP glserve_stage_seconds Time per render stage (queue, render, resolve, readback, encode, total).\n"
         << "# TYPE glserve_stage_seconds histogram\n";
     for (std::size_t s = 0; s < stages_.size(); ++s) {
         const Histogram& h = stages_[s];

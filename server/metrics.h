@@ -12,7 +12,7 @@ namespace glserve {
 
 class Metrics {
 public:
-    enum class Stage { Queue, Render, Readback, Encode, Total };
+    enum class Stage { Queue, Render, Resolve, Readback, Encode, Total };
 
     void countRequest(const std::string& route, int status);
     void observe(Stage stage, double milliseconds);
@@ -31,7 +31,7 @@ private:
 
     mutable std::mutex mutex_;
     std::map<std::pair<std::string, int>, std::uint64_t> requests_;
-    std::array<Histogram, 5> stages_;
+    std::array<Histogram, 6> stages_;
     std::uint64_t frames_ = 0;
 };
 

@@ -16,13 +16,20 @@ RenderOutcome failure(std::string why) {
     return outcome;
 }
 
-std::future<RenderOutcome> failedNow(std::string why) {
-    std::promise<RenderOutcome> promise;
-    promise.set_value(failure(std::move(why)));
-    return promise.get_future();
+constexpr const char* kNoWorkers = "no GL worker is left: their contexts could not be rebuilt (see the server log); restart it";
+
+RenderOutcome noWorkers() {
+    RenderOutcome outcome;
+    outcome.status = RenderOutcome::Status::Unavailable;
+    outcome.error = kNoWorkers;
+    return outcome;
 }
 
-constexpr const char* kNoWorkers = "no GL worker is left: their contexts could not be rebuilt (see the server log); restart it";
+std::future<RenderOutcome> noWorkersNow() {
+    std::promise<RenderOutcome> promise;
+    promise.set_value(noWorkers());
+    return promise.get_future();
+}
 
 }  // namespace
 
@@ -46,7 +53,7 @@ RenderPool::~RenderPool() { shutdown(); }
 
 std::optional<std::future<RenderOutcome>> RenderPool::submit(const FrameSpec& frame, Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
-    if (alive_.load() == 0 && !stopping_) return failedNow(kNoWorkers);
+    if (alive_.load() == 0 && !stopping_) return noWorkersNow();
     if (stopping_ || queue_.size() >= static_cast<std::size_t>(capacity_)) return std::nullopt;
     Job& job = queue_.emplace_back(Job{frame, Clock::now(), deadline, {}});
     auto future = job.promise.get_future();
@@ -68,7 +75,7 @@ void RenderPool::shutdown() {
 void RenderPool::retire() {
     const std::lock_guard lock(mutex_);
     if (--alive_ > 0) return;
-    for (Job& job : queue_) job.promise.set_value(failure(kNoWorkers));
+    for (Job& job : queue_) job.promise.set_value(noWorkers());
     queue_.clear();
 }
 

@@ -21,10 +21,11 @@
 namespace glserve {
 
 struct RenderOutcome {
-    enum class Status { Rendered, Expired, Invalid, Failed };
+    // Unavailable: no worker is left to render (each context failed to be rebuilt).
+    enum class Status { Rendered, Expired, Invalid, Failed, Unavailable };
     Status status = Status::Failed;
     RenderedFrame frame;  // valid when Rendered
-    std::string error;    // why, when not Rendered
+    std::string error;    // why, when not Rendered (for Failed: internal, for the log only)
     std::string field;    // the frame field at fault, when Invalid
     double queueMs = 0.0; // time spent waiting for a worker
 };

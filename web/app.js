@@ -76,7 +76,7 @@
     const now = performance.now();
     state.frameTimes.push(now);
     while (state.frameTimes.length && now - state.frameTimes[0] > 1000) state.frameTimes.shift();
-    const server = ["queue", "render", "readback", "encode"].reduce((s, k) => s + (parts[k] || 0), 0);
+    const server = ["queue", "render", "resolve", "readback", "encode"].reduce((s, k) => s + (parts[k] || 0), 0);
     timing.textContent =
       `server ${server.toFixed(1)} ms (render ${(parts.render || 0).toFixed(1)}, encode ${(parts.encode || 0).toFixed(1)})` +
       ` · round trip ${clientMs.toFixed(0)} ms · ${state.frameTimes.length} fps`;

@@ -210,7 +210,7 @@ TEST(HttpFaults, ALostContextAnswers500AndTheWorkerIsRebuilt) {
         ASSERT_TRUE(res) << describe(res);
         if (i % 3 == 0) {
             EXPECT_EQ(res->status, 500) << describe(res);
-            EXPECT_NE(res->body.find("GL context is lost"), std::string::npos) << res->body;
+            EXPECT_EQ(json::parse(res->body).value("error", ""), "internal error while rendering") << res->body;
             ++failures;
         } else {
             ASSERT_EQ(res->status, 200) << "request " << i << ": " << describe(res);
@@ -234,7 +234,7 @@ TEST(HttpFaults, WhenNoWorkerCanBeRebuiltRequestsFailAtOnce) {
     const auto start = Clock::now();
     const auto after = client.Post("/render", kNormal, "application/json");
     ASSERT_TRUE(after) << describe(after);
-    EXPECT_EQ(after->status, 500);
+    EXPECT_EQ(after->status, 503);
     EXPECT_NE(after->body.find("no GL worker is left"), std::string::npos) << after->body;
     EXPECT_LT(Clock::now() - start, std::chrono::seconds(1));
     const auto health = client.Get("/healthz");

@@ -68,7 +68,7 @@ TEST_F(HttpTest, PostRenderAnswersAPngWithViewAndTiming) {
     EXPECT_EQ(view["orientation"].size(), 4u);
     EXPECT_NEAR(view["orientation"][2].get<double>(), std::sin(10.0 / 2 * M_PI / 180), 1e-12);  // 10 degrees about Y
     const std::string timing = res->get_header_value("Server-Timing");
-    for (const char* stage : {"queue;dur=", "render;dur=", "readback;dur=", "encode;dur="})
+    for (const char* stage : {"queue;dur=", "render;dur=", "resolve;dur=", "readback;dur=", "encode;dur="})
         EXPECT_NE(timing.find(stage), std::string::npos) << timing;
 }
 

@@ -62,7 +62,7 @@ TEST(Issue9ETag, TheMeshIsPartOfTheETag) {
     EXPECT_NE(a, c) << "a different mesh renders different bytes, so its ETag must differ";
 }
 
-TEST(Issue9Timing, DISABLED_ResolveIsItsOwnStage) {
+TEST(Issue9Timing, ResolveIsItsOwnStage) {
     ServerProcess server;
     auto client = server.client();
     const auto res = client.Post("/render", R"({"width": 128, "height": 128, "msaa": 4})", "application/json");
@@ -114,7 +114,7 @@ TEST(Issue9Encoding, DISABLED_ABurstOfExpensiveEncodesDoesNotStarveANormalReques
     EXPECT_EQ(server.terminate(), 0) << server.log();
 }
 
-TEST(Issue9Errors, DISABLED_A500NamesARequestIdNotTheInternalText) {
+TEST(Issue9Errors, A500NamesARequestIdNotTheInternalText) {
     ServerProcess server({"--fault-every", "2"});
     auto client = server.client();
     const std::string request = R"({"width": 32, "height": 32})";
