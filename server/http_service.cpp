@@ -148,6 +148,8 @@ void HttpService::serve() { server_->listen_after_bind(); }
 
 void HttpService::stop() { server_->stop(); }
 
+bool HttpService::listening() const { return server_->is_running(); }
+
 std::string HttpService::nextRequestId() {
     char text[32];
     std::snprintf(text, sizeof text, "%08x-%llu", requestIdPrefix_, static_cast<unsigned long long>(++requestCount_));

@@ -29,8 +29,9 @@ public:
     int bind();
     // Serves until stop(); returns after in-flight requests are answered.
     void serve();
-    // Stops accepting; safe from any thread.
+    // Stops accepting; safe from any thread, but a no-op before serve() is listening.
     void stop();
+    bool listening() const;
 
 private:
     void installRoutes();

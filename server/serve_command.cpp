@@ -20,6 +20,16 @@ std::atomic<int> g_stopSignal{0};  // set by the signal handler, read by the wat
 
 extern "C" void onStopSignal(int signal) { g_stopSignal.store(signal); }
 
+const char* signalName(int signal) { return signal == SIGINT ? "SIGINT" : "SIGTERM"; }
+
+// A signal that came while starting up: there is nothing in flight to finish.
+bool stopRequestedDuringStartUp() {
+    const int signal = g_stopSignal.load();
+    if (signal == 0) return false;
+    logInfo(std::string("received ") + signalName(signal) + " during start-up; stopped cleanly");
+    return true;
+}
+
 void installStopHandlers() {
     struct sigaction action {};
     action.sa_handler = onStopSignal;
@@ -40,6 +50,7 @@ int runServeCommand(const ServeCommand& command) {
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(command.llvmpipeThreads).c_str(), 1);
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
+    if (stopRequestedDuringStartUp()) return 0;
     const auto startupBegin = std::chrono::steady_clock::now();
     RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue, command.faultEvery,
                     command.faultRebuild);
@@ -48,6 +59,7 @@ int runServeCommand(const ServeCommand& command) {
     logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +
             std::to_string(pool.workers()) + " worker(s) ready in " + std::to_string(static_cast<int>(startupMs)) + " ms");
 
+    if (stopRequestedDuringStartUp()) return 0;
     HttpService service(command, mesh, pool);
     const int port = service.bind();
     // Parseable: with --port 0 this is how a supervisor or a test learns the port.
@@ -72,8 +84,10 @@ int runServeCommand(const ServeCommand& command) {
             }
         }
         if (const int signal = g_stopSignal.load()) {
-            logInfo(std::string("received ") + (signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                    ": no new connections; finishing the requests in flight");
+            logInfo(std::string("received ") + signalName(signal) + ": no new connections; finishing the requests in flight");
+            // cpp-httplib ignores stop() until listening has begun, and the
+            // signal may have come between the start-up checks and serve().
+            while (serving.load() && !service.listening()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
             service.stop();
         }
     });

@@ -139,10 +139,11 @@ TEST(Issue9Errors, A500NamesARequestIdNotTheInternalText) {
     EXPECT_EQ(server.terminate(), 0);
 }
 
-TEST(Issue9Shutdown, DISABLED_ASigtermDuringStartUpExitsCleanly) {
-    const std::string logPath = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/early-sigterm.log";
+// Spawns a server, sends SIGTERM once it has written its first log line (its
+// handlers are installed by then, its GL contexts not yet made), and expects exit 0 within 5 s.
+void expectAnEarlySigtermExitsCleanly(const std::string& logPath) {
+    ::unlink(logPath.c_str());  // an earlier run's lines must not pass for this one's
     const int pid = testing::spawnGlserve({"serve", "--port", "0"}, {}, logPath);
-    // The first log line comes once the handlers are installed, before the GL contexts are made.
     const auto started = Clock::now();
     while (readFile(logPath).empty() && Clock::now() - started < std::chrono::seconds(10))
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -162,6 +163,12 @@ TEST(Issue9Shutdown, DISABLED_ASigtermDuringStartUpExitsCleanly) {
     ASSERT_TRUE(exited) << "still running 5 s after an early SIGTERM:\n" << log;
     ASSERT_TRUE(WIFEXITED(status)) << log;
     EXPECT_EQ(WEXITSTATUS(status), 0) << log;
+}
+
+TEST(Issue9Shutdown, ASigtermDuringStartUpExitsCleanly) {
+    // Three times: the signal lands at a different moment of start-up each time.
+    for (int i = 0; i < 3; ++i)
+        expectAnEarlySigtermExitsCleanly(std::string(GLSERVE_TEST_OUTPUT_DIR) + "/early-sigterm-" + std::to_string(i) + ".log");
 }
 
 // Raw sockets: what a client, a proxy, or a smuggler puts on the wire.
