@@ -7,6 +7,7 @@ add_library(server
   api_json.cpp
   cli.cpp
   connection_pool.cpp
+  connection_stream.cpp
   frame_etag.cpp
   http_service.cpp
   log.cpp
@@ -16,6 +17,7 @@ add_library(server
   render_request.cpp
   scene_setup.cpp
   serve_command.cpp
+  wire_screen.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h")
 target_include_directories(server
   PUBLIC "${PROJECT_SOURCE_DIR}"

@@ -14,26 +14,78 @@
 #include "access_control.h"
 #include "api_json.h"
 #include "connection_pool.h"
+#include "connection_stream.h"
 #include "embedded_web.h"
 #include "frame_etag.h"
 #include "log.h"
+#include "wire_screen.h"
 
 namespace glserve {
 
-// cpp-httplib listens with a backlog of 5: a burst of 16 connects overflows
-// it, and the dropped SYNs are retried only after a second. Linux lets a
-// second listen() on the bound socket raise the backlog.
+using nlohmann::json;
+
+// cpp-httplib's server with two repairs: a larger listen backlog, and its
+// own loop over a connection's requests (ConnectionStream, screenRequestHead).
 class BacklogServer : public httplib::Server {
 public:
+    // cpp-httplib listens with a backlog of 5: a burst of 16 connects
+    // overflows it, and the dropped SYNs are retried only after a second.
+    // Linux lets a second listen() on the bound socket raise the backlog.
     void raiseBacklog(int backlog) {
         if (::listen(svr_sock_, backlog) != 0) logWarning("cannot raise the listen backlog; bursts may stall");
+    }
+
+    // Called for each request refused on the wire, before routing.
+    std::function<void(const WireRefusal&)> onRefusal;
+
+private:
+    // Replaces cpp-httplib's keep-alive loop: one stream for the whole
+    // connection (pipelined requests are answered in order), and each head
+    // screened before cpp-httplib parses it.
+    bool process_and_close_socket(socket_t socket) override {
+        using std::chrono::milliseconds;
+        ConnectionStream stream(socket, milliseconds(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000),
+                                milliseconds(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000));
+        const auto stopping = [this] { return svr_sock_ == INVALID_SOCKET; };
+        for (std::size_t left = keep_alive_max_count_; left > 0 && !stopping(); --left) {
+            if (!stream.awaitRequest(milliseconds(keep_alive_timeout_sec_ * 1000), stopping)) break;
+            std::string_view head;
+            const auto buffered = stream.bufferHead(kMaxRequestHeadBytes, head);
+            if (buffered == ConnectionStream::Head::Cut) break;
+            const auto refusal = buffered == ConnectionStream::Head::TooLarge
+                                     ? WireRefusal{431, "request line and headers over the " +
+                                                            std::to_string(kMaxRequestHeadBytes / 1024) + " KiB limit"}
+                                     : screenRequestHead(head, payload_max_length_);
+            if (refusal) {
+                refuse(stream, *refusal);
+                lingeringClose(socket);
+                return true;
+            }
+            bool closed = false;
+            if (!process_request(stream, left == 1, closed, nullptr) || closed) break;
+        }
+        ::shutdown(socket, SHUT_RDWR);
+        ::close(socket);
+        return true;
+    }
+
+    void refuse(ConnectionStream& stream, const WireRefusal& refusal) {
+        if (onRefusal) onRefusal(refusal);
+        const std::string body = json{{"error", refusal.error}}.dump();
+        const std::string answer = "HTTP/1.1 " + std::to_string(refusal.status) + " " + reasonPhrase(refusal.status) +
+                                   "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                                   "\r\nConnection: close\r\n\r\n" + body;
+        for (std::size_t sent = 0; sent < answer.size();) {
+            const ssize_t n = stream.write(answer.data() + sent, answer.size() - sent);
+            if (n <= 0) return;
+            sent += static_cast<std::size_t>(n);
+        }
     }
 };
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using nlohmann::json;
 
 double millisecondsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -129,6 +181,10 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
     server_->set_read_timeout(options_.readTimeoutMs / 1000, (options_.readTimeoutMs % 1000) * 1000);
     server_->set_write_timeout(5, 0);
     server_->set_payload_max_length(64 * 1024);  // larger bodies: 413
+    server_->onRefusal = [this](const WireRefusal& refusal) {
+        metrics_.countRequest("other", refusal.status);
+        logWarning("refused on the wire (" + std::to_string(refusal.status) + "): " + refusal.error);
+    };
     installRoutes();
 }
 

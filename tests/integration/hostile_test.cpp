@@ -116,7 +116,7 @@ TEST_F(HostileTest, AClientSendingAByteASecondIsDisconnected) {
     EXPECT_LT(after, std::chrono::seconds(4));
 }
 
-TEST_F(HostileTest, DISABLED_HeadersOverTheLimitAreRefused) {
+TEST_F(HostileTest, HeadersOverTheLimitAreRefused) {
     auto big = std::async(std::launch::async, [] {
         return rawExchange(server_->port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(100 * 1024, 'a') + "\r\n\r\n");
     });

@@ -212,7 +212,7 @@ protected:
     static inline ServerProcess* server_ = nullptr;
 };
 
-TEST_F(Issue9Wire, DISABLED_ContentLengthWithChunkedIs400) {
+TEST_F(Issue9Wire, ContentLengthWithChunkedIs400) {
     const std::string reply = exchange(server_->port(),
                                        "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: 4\r\nTransfer-Encoding: chunked\r\n\r\n"
                                        "2\r\n{}\r\n0\r\n\r\nGET /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
@@ -221,19 +221,21 @@ TEST_F(Issue9Wire, DISABLED_ContentLengthWithChunkedIs400) {
     EXPECT_EQ(reply.find("HTTP/1.1 200"), std::string::npos) << "nothing may be served after an ambiguous length";
 }
 
-TEST_F(Issue9Wire, DISABLED_ANegativeContentLengthIs400) {
+TEST_F(Issue9Wire, ANegativeContentLengthIs400) {
     const std::string reply = exchange(server_->port(), "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: -5\r\n\r\n{}");
     EXPECT_EQ(statusOf(reply), 400) << reply.substr(0, 300);
     EXPECT_NE(reply.find("Content-Length"), std::string::npos) << reply;
 }
 
-TEST_F(Issue9Wire, DISABLED_AHugeContentLengthIs413) {
+TEST_F(Issue9Wire, AHugeContentLengthIs413) {
+    const auto start = Clock::now();
     const std::string reply =
         exchange(server_->port(), "POST /render HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999999999999\r\n\r\n{}");
     EXPECT_EQ(statusOf(reply), 413) << reply.substr(0, 300);
+    EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(500)) << "answered at once, not after waiting for the body";
 }
 
-TEST_F(Issue9Wire, DISABLED_PipelinedRequestsAreAnsweredInOrder) {
+TEST_F(Issue9Wire, PipelinedRequestsAreAnsweredInOrder) {
     const std::string reply = exchange(server_->port(),
                                        "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
                                        "GET /no-such-page HTTP/1.1\r\nHost: x\r\n\r\n"
