@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -13,27 +14,79 @@
 #include "access_control.h"
 #include "api_json.h"
 #include "connection_pool.h"
+#include "connection_stream.h"
 #include "embedded_web.h"
 #include "frame_encoding.h"
 #include "frame_etag.h"
 #include "log.h"
+#include "wire_screen.h"
 
 namespace glserve {
 
-// cpp-httplib listens with a backlog of 5: a burst of 16 connects overflows
-// it, and the dropped SYNs are retried only after a second. Linux lets a
-// second listen() on the bound socket raise the backlog.
+using nlohmann::json;
+
+// cpp-httplib's server with two repairs: a larger listen backlog, and its
+// own loop over a connection's requests (ConnectionStream, screenRequestHead).
 class BacklogServer : public httplib::Server {
 public:
+    // cpp-httplib listens with a backlog of 5: a burst of 16 connects
+    // overflows it, and the dropped SYNs are retried only after a second.
+    // Linux lets a second listen() on the bound socket raise the backlog.
     void raiseBacklog(int backlog) {
         if (::listen(svr_sock_, backlog) != 0) logWarning("cannot raise the listen backlog; bursts may stall");
+    }
+
+    // Called for each request refused on the wire, before routing.
+    std::function<void(const WireRefusal&)> onRefusal;
+
+private:
+    // Replaces cpp-httplib's keep-alive loop: one stream for the whole
+    // connection (pipelined requests are answered in order), and each head
+    // screened before cpp-httplib parses it.
+    bool process_and_close_socket(socket_t socket) override {
+        using std::chrono::milliseconds;
+        ConnectionStream stream(socket, milliseconds(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000),
+                                milliseconds(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000));
+        const auto stopping = [this] { return svr_sock_ == INVALID_SOCKET; };
+        for (std::size_t left = keep_alive_max_count_; left > 0 && !stopping(); --left) {
+            if (!stream.awaitRequest(milliseconds(keep_alive_timeout_sec_ * 1000), stopping)) break;
+            std::string_view head;
+            const auto buffered = stream.bufferHead(kMaxRequestHeadBytes, head);
+            if (buffered == ConnectionStream::Head::Cut) break;
+            const auto refusal = buffered == ConnectionStream::Head::TooLarge
+                                     ? WireRefusal{431, "request line and headers over the " +
+                                                            std::to_string(kMaxRequestHeadBytes / 1024) + " KiB limit"}
+                                     : screenRequestHead(head, payload_max_length_);
+            if (refusal) {
+                refuse(stream, *refusal);
+                lingeringClose(socket);
+                return true;
+            }
+            bool closed = false;
+            if (!process_request(stream, left == 1, closed, nullptr) || closed) break;
+        }
+        ::shutdown(socket, SHUT_RDWR);
+        ::close(socket);
+        return true;
+    }
+
+    void refuse(ConnectionStream& stream, const WireRefusal& refusal) {
+        if (onRefusal) onRefusal(refusal);
+        const std::string body = json{{"error", refusal.error}}.dump();
+        const std::string answer = "HTTP/1.1 " + std::to_string(refusal.status) + " " + reasonPhrase(refusal.status) +
+                                   "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+                                   "\r\nConnection: close\r\n\r\n" + body;
+        for (std::size_t sent = 0; sent < answer.size();) {
+            const ssize_t n = stream.write(answer.data() + sent, answer.size() - sent);
+            if (n <= 0) return;
+            sent += static_cast<std::size_t>(n);
+        }
     }
 };
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using nlohmann::json;
 
 double millisecondsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -45,6 +98,17 @@ void sendError(httplib::Response& response, int status, const std::string& messa
     if (!field.empty()) body["field"] = field;
     // Replace, not throw: a message may quote the client's invalid UTF-8.
     response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+}
+
+constexpr const char* kRequestIdHeader = "X-Request-Id";
+
+// A 500 tells the client only that it happened and which request it was; the
+// reason, which may name internals, goes to the log under the same id.
+void sendInternalError(httplib::Response& response, const std::string& requestId, std::string_view reason) {
+    logError("request " + requestId + ": " + std::string(reason));
+    response.status = 500;
+    const json body = {{"error", "internal error while rendering"}, {"request_id", requestId}};
+    response.set_content(body.dump(), "application/json");
 }
 
 // The route label for metrics: the known paths, and one bucket for the rest,
@@ -88,10 +152,10 @@ std::string accessLogLine(const httplib::Request& request, const httplib::Respon
     return line.str();
 }
 
-std::string serverTiming(double queueMs, double renderMs, double readbackMs, double encodeMs) {
-    char text[160];
-    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f", queueMs,
-                  renderMs, readbackMs, encodeMs);
+std::string serverTiming(double queueMs, const RenderedFrame& frame, double encodeMs) {
+    char text[200];
+    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
+                  queueMs, frame.drawMs, frame.resolveMs, frame.readbackMs, encodeMs);
     return text;
 }
 
@@ -102,6 +166,7 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
       mesh_(mesh),
       pool_(pool),
+      requestIdPrefix_(std::random_device{}()),
       server_(std::make_unique<BacklogServer>()) {
     // A connection holds a pool thread for its whole life (keep-alive
     // included), so size the pool for idle browser tabs and slow clients on
@@ -117,6 +182,10 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
     server_->set_read_timeout(options_.readTimeoutMs / 1000, (options_.readTimeoutMs % 1000) * 1000);
     server_->set_write_timeout(5, 0);
     server_->set_payload_max_length(64 * 1024);  // larger bodies: 413
+    server_->onRefusal = [this](const WireRefusal& refusal) {
+        metrics_.countRequest("other", refusal.status);
+        logWarning("refused on the wire (" + std::to_string(refusal.status) + "): " + refusal.error);
+    };
     installRoutes();
 }
 
@@ -136,13 +205,22 @@ void HttpService::serve() { server_->listen_after_bind(); }
 
 void HttpService::stop() { server_->stop(); }
 
-bool HttpService::screen(const httplib::Request& request, httplib::Response& response) const {
+bool HttpService::listening() const { return server_->is_running(); }
+
+std::string HttpService::nextRequestId() {
+    char text[32];
+    std::snprintf(text, sizeof text, "%08x-%llu", requestIdPrefix_, static_cast<unsigned long long>(++requestCount_));
+    return text;
+}
+
+bool HttpService::screen(const httplib::Request& request, httplib::Response& response) {
+    response.set_header(kRequestIdHeader, nextRequestId());
     const std::string origin = request.get_header_value("Origin");
     const bool allowedOrigin = !options_.corsOrigin.empty() && origin == options_.corsOrigin;
     if (allowedOrigin) {
         response.set_header("Access-Control-Allow-Origin", origin);
         response.set_header("Vary", "Origin");
-        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag");
+        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id");
     }
     if (request.method == "OPTIONS") {
         if (!allowedOrigin) {
@@ -211,7 +289,7 @@ void HttpService::installRoutes() {
         else if (response.status == 413) sendError(response, 413, "request body over the 64 KiB limit");
         else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
     });
-    s.set_exception_handler([](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
+    s.set_exception_handler([this](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {
         std::string what = "unknown error";
         try {
             std::rethrow_exception(error);
@@ -219,8 +297,12 @@ void HttpService::installRoutes() {
             what = e.what();
         } catch (...) {
         }
-        logError("unhandled exception on " + request.method + " " + request.path + ": " + what);
-        sendError(response, 500, "internal error: " + what);
+        std::string id = response.get_header_value(kRequestIdHeader);
+        if (id.empty()) {
+            id = nextRequestId();
+            response.set_header(kRequestIdHeader, id);
+        }
+        sendInternalError(response, id, "unhandled exception on " + printable(request.method) + " " + printable(request.path) + ": " + what);
     });
     s.set_logger([this](const httplib::Request& request, const httplib::Response& response) {
         metrics_.countRequest(routeLabel(request.path), response.status);
@@ -261,7 +343,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     const View view = resultingView(parsed, mesh_.bounds);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
-    const std::string etag = frameETag(parsed, view, rendererIdentity_);
+    const std::string etag = frameETag(parsed, view, rendererIdentity_, mesh_.contentHash);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {
@@ -280,7 +362,9 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
             response.set_header("Retry-After", "1");
             return sendError(response, 503, outcome.error);
         case RenderOutcome::Status::Invalid: return sendError(response, 400, outcome.error, outcome.field);
-        case RenderOutcome::Status::Failed: return sendError(response, 500, outcome.error);
+        case RenderOutcome::Status::Failed:
+            return sendInternalError(response, response.get_header_value(kRequestIdHeader), outcome.error);
+        case RenderOutcome::Status::Unavailable: return sendError(response, 503, outcome.error);
     }
 
     // Encoding runs here, on the HTTP thread: the GL worker is already drawing the next frame.
@@ -291,12 +375,13 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     metrics_.observe(Metrics::Stage::Queue, outcome.queueMs);
     metrics_.observe(Metrics::Stage::Render, outcome.frame.drawMs);
+    metrics_.observe(Metrics::Stage::Resolve, outcome.frame.resolveMs);
     metrics_.observe(Metrics::Stage::Readback, outcome.frame.readbackMs);
     metrics_.observe(Metrics::Stage::Encode, encodeMs);
     metrics_.observe(Metrics::Stage::Total, millisecondsSince(start));
     metrics_.countFrame();
 
-    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame.drawMs, outcome.frame.readbackMs, encodeMs));
+    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
     response.set_header("Cache-Control", "no-cache");  // keep it, but ask again (If-None-Match)
     response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }

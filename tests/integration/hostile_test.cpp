@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
+#include <ifaddrs.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <future>
 #include <thread>
 
@@ -119,7 +122,8 @@ TEST_F(HostileTest, HeadersOverTheLimitAreRefused) {
     });
     expectNormalServed();
     const std::string reply = big.get();
-    EXPECT_TRUE(reply.empty() || reply.rfind("HTTP/1.1 4", 0) == 0) << reply.substr(0, 100);
+    ASSERT_EQ(reply.rfind("HTTP/1.1 431 ", 0), 0u) << "want 431 Request Header Fields Too Large, got: " << reply.substr(0, 100);
+    EXPECT_NE(reply.find("\"error\""), std::string::npos) << reply.substr(0, 300);
 }
 
 TEST_F(HostileTest, ABodyOverTheLimitIs413) {
@@ -206,7 +210,7 @@ TEST(HttpFaults, ALostContextAnswers500AndTheWorkerIsRebuilt) {
         ASSERT_TRUE(res) << describe(res);
         if (i % 3 == 0) {
             EXPECT_EQ(res->status, 500) << describe(res);
-            EXPECT_NE(res->body.find("GL context is lost"), std::string::npos) << res->body;
+            EXPECT_EQ(json::parse(res->body).value("error", ""), "internal error while rendering") << res->body;
             ++failures;
         } else {
             ASSERT_EQ(res->status, 200) << "request " << i << ": " << describe(res);
@@ -230,7 +234,7 @@ TEST(HttpFaults, WhenNoWorkerCanBeRebuiltRequestsFailAtOnce) {
     const auto start = Clock::now();
     const auto after = client.Post("/render", kNormal, "application/json");
     ASSERT_TRUE(after) << describe(after);
-    EXPECT_EQ(after->status, 500);
+    EXPECT_EQ(after->status, 503);
     EXPECT_NE(after->body.find("no GL worker is left"), std::string::npos) << after->body;
     EXPECT_LT(Clock::now() - start, std::chrono::seconds(1));
     const auto health = client.Get("/healthz");
@@ -266,8 +270,31 @@ TEST(HttpFaults, ARenderPastItsDeadlineIs503) {
 }
 
 TEST(HttpAccess, BindsLoopbackByDefault) {
-    ServerProcess server;
-    EXPECT_NE(server.log().find("serving http://127.0.0.1:" + std::to_string(server.port())), std::string::npos) << server.log();
+    ifaddrs* list = nullptr;
+    ASSERT_EQ(::getifaddrs(&list), 0);
+    in_addr outside{};
+    bool found = false;
+    for (ifaddrs* i = list; i && !found; i = i->ifa_next) {
+        if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET) continue;
+        outside = reinterpret_cast<sockaddr_in*>(i->ifa_addr)->sin_addr;
+        found = (ntohl(outside.s_addr) >> 24) != 127;
+    }
+    ::freeifaddrs(list);
+    if (!found) GTEST_SKIP() << "this machine has no non-loopback IPv4 address";
+    ServerProcess server;  // no --host: the default
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(server.port()));
+    a.sin_addr = outside;
+    const int connected = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    const int error = errno;
+    ::close(fd);
+    char text[INET_ADDRSTRLEN];
+    ::inet_ntop(AF_INET, &outside, text, sizeof text);
+    EXPECT_NE(connected, 0) << "the server answered on " << text << ", not only on loopback";
+    EXPECT_EQ(error, ECONNREFUSED) << text << ": " << std::strerror(error);
+    EXPECT_EQ(server.client().Get("/healthz")->status, 200) << "it does serve loopback";
 }
 
 TEST(HttpAccess, ATokenGuardsRenderAndMetrics) {
