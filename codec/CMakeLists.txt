@@ -1,7 +1,11 @@
 # codec: image bytes (PNG); CPU only, no GL.
 add_library(codec
+  fast_png.cpp
+  png_checksum.cpp
   png_codec.cpp
-  png_deflate.cpp)
+  png_deflate.cpp
+  png_filters.cpp
+  png_huffman.cpp)
 target_include_directories(codec PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(codec
   PUBLIC model

@@ -1,6 +1,8 @@
 #include "png_codec.h"
 
+#include "fast_png.h"
 #include "png_deflate.h"
+#include "png_filters.h"
 
 #include <png.h>
 
@@ -72,10 +74,12 @@ int libpngFilterFlags(PngFilter filter) {
 }
 
 bool alphaIsOpaque(const Image& image) {
-    if (image.channels != 4) return true;
-    for (std::size_t i = 3; i < image.pixels.size(); i += 4)
-        if (image.pixels[i] != 255) return false;
-    return true;
+    return image.channels != 4 || glserve::alphaIsOpaque(image.pixels.data(), image.pixels.size() / 4, true);
+}
+
+// Fast takes the default options only (see PngEngine).
+bool fastEngineApplies(const PngOptions& options) {
+    return options.engine == PngEngine::Fast && options.level == 1 && options.filter == PngFilter::None;
 }
 
 }  // namespace
@@ -90,10 +94,18 @@ std::optional<PngFilter> parsePngFilter(std::string_view name) {
 std::optional<PngEngine> parsePngEngine(std::string_view name) {
     if (name == "libpng") return PngEngine::Libpng;
     if (name == "libdeflate") return PngEngine::Libdeflate;
+    if (name == "fast") return PngEngine::Fast;
     return std::nullopt;
 }
 
-std::string_view pngEngineName(PngEngine engine) { return engine == PngEngine::Libpng ? "libpng" : "libdeflate"; }
+std::string_view pngEngineName(PngEngine engine) {
+    switch (engine) {
+        case PngEngine::Libpng: return "libpng";
+        case PngEngine::Libdeflate: return "libdeflate";
+        case PngEngine::Fast: return "fast";
+    }
+    return "fast";
+}
 
 std::string_view pngFilterName(PngFilter filter) {
     switch (filter) {
@@ -114,8 +126,12 @@ std::string encodePng(const Image& image, const PngOptions& options) {
     if (options.level < 0 || options.level > 9) throw PngError("encodePng(): zlib level must be 0..9");
 
     const bool stripAlpha = image.channels == 4 && options.dropOpaqueAlpha && alphaIsOpaque(image);
-    if (options.engine == PngEngine::Libdeflate && options.level > 0)
-        return encodePngWithLibdeflate(image, options, stripAlpha);
+    if (fastEngineApplies(options)) {
+        std::string out;
+        encodeFastPng(image, stripAlpha, out);
+        return out;
+    }
+    if (options.engine != PngEngine::Libpng && options.level > 0) return encodePngWithLibdeflate(image, options, stripAlpha);
     std::vector<png_const_bytep> rows(static_cast<std::size_t>(image.height));
     for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = image.row(y).data();
 

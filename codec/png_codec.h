@@ -16,21 +16,25 @@ enum class PngFilter { None, Sub, Up, Average, Paeth, All };
 std::optional<PngFilter> parsePngFilter(std::string_view name);
 std::string_view pngFilterName(PngFilter filter);
 
-// Who writes the compressed image data: libpng (zlib), or our own filter
-// pass feeding libdeflate, whose chunks libpng reads back in the tests.
-enum class PngEngine { Libpng, Libdeflate };
+// Who writes the compressed image data: libpng (zlib), our own filter pass
+// feeding libdeflate, or our own encoder (fast_png.h: SIMD filters chosen per
+// row, one Huffman code, zero runs as distance-1 matches). Fast answers the
+// default options (level 1, filter none: "as fast as it gets"); any other
+// level or filter is an explicit zlib setting and goes to the libdeflate path
+// (level 0 to libpng), so Fast never ignores what a request asked for.
+enum class PngEngine { Libpng, Libdeflate, Fast };
 
 std::optional<PngEngine> parsePngEngine(std::string_view name);
 std::string_view pngEngineName(PngEngine engine);
 
 // The defaults are the fastest encoding measured on rendered frames
-// (bench/results/png.md, 512x512: 2.0 ms and 110 KiB against libpng's
-// defaults' 20 ms and 78 KiB); paeth buys back the size for 1.7x the time.
+// (bench/results/png_fast.md); with the libdeflate engine they mean level 1,
+// unfiltered (bench/results/png.md: 2.0 ms and 110 KiB at 512x512).
 struct PngOptions {
     int level = 1;                          // 0..9, zlib's scale
     PngFilter filter = PngFilter::None;     // libdeflate matches unfiltered RGB rows best
     bool dropOpaqueAlpha = true;            // write RGB when every alpha byte is 255
-    PngEngine engine = PngEngine::Libdeflate;
+    PngEngine engine = PngEngine::Fast;
 };
 
 struct PngError : std::runtime_error {

@@ -19,8 +19,11 @@ endfunction()
 glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/fast_png_test.cpp
   unit/mesh_test.cpp
   unit/png_codec_test.cpp)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the reference checksums
+target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB)
 
 glserve_test(gl_tests
   gl/hard_cases_gl_test.cpp
