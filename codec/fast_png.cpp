@@ -36,13 +36,19 @@ int lengthCode(std::size_t length) {  // index into kLengthBase, for 3..258
     return code;
 }
 
+// Zero runs at least this long are always coded as matches (the window
+// test in longRunStarts spans two mask words, hence the cap).
+constexpr std::size_t kMaxLongRun = 32;
+
 // Every code the coder writes, looked up once per symbol.
 struct SymbolTables {
     std::array<std::uint32_t, 256> literal{};  // code bits | length << 16
     // A match of distance 1 and length L (3..258): length code, extra bits,
     // and the one-bit distance code, as bits | total length << 32.
     std::array<std::uint64_t, kMaxMatch + 1> match{};
-    std::array<bool, kMaxMatch + 2> runAsMatch{};  // zero run of r bytes: literal + match beats r literals
+    // Zero runs this long or longer become one zero literal and matches
+    // copying it; shorter ones stay literals inside their stretch of literals.
+    std::size_t longRun = kMaxLongRun;
     std::uint32_t endOfBlock = 0;
 };
 
@@ -58,9 +64,12 @@ SymbolTables symbolTables(const LitLenCode& code) {
         // The distance code is the single 1-bit code 0: nothing to OR in.
         t.match[len] = bits | std::uint64_t{codeLength + extra + 1} << 32;
     }
+    // The shortest run from which on a match is always cheaper than literals.
     const unsigned zero = code.length[0];
-    for (std::size_t r = kMinMatch + 1; r <= kMaxMatch + 1; ++r)
-        t.runAsMatch[r] = zero + (t.match[r - 1] >> 32) < r * zero;
+    for (std::size_t r = kMaxLongRun; r > kMinMatch + 1; --r) {
+        if (zero + (t.match[r - 2] >> 32) >= (r - 1) * zero) break;
+        t.longRun = r - 1;
+    }
     t.endOfBlock = code.bits[256] | std::uint32_t{code.length[256]} << 16;
     return t;
 }
@@ -81,7 +90,7 @@ public:
     RowBuffers(std::size_t length) : length_(length), pixelStride_(kRowPad + length + kRowPad),
                                      residualStride_(1 + length + kRowPad),
                                      storage_(2 * pixelStride_ + kPngFilterTypes * residualStride_),
-                                     mask_((length + 1) / 64 + 1) {
+                                     mask_((length + 1) / 64 + 1), starts_(mask_.size()) {
         current_ = storage_.data() + kRowPad;
         prior_ = current_ + pixelStride_;
         for (int t = 0; t < kPngFilterTypes; ++t)
@@ -99,11 +108,12 @@ public:
         return s;
     }
     std::uint64_t* mask() { return mask_.data(); }
+    std::uint64_t* starts() { return starts_.data(); }
 
 private:
     std::size_t length_, pixelStride_, residualStride_;
     std::vector<std::uint8_t> storage_;
-    std::vector<std::uint64_t> mask_;
+    std::vector<std::uint64_t> mask_, starts_;
     std::uint8_t* current_ = nullptr;
     std::uint8_t* prior_ = nullptr;
     std::array<std::uint8_t*, kPngFilterTypes> residual_{};
@@ -199,15 +209,8 @@ void writeLiterals(BitWriter& w, const std::uint8_t* p, std::size_t k, const Sym
     }
 }
 
-// r zero bytes: literals, or one zero literal and distance-1 matches copying it.
+// A long zero run of r bytes: one zero literal, then distance-1 matches copying it.
 void writeZeroRun(BitWriter& w, std::size_t r, const SymbolTables& t) {
-    if (r <= kMaxMatch + 1 && !t.runAsMatch[r]) {
-        for (std::size_t j = 0; j < r; ++j) {
-            putLiteral(w, t.literal[0]);
-            w.flush();
-        }
-        return;
-    }
     putLiteral(w, t.literal[0]);
     w.flush();
     for (std::size_t left = r - 1; left > 0;) {
@@ -233,19 +236,42 @@ std::size_t zeroRunAt(const std::uint64_t* mask, std::size_t i) {
     return r + static_cast<std::size_t>(std::countr_zero(m));
 }
 
-void writeRow(BitWriter& w, const std::uint8_t* s, std::size_t n, const std::uint64_t* mask, const SymbolTables& t) {
-    for (std::size_t i = 0; i < n;) {
-        const std::uint64_t m = mask[i / 64] >> (i % 64);
-        if (m & 1) {
-            // Literals up to the next zero byte or this mask word's end.
-            const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::countr_one(m)), n - i);
-            writeLiterals(w, s + i, k, t);
-            i += k;
-        } else {
-            const std::size_t r = std::min(zeroRunAt(mask, i), n - i);
-            writeZeroRun(w, r, t);
-            i += r;
-        }
+// starts bit i: bytes i .. i + run - 1 are all zero (run <= 64), from the
+// nonzero mask of `words` words. Finding long runs by bit tricks keeps the
+// coder's branches to one per long run, not one per zero byte.
+void longRunStarts(const std::uint64_t* nonzero, std::size_t words, std::size_t run, std::uint64_t* starts) {
+    for (std::size_t k = 0; k < words; ++k) {
+        const std::uint64_t z = ~nonzero[k], next = k + 1 < words ? ~nonzero[k + 1] : 0;
+        std::uint64_t window = z;
+        for (std::size_t j = 1; j < run; ++j) window &= (z >> j) | (next << (64 - j));
+        starts[k] = window;
+    }
+}
+
+std::size_t nextSetBit(const std::uint64_t* bits, std::size_t words, std::size_t i, std::size_t none) {
+    std::size_t word = i / 64;
+    if (word >= words) return none;
+    std::uint64_t m = bits[word] & (~std::uint64_t{0} << (i % 64));
+    while (m == 0) {
+        if (++word >= words) return none;
+        m = bits[word];
+    }
+    return word * 64 + static_cast<std::size_t>(std::countr_zero(m));
+}
+
+// One row of the stream: stretches of literals (short zero runs included)
+// between the long zero runs.
+void writeRow(BitWriter& w, const std::uint8_t* s, std::size_t n, const std::uint64_t* mask, std::uint64_t* starts,
+              const SymbolTables& t) {
+    const std::size_t words = n / 64 + 1;
+    longRunStarts(mask, words, t.longRun, starts);
+    for (std::size_t i = 0;;) {
+        const std::size_t p = nextSetBit(starts, words, i, n);
+        writeLiterals(w, s + i, p - i, t);
+        if (p >= n) return;
+        const std::size_t r = zeroRunAt(mask, p);
+        writeZeroRun(w, r, t);
+        i = p + r;
     }
 }
 
@@ -331,7 +357,7 @@ void encodeFastPng(const Image& image, bool dropAlpha, std::string& out, const F
         adler = adler32(adler, s, n, simd);
         nonzeroMask(s, n, rows.mask(), simd);
         reserveBytes(out, w.position, rowNeed, w);
-        writeRow(w, s, n, rows.mask(), tables);
+        writeRow(w, s, n, rows.mask(), rows.starts(), tables);
         rows.advance();
     }
     reserveBytes(out, w.position, 64, w);

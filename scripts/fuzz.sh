@@ -22,8 +22,9 @@ status=0
 run fuzz_request tests/fuzz/corpus/request tests/fuzz/corpus/query || status=1
 run fuzz_mesh tests/fuzz/corpus/mesh || status=1
 run fuzz_png tests/fuzz/corpus/png || status=1
+run fuzz_fast_png tests/fuzz/corpus/fast_png || status=1
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_mesh fuzz_png; do
+for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/fuzz/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done
