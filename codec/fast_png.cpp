@@ -129,16 +129,11 @@ void loadRow(const Image& image, const Layout& layout, int y, std::uint8_t* dst,
 }
 
 int cheapestFilter(RowBuffers& rows, const Layout& layout, const FilterCost& cost, bool simd) {
-    filterRow(rows.current(), rows.prior(), layout.length, layout.channels, rows.residuals(), simd);
-    int best = 0;
-    std::uint64_t bestCost = ~std::uint64_t{0};
-    for (int t = 0; t < kPngFilterTypes; ++t) {
-        const std::uint64_t c = residualCost(rows.residuals()[t], layout.length, cost, simd);
-        if (c < bestCost) {
-            bestCost = c;
-            best = t;
-        }
-    }
+    std::uint64_t costs[kPngFilterTypes];
+    filterRow(rows.current(), rows.prior(), layout.length, layout.channels, cost, rows.residuals(), costs, simd);
+    int best = 0;  // ties go to the lower filter type
+    for (int t = 1; t < kPngFilterTypes; ++t)
+        if (costs[t] < costs[best]) best = t;
     return best;
 }
 

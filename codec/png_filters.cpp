@@ -16,8 +16,14 @@ std::uint8_t paethPredict(int a, int b, int c) {
     return static_cast<std::uint8_t>(pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
 }
 
-void filterRowScalar(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp,
-                     std::uint8_t* const out[kPngFilterTypes]) {
+std::uint64_t residualCostScalar(const std::uint8_t* r, std::size_t length, const FilterCost& cost) {
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < length; ++i) sum += cost.byte[r[i]];
+    return sum;
+}
+
+void filterRowScalar(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp, const FilterCost& cost,
+                     std::uint8_t* const out[kPngFilterTypes], std::uint64_t costs[kPngFilterTypes]) {
     const std::ptrdiff_t b = bpp;
     for (std::size_t i = 0; i < length; ++i) {
         const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i);
@@ -28,6 +34,7 @@ void filterRowScalar(const std::uint8_t* row, const std::uint8_t* prior, std::si
         out[3][i] = static_cast<std::uint8_t>(x - ((a + up) >> 1));
         out[4][i] = static_cast<std::uint8_t>(x - paethPredict(a, up, c));
     }
+    for (int t = 0; t < kPngFilterTypes; ++t) costs[t] = residualCostScalar(out[t], length, cost);
 }
 
 __attribute__((target("avx2"))) __m256i load(const std::uint8_t* p) {
@@ -37,70 +44,88 @@ __attribute__((target("avx2"))) void store(std::uint8_t* p, __m256i v) {
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v);
 }
 
-// Paeth on 16 pixels bytes widened to 16 bits: pa = |b - c|, pb = |a - c|,
-// pc = |(b - c) + (a - c)|, first of a, b, c with the smallest distance.
-__attribute__((target("avx2"))) __m256i paeth16(__m256i a, __m256i b, __m256i c) {
-    const __m256i bc = _mm256_sub_epi16(b, c), ac = _mm256_sub_epi16(a, c);
-    const __m256i pa = _mm256_abs_epi16(bc), pb = _mm256_abs_epi16(ac), pc = _mm256_abs_epi16(_mm256_add_epi16(bc, ac));
-    const __m256i notA = _mm256_or_si256(_mm256_cmpgt_epi16(pa, pb), _mm256_cmpgt_epi16(pa, pc));
-    const __m256i notB = _mm256_cmpgt_epi16(pb, pc);
-    return _mm256_blendv_epi8(a, _mm256_blendv_epi8(b, c, notB), notA);
+__attribute__((target("avx2"))) __m256i absDiff(__m256i x, __m256i y) {
+    return _mm256_or_si256(_mm256_subs_epu8(x, y), _mm256_subs_epu8(y, x));
 }
 
-__attribute__((target("avx2"))) __m256i widen(const std::uint8_t* p) {
-    return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+__attribute__((target("avx2"))) __m256i lessEqual(__m256i x, __m256i y) {  // unsigned x <= y
+    return _mm256_cmpeq_epi8(_mm256_min_epu8(x, y), x);
 }
 
-__attribute__((target("avx2"))) __m256i paeth32(const std::uint8_t* row, const std::uint8_t* prior, std::ptrdiff_t bpp) {
-    const __m256i lo = paeth16(widen(row - bpp), widen(prior), widen(prior - bpp));
-    const __m256i hi = paeth16(widen(row + 16 - bpp), widen(prior + 16), widen(prior + 16 - bpp));
-    // packus works per 128-bit lane: put the quarters back in order.
-    return _mm256_permute4x64_epi64(_mm256_packus_epi16(lo, hi), 0xD8);
+// Paeth on 32 bytes without widening: pa = |b - c|, pb = |a - c|, and
+// pc = |(a - c) + (b - c)| is pa + pb when a - c and b - c have the same
+// sign (saturated: pc then only needs to stay >= pa and pb) and |pa - pb| when not.
+__attribute__((target("avx2"))) __m256i paeth32(__m256i a, __m256i b, __m256i c) {
+    const __m256i pa = absDiff(b, c), pb = absDiff(a, c);
+    const __m256i aAbove = lessEqual(c, a), bAbove = lessEqual(c, b);
+    const __m256i sameSign = _mm256_cmpeq_epi8(aAbove, bAbove);
+    const __m256i pc = _mm256_blendv_epi8(absDiff(pa, pb), _mm256_adds_epu8(pa, pb), sameSign);
+    const __m256i useA = _mm256_and_si256(lessEqual(pa, pb), lessEqual(pa, pc));
+    return _mm256_blendv_epi8(_mm256_blendv_epi8(c, b, lessEqual(pb, pc)), a, useA);
+}
+
+struct CostTables {
+    __m256i low, high, group;
+};
+
+__attribute__((target("avx2"))) __m256i broadcastTable(const std::array<std::uint8_t, 16>& t) {
+    return _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t.data())));
+}
+
+// group[0] and group[15] are zeroed: those bytes are costed by low and high,
+// and the three lookups are then disjoint and can simply be added.
+__attribute__((target("avx2"))) CostTables costTables(const FilterCost& cost) {
+    std::array<std::uint8_t, 16> group = cost.group;
+    group[0] = group[15] = 0;
+    return {broadcastTable(cost.low), broadcastTable(cost.high), broadcastTable(group)};
+}
+
+// The bit lengths of 32 residual bytes, summed into 4 u64 lanes: bytes
+// 0..15 from `low` by the low nibble, 240..255 from `high`, the rest by the
+// high nibble from `group`. PSHUFB yields 0 where an index has its top bit
+// set; adding 0x70 with saturation sets it for every byte outside the range.
+__attribute__((target("avx2"))) __m256i addCost(__m256i sum, __m256i v, const CostTables& t, __m256i keep) {
+    const __m256i nibble = _mm256_set1_epi8(0x0f), bias = _mm256_set1_epi8(0x70), zero = _mm256_setzero_si256();
+    const __m256i lowIndex = _mm256_adds_epu8(v, bias);
+    const __m256i highIndex = _mm256_adds_epu8(_mm256_xor_si256(v, _mm256_set1_epi8(static_cast<char>(0xf0))), bias);
+    const __m256i groupBits = _mm256_shuffle_epi8(t.group, _mm256_and_si256(_mm256_srli_epi16(v, 4), nibble));
+    const __m256i bits = _mm256_or_si256(groupBits, _mm256_or_si256(_mm256_shuffle_epi8(t.low, lowIndex), _mm256_shuffle_epi8(t.high, highIndex)));
+    return _mm256_add_epi64(sum, _mm256_sad_epu8(_mm256_and_si256(bits, keep), zero));
+}
+
+__attribute__((target("avx2"))) std::uint64_t laneSum(__m256i v) {
+    const __m128i s = _mm_add_epi64(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+    return static_cast<std::uint64_t>(_mm_cvtsi128_si64(s)) + static_cast<std::uint64_t>(_mm_extract_epi64(s, 1));
+}
+
+// Bytes i..i+31 that lie inside the row: all ones, or a prefix for the last block.
+__attribute__((target("avx2"))) __m256i keepMask(std::size_t i, std::size_t length) {
+    if (i + 32 <= length) return _mm256_set1_epi8(-1);
+    const __m256i index = _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+                                           22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+    return _mm256_cmpgt_epi8(_mm256_set1_epi8(static_cast<char>(length - i)), index);
 }
 
 __attribute__((target("avx2"))) void filterRowAvx2(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length,
-                                                   int bpp, std::uint8_t* const out[kPngFilterTypes]) {
+                                                   int bpp, const FilterCost& cost, std::uint8_t* const out[kPngFilterTypes],
+                                                   std::uint64_t costs[kPngFilterTypes]) {
     const std::ptrdiff_t b = bpp;
     const __m256i one = _mm256_set1_epi8(1);
+    const CostTables tables = costTables(cost);
+    __m256i sum[kPngFilterTypes] = {};
     for (std::size_t i = 0; i < length; i += 32) {
-        const __m256i x = load(row + i), a = load(row + i - b), up = load(prior + i);
+        const __m256i keep = keepMask(i, length);
+        const __m256i x = load(row + i), a = load(row + i - b), up = load(prior + i), c = load(prior + i - b);
         // floor((a + up) / 2): avg rounds up, so take back the odd bit.
         const __m256i avg = _mm256_sub_epi8(_mm256_avg_epu8(a, up), _mm256_and_si256(_mm256_xor_si256(a, up), one));
-        store(out[0] + i, x);
-        store(out[1] + i, _mm256_sub_epi8(x, a));
-        store(out[2] + i, _mm256_sub_epi8(x, up));
-        store(out[3] + i, _mm256_sub_epi8(x, avg));
-        store(out[4] + i, _mm256_sub_epi8(x, paeth32(row + i, prior + i, b)));
+        const __m256i r[kPngFilterTypes] = {x, _mm256_sub_epi8(x, a), _mm256_sub_epi8(x, up), _mm256_sub_epi8(x, avg),
+                                            _mm256_sub_epi8(x, paeth32(a, up, c))};
+        for (int t = 0; t < kPngFilterTypes; ++t) {
+            store(out[t] + i, r[t]);
+            sum[t] = addCost(sum[t], r[t], tables, keep);
+        }
     }
-}
-
-std::uint64_t residualCostScalar(const std::uint8_t* r, std::size_t length, const FilterCost& cost) {
-    std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < length; ++i) sum += cost.byte[r[i]];
-    return sum;
-}
-
-// Three nibble lookups, one blend each: bytes 0..15 by the low nibble from
-// `low`, 240..255 from `high`, the rest by the high nibble from `group`.
-__attribute__((target("avx2"))) std::uint64_t residualCostAvx2(const std::uint8_t* r, std::size_t length, const FilterCost& cost) {
-    const __m256i low = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cost.low.data())));
-    const __m256i high = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cost.high.data())));
-    const __m256i group = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cost.group.data())));
-    const __m256i nibble = _mm256_set1_epi8(0x0f), top = _mm256_set1_epi8(static_cast<char>(0xf0)), zero = _mm256_setzero_si256();
-    __m256i sum = zero;
-    std::size_t i = 0;
-    for (; i + 32 <= length; i += 32) {
-        const __m256i v = load(r + i);
-        const __m256i lowNibble = _mm256_and_si256(v, nibble), highBits = _mm256_and_si256(v, top);
-        const __m256i highNibble = _mm256_and_si256(_mm256_srli_epi16(v, 4), nibble);
-        __m256i bits = _mm256_shuffle_epi8(group, highNibble);
-        bits = _mm256_blendv_epi8(bits, _mm256_shuffle_epi8(low, lowNibble), _mm256_cmpeq_epi8(highBits, zero));
-        bits = _mm256_blendv_epi8(bits, _mm256_shuffle_epi8(high, lowNibble), _mm256_cmpeq_epi8(highBits, top));
-        sum = _mm256_add_epi64(sum, _mm256_sad_epu8(bits, zero));
-    }
-    const __m128i s = _mm_add_epi64(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
-    const std::uint64_t vectorSum = static_cast<std::uint64_t>(_mm_cvtsi128_si64(s)) + static_cast<std::uint64_t>(_mm_extract_epi64(s, 1));
-    return vectorSum + residualCostScalar(r + i, length - i, cost);
+    for (int t = 0; t < kPngFilterTypes; ++t) costs[t] = laneSum(sum[t]);
 }
 
 void nonzeroMaskScalar(const std::uint8_t* data, std::size_t size, std::uint64_t* mask) {
@@ -157,14 +182,10 @@ __attribute__((target("avx2"))) bool alphaIsOpaqueAvx2(const std::uint8_t* rgba,
 
 }  // namespace
 
-void filterRow(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp,
-               std::uint8_t* const out[kPngFilterTypes], bool simd) {
-    if (simd && cpuHasAvx2()) filterRowAvx2(row, prior, length, bpp, out);
-    else filterRowScalar(row, prior, length, bpp, out);
-}
-
-std::uint64_t residualCost(const std::uint8_t* residuals, std::size_t length, const FilterCost& cost, bool simd) {
-    return simd && cpuHasAvx2() ? residualCostAvx2(residuals, length, cost) : residualCostScalar(residuals, length, cost);
+void filterRow(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp, const FilterCost& cost,
+               std::uint8_t* const out[kPngFilterTypes], std::uint64_t costs[kPngFilterTypes], bool simd) {
+    if (simd && cpuHasAvx2()) filterRowAvx2(row, prior, length, bpp, cost, out, costs);
+    else filterRowScalar(row, prior, length, bpp, cost, out, costs);
 }
 
 void nonzeroMask(const std::uint8_t* data, std::size_t size, std::uint64_t* mask, bool simd) {

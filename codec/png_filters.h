@@ -21,12 +21,11 @@ struct FilterCost {
 };
 
 // Writes the residuals of the five filters of `row` (length bytes, bpp bytes
-// per pixel) against `prior` (the row above, zeros for the first row) into out[0..4].
-void filterRow(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp,
-               std::uint8_t* const out[kPngFilterTypes], bool simd);
-
-// Sum of the bit lengths of `length` residual bytes.
-std::uint64_t residualCost(const std::uint8_t* residuals, std::size_t length, const FilterCost& cost, bool simd);
+// per pixel) against `prior` (the row above, zeros for the first row) into
+// out[0..4], and the sum of their bit lengths under `cost` into costs[0..4]
+// (one pass: the residuals are costed while still in registers).
+void filterRow(const std::uint8_t* row, const std::uint8_t* prior, std::size_t length, int bpp, const FilterCost& cost,
+               std::uint8_t* const out[kPngFilterTypes], std::uint64_t costs[kPngFilterTypes], bool simd);
 
 // mask bit i (64 per word) is set where data[i] != 0, and for every i >= size
 // in the last word: runs of zeros end at the row's end without a bounds test.
