@@ -18,7 +18,7 @@ namespace {
 
 // Rows whose statistics choose the code: enough to see the frame's content,
 // few enough to cost a small share of the encode.
-constexpr int kSampleRows = 24;
+constexpr int kSampleRows = 16;
 // In the sampled statistics a run of this many zero bytes counts as a match
 // (the coder decides per run with the real code lengths).
 constexpr std::size_t kSampleMinRun = 6;
@@ -137,52 +137,18 @@ int cheapestFilter(RowBuffers& rows, const Layout& layout, const FilterCost& cos
     return best;
 }
 
-// A first guess for choosing filters in the sample: residuals near zero are common.
+// A first guess for choosing filters in the sample, in the code's shape:
+// about one bit more per doubling of a residual's magnitude.
 FilterCost guessedCost() {
-    std::array<std::uint64_t, kLitLenSymbols> counts{};
-    for (int b = 0; b < 256; ++b) {
-        const int magnitude = std::abs(static_cast<int>(static_cast<std::int8_t>(b)));
-        counts[static_cast<std::size_t>(b)] = std::uint64_t{1} << std::max(0, 12 - 2 * magnitude);
+    FilterCost cost;
+    for (int j = 0; j < 16; ++j) {
+        cost.low[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(2 + std::bit_width(static_cast<unsigned>(j)));
+        cost.high[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(2 + std::bit_width(static_cast<unsigned>(16 - j)));
+        cost.group[static_cast<std::size_t>(j)] = 9;
     }
-    return filterCost(buildLitLenCode(counts));
-}
-
-void countRow(const std::uint8_t* s, std::size_t n, std::array<std::uint64_t, kLitLenSymbols>& counts) {
-    for (std::size_t i = 0; i < n;) {
-        std::size_t r = 0;
-        while (i + r < n && s[i + r] == 0) ++r;
-        if (r >= kSampleMinRun) {
-            ++counts[0];
-            for (std::size_t left = r - 1; left > 0;) {
-                const std::size_t m = std::min(left, kMaxMatch);
-                if (m >= kMinMatch) ++counts[257 + static_cast<std::size_t>(m == kMaxMatch ? 28 : lengthCode(m))];
-                left -= m;
-            }
-            i += r;
-        } else if (r > 0) {
-            counts[0] += r;
-            i += r;
-        } else {
-            ++counts[s[i]];
-            ++i;
-        }
-    }
-}
-
-// The symbol statistics of evenly spaced rows, each filtered as the guess prefers.
-std::array<std::uint64_t, kLitLenSymbols> sampleCounts(const Image& image, const Layout& layout, RowBuffers& rows, bool simd) {
-    std::array<std::uint64_t, kLitLenSymbols> counts{};
-    const FilterCost guess = guessedCost();
-    const int step = std::max(1, layout.height / kSampleRows);
-    for (int y = step / 2; y < layout.height; y += step) {
-        rows.clearPrior();
-        if (y > 0) loadRow(image, layout, y - 1, rows.prior(), simd);
-        loadRow(image, layout, y, rows.current(), simd);
-        const int type = cheapestFilter(rows, layout, guess, simd);
-        countRow(rows.stream(type), layout.length + 1, counts);
-    }
-    ++counts[256];
-    return counts;
+    for (int b = 0; b < 256; ++b)
+        cost.byte[static_cast<std::size_t>(b)] = b < 16 ? cost.low[static_cast<std::size_t>(b)] : b >= 240 ? cost.high[static_cast<std::size_t>(b - 240)] : cost.group[static_cast<std::size_t>(b / 16)];
+    return cost;
 }
 
 // --- the coder ------------------------------------------------------------
@@ -232,14 +198,18 @@ std::size_t zeroRunAt(const std::uint64_t* mask, std::size_t i) {
 }
 
 // starts bit i: bytes i .. i + run - 1 are all zero (run <= 64), from the
-// nonzero mask of `words` words. Finding long runs by bit tricks keeps the
-// coder's branches to one per long run, not one per zero byte.
+// nonzero mask of `words` words, by doubling windows: ANDing a window mask
+// with itself shifted by `step` <= its width widens it by `step`. Finding
+// long runs by bit tricks keeps the coder's branches to one per long run.
 void longRunStarts(const std::uint64_t* nonzero, std::size_t words, std::size_t run, std::uint64_t* starts) {
-    for (std::size_t k = 0; k < words; ++k) {
-        const std::uint64_t z = ~nonzero[k], next = k + 1 < words ? ~nonzero[k + 1] : 0;
-        std::uint64_t window = z;
-        for (std::size_t j = 1; j < run; ++j) window &= (z >> j) | (next << (64 - j));
-        starts[k] = window;
+    for (std::size_t k = 0; k < words; ++k) starts[k] = ~nonzero[k];
+    for (std::size_t have = 1; have < run;) {
+        const std::size_t step = std::min(have, run - have);
+        for (std::size_t k = 0; k < words; ++k) {  // starts[k + 1] is still the previous width's
+            const std::uint64_t next = k + 1 < words ? starts[k + 1] : 0;
+            starts[k] &= (starts[k] >> step) | (next << (64 - step));
+        }
+        have += step;
     }
 }
 
@@ -252,6 +222,31 @@ std::size_t nextSetBit(const std::uint64_t* bits, std::size_t words, std::size_t
         m = bits[word];
     }
     return word * 64 + static_cast<std::size_t>(std::countr_zero(m));
+}
+
+void countLength(std::size_t r, std::array<std::uint64_t, kLitLenSymbols>& counts) {
+    for (std::size_t left = r - 1; left > 0;) {
+        const std::size_t m = left >= kMaxMatch + kMinMatch ? kMaxMatch : left > kMaxMatch ? left - kMinMatch : left;
+        ++counts[257 + static_cast<std::size_t>(m == kMaxMatch ? 28 : lengthCode(m))];
+        left -= m;
+    }
+}
+
+// The symbols writeRow would write for a row, with long runs from kSampleMinRun on.
+void countRow(const std::uint8_t* s, std::size_t n, std::uint64_t* mask, std::uint64_t* starts, bool simd,
+              std::array<std::uint64_t, kLitLenSymbols>& counts) {
+    const std::size_t words = n / 64 + 1;
+    nonzeroMask(s, n, mask, simd);
+    longRunStarts(mask, words, kSampleMinRun, starts);
+    for (std::size_t i = 0;;) {
+        const std::size_t p = nextSetBit(starts, words, i, n);
+        for (; i < p; ++i) ++counts[s[i]];
+        if (p >= n) return;
+        const std::size_t r = zeroRunAt(mask, p);
+        ++counts[0];
+        countLength(r, counts);
+        i = p + r;
+    }
 }
 
 // One row of the stream: stretches of literals (short zero runs included)
@@ -268,6 +263,22 @@ void writeRow(BitWriter& w, const std::uint8_t* s, std::size_t n, const std::uin
         writeZeroRun(w, r, t);
         i = p + r;
     }
+}
+
+// The symbol statistics of evenly spaced rows, each filtered as the guess prefers.
+std::array<std::uint64_t, kLitLenSymbols> sampleCounts(const Image& image, const Layout& layout, RowBuffers& rows, bool simd) {
+    std::array<std::uint64_t, kLitLenSymbols> counts{};
+    const FilterCost guess = guessedCost();
+    const int step = std::max(1, layout.height / kSampleRows);
+    for (int y = step / 2; y < layout.height; y += step) {
+        rows.clearPrior();
+        if (y > 0) loadRow(image, layout, y - 1, rows.prior(), simd);
+        loadRow(image, layout, y, rows.current(), simd);
+        const int type = cheapestFilter(rows, layout, guess, simd);
+        countRow(rows.stream(type), layout.length + 1, rows.mask(), rows.starts(), simd, counts);
+    }
+    ++counts[256];
+    return counts;
 }
 
 // The dynamic block header: all 286 literal/length lengths, one distance

@@ -111,7 +111,7 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
     };
     handlers["--png-engine"] = [&](const std::string& v) {
         const auto e = parsePngEngine(v);
-        if (!e) throw UsageError("--png-engine wants libdeflate or libpng, not \"" + v + "\"");
+        if (!e) throw UsageError("--png-engine wants fast, libdeflate or libpng, not \"" + v + "\"");
         command.policy.png.engine = *e;
     };
     parseFlags(args, 1, handlers);
@@ -170,7 +170,8 @@ Flags for serve:
   --fault-rebuild fail testing only: and rebuilding the context fails too (the worker retires)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
   --png-filter F       none|sub|up|avg|paeth|all (default none)
-  --png-engine E       libdeflate (default, fastest) or libpng (libpng's own zlib)
+  --png-engine E       fast (default: our SIMD encoder for level 1 + filter none, other levels and
+                       filters go to libdeflate), libdeflate (own filter pass + libdeflate) or libpng
 )";
 }
 
