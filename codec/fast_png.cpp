@@ -87,7 +87,7 @@ FilterCost filterCost(const LitLenCode& code) {
 // encode (a few rows, not a frame).
 class RowBuffers {
 public:
-    RowBuffers(std::size_t length) : length_(length), pixelStride_(kRowPad + length + kRowPad),
+    explicit RowBuffers(std::size_t length) : pixelStride_(kRowPad + length + kRowPad),
                                      residualStride_(1 + length + kRowPad),
                                      storage_(2 * pixelStride_ + kPngFilterTypes * residualStride_),
                                      mask_((length + 1) / 64 + 1), starts_(mask_.size()) {
@@ -111,7 +111,7 @@ public:
     std::uint64_t* starts() { return starts_.data(); }
 
 private:
-    std::size_t length_, pixelStride_, residualStride_;
+    std::size_t pixelStride_, residualStride_;
     std::vector<std::uint8_t> storage_;
     std::vector<std::uint64_t> mask_, starts_;
     std::uint8_t* current_ = nullptr;

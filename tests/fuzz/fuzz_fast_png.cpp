@@ -20,7 +20,9 @@ struct Input {
     std::uint32_t u16() { return byte() | std::uint32_t{byte()} << 8; }
 };
 
-// Mostly small sides (fast runs); one class in eight reaches 4096.
+// Mostly small sides (fast runs); one class in eight reaches 4096 wide or
+// high. Areas are capped (2^14 pixels, 2^18 for that class) to keep a
+// run in milliseconds under ASan (4096 x 4096 itself is a unit test).
 int side(Input& in, int sizeClass) {
     const std::uint32_t v = in.u16();
     const std::uint32_t limit = sizeClass < 5 ? 64 : sizeClass < 7 ? 600 : 4096;
@@ -64,7 +66,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Input in{data, size};
     const std::uint8_t flags = in.byte();
     const int sizeClass = flags & 7;
-    const int width = side(in, sizeClass), height = side(in, sizeClass);
+    const int width = side(in, sizeClass);
+    const int maxArea = sizeClass == 7 ? 1 << 18 : 1 << 14;
+    const int height = 1 + (side(in, sizeClass) - 1) % std::max(1, maxArea / width);
     const int channels = flags & 8 ? 4 : 3;
     const bool bottomUp = flags & 16, dropAlpha = channels == 4 && (flags & 32);
     Image image(width, height, channels);

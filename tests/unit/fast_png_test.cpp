@@ -105,6 +105,10 @@ TEST(FastPng, RoundTrips4096WideRows) {
     }
 }
 
+TEST(FastPng, RoundTripsTheLargestFrame) {
+    roundTrip(makeImage(4096, 4096, 4, Content::Rendered, true), true);
+}
+
 TEST(FastPng, KeepsTranslucentAlpha) {
     Image image = makeImage(45, 23, 4, Content::Rendered, true);
     std::mt19937 rng(3);
