@@ -24,6 +24,7 @@ endfunction()
 glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/fast_png_test.cpp
   unit/frame_error_test.cpp
   unit/frame_format_test.cpp
   unit/mesh_test.cpp
@@ -33,6 +34,8 @@ glserve_test(unit_tests
   unit/png_codec_test.cpp
   unit/reference_renderer_test.cpp
   unit/texture_sampler_test.cpp)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the reference checksums
+target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB)
 
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
