@@ -1,43 +1,107 @@
 // The viewer: shows server-rendered frames and forwards the paper's interaction
-// (drag to rotate, PgUp/PgDn to zoom) plus pan. At most one request is in
-// flight; input that arrives meanwhile is summed into the next request.
+// (drag to rotate, PgUp/PgDn to zoom) plus pan, by mouse, keys and touch.
+//
+// Frames: while the user moves the model the page asks for cheap frames (JPEG,
+// no MSAA, optionally fewer pixels that the browser scales up); once input has
+// rested REST_MS it asks for the exact frame (PNG, full size, the MSAA set).
+//
+// Deltas, with up to two requests in flight and no session on the server:
+// every input is added to `totals`, a sum that only grows. The page holds a
+// `base` view (the X-View of the newest frame shown) and `baseTotals`, the
+// totals that base already includes. A request carries `view: base` and the
+// deltas `totals - baseTotals`: everything since that base, so a second request
+// sent while the first is in flight includes the first's deltas too, and
+// whichever answer arrives its X-View holds all input up to its own send. An
+// answer is adopted (shown, and its X-View and totals become the base) only if
+// it is newer (by sequence number) than the frame shown; older ones are dropped.
+// A failed request (503, network) changes neither base nor totals, so its
+// deltas stay owed and go out with the next request: never lost, never applied
+// twice. The one approximation: several drags summed into one request turn by
+// Ry(sum dx / 10) * Rx(sum dy / 10) instead of the product of the single turns
+// (rotations do not commute); the older one-in-flight page summed the same way.
 "use strict";
 
 (() => {
-  const frame = document.getElementById("frame");
-  const controls = document.getElementById("controls");
-  const timing = document.getElementById("timing");
+  const REST_MS = 150;             // input quiet this long: the exact frame
+  const MAX_IN_FLIGHT = 2;         // two overlap a round trip with a render
+  const DRAG_JPEG_QUALITY = 70;    // about what remote viewers use while moving
+  const RESIZE_DEBOUNCE_MS = 120;  // a window being resized asks once it stops
+  const RETRY_MS = 250;            // after a 503 or a network error
+
   const $ = (id) => document.getElementById(id);
+  const frame = $("frame");
+  const controls = $("controls");
+  const timing = $("timing");
+  const message = $("message");
+  const curlText = $("curl");
+  const download = $("download");
+
+  document.documentElement.classList.add("js");
+  frame.hidden = false;
   controls.hidden = false;
 
+  // The server's defaults; /healthz may say otherwise, a 400 on width shrinks them.
+  const limits = { maxSide: 4096, maxPixels: 4194304 };
+
+  const zeroDeltas = () => ({ rotateDx: 0, rotateDy: 0, panX: 0, panY: 0, zoom: 0 });
   const state = {
-    view: null,            // the last X-View: the server holds no session
-    pending: { rotateDx: 0, rotateDy: 0, panDx: 0, panDy: 0, zoom: 0 },
-    dirty: true,           // settings changed since the last frame
-    inFlight: false,
-    dragging: false,
-    wantFull: false,       // a full-quality frame is owed once the pointer rests
-    frames: 0,
-    frameTimes: [],        // arrival times, for frames per second
+    totals: zeroDeltas(),     // every input since the page loaded; panX/panY in frame heights
+    base: null,               // X-View of the newest frame shown (null: the server's default view)
+    baseTotals: zeroDeltas(), // the totals that `base` includes
+    epoch: 0,                 // bumped by a reset: answers sent before it are dropped
+    firstLiveSeq: 1,          // answers with a smaller seq belong to an older epoch
+    nextSeq: 1,
+    shownSeq: 0,
+    inFlight: 0,
+    lastSentKey: null,        // what the newest request asked for (null: ask again)
+    lastSentSeq: 0,
+    retryAt: 0,
+    lastInputAt: -Infinity,
+    cssSize: { width: 512, height: 512 },
+    shown: null,              // { body, blob, contentType, seq }: the frame on screen
     objectUrl: null,
-    lastServerTiming: "",
+    frames: 0,
+    dropped: 0,
+    frameTimes: [],
   };
   window.glserveState = state;  // read by the browser test
+  // Settled: nothing in flight, input at rest, and the frame shown is the one wanted now.
+  state.settled = () => state.inFlight === 0 && !interacting() && !resizeTimer &&
+    state.shownSeq === state.lastSentSeq && wantedFrame().key === state.lastSentKey;
 
   // A server started with --auth-token: open the page as /#token=SECRET.
   const token = new URLSearchParams(location.hash.slice(1)).get("token");
   const authHeaders = token ? { Authorization: `Bearer ${token}` } : {};
 
   const hexToRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
-  const number = (id, fallback) => {
+  function number(id, fallback) {
     const v = parseFloat($(id).value);
     return Number.isFinite(v) ? v : fallback;
-  };
+  }
 
-  function requestBody(cheap) {
-    const p = state.pending;
+  function interacting() {
+    return performance.now() - state.lastInputAt < REST_MS;
+  }
+
+  // Device pixels for the frame's CSS box, scaled, then capped by the server's limits.
+  function frameSize(scale) {
+    const dpr = window.devicePixelRatio || 1;
+    let width = Math.max(1, Math.round(state.cssSize.width * dpr * scale));
+    let height = Math.max(1, Math.round(state.cssSize.height * dpr * scale));
+    const fit = Math.min(1, limits.maxSide / width, limits.maxSide / height,
+                         Math.sqrt(limits.maxPixels / (width * height)));
+    if (fit < 1) {
+      width = Math.max(1, Math.floor(width * fit));
+      height = Math.max(1, Math.floor(height * fit));
+    }
+    return { width, height };
+  }
+
+  // Everything that decides the frame except the view and the deltas: what the curl command repeats.
+  function settings(cheap) {
+    const size = frameSize(cheap ? number("interactive-scale", 0.5) : 1);
     const body = {
-      width: frame.width, height: frame.height,
+      width: size.width, height: size.height,
       light: {
         position: [number("light-x", 0), number("light-y", 0), number("light-z", 2)],
         ambient: hexToRgb($("light-ambient").value),
@@ -53,137 +117,307 @@
       texture: $("texture").value,
       shading: $("shading").value,
       msaa: cheap ? 0 : parseInt($("msaa").value, 10),
-      png: { level: 1 },
     };
-    if (state.view) body.view = state.view;
-    if (p.rotateDx || p.rotateDy) body.rotate = { dx: p.rotateDx, dy: p.rotateDy };
-    if (p.panDx || p.panDy) body.pan = { dx: p.panDx, dy: p.panDy };
-    if (p.zoom) body.zoom = Math.round(p.zoom * 1e6) / 1e6;
+    if (cheap) Object.assign(body, { format: "jpeg", quality: DRAG_JPEG_QUALITY, subsampling: "420" });
+    else Object.assign(body, { format: "png", png: { level: 1 } });
     return body;
   }
 
-  const hasPending = () => {
-    const p = state.pending;
-    return p.rotateDx || p.rotateDy || p.panDx || p.panDy || p.zoom;
-  };
-
-  function showTiming(header, clientMs) {
-    const parts = {};
-    for (const item of (header || "").split(",")) {
-      const m = item.trim().match(/^(\w+);dur=([\d.]+)/);
-      if (m) parts[m[1]] = parseFloat(m[2]);
-    }
-    const now = performance.now();
-    state.frameTimes.push(now);
-    while (state.frameTimes.length && now - state.frameTimes[0] > 1000) state.frameTimes.shift();
-    const server = ["queue", "render", "readback", "encode"].reduce((s, k) => s + (parts[k] || 0), 0);
-    timing.textContent =
-      `server ${server.toFixed(1)} ms (render ${(parts.render || 0).toFixed(1)}, encode ${(parts.encode || 0).toFixed(1)})` +
-      ` · round trip ${clientMs.toFixed(0)} ms · ${state.frameTimes.length} fps`;
+  // The frame the page wants now; its key changes exactly when a new request is owed.
+  function wantedFrame() {
+    const body = settings(interacting());
+    const totals = { ...state.totals };
+    return { body, totals, key: JSON.stringify([body, totals, state.epoch]) };
   }
 
-  async function send() {
-    if (state.inFlight) return;
-    const cheap = state.dragging;
-    if (!hasPending() && !state.dirty && !(state.wantFull && !cheap)) return;
-    const body = requestBody(cheap);
-    state.pending = { rotateDx: 0, rotateDy: 0, panDx: 0, panDy: 0, zoom: 0 };
-    state.dirty = false;
-    state.wantFull = cheap;  // a cheap frame owes a full one later
-    state.inFlight = true;
+  // The deltas since the base, in the request's units (pan in pixels of this frame's height).
+  function addDeltas(body, totals) {
+    const b = state.baseTotals;
+    const d = { rotateDx: totals.rotateDx - b.rotateDx, rotateDy: totals.rotateDy - b.rotateDy,
+                panX: totals.panX - b.panX, panY: totals.panY - b.panY, zoom: totals.zoom - b.zoom };
+    if (d.rotateDx || d.rotateDy) body.rotate = { dx: d.rotateDx, dy: d.rotateDy };
+    if (d.panX || d.panY) body.pan = { dx: d.panX * body.height, dy: d.panY * body.height };
+    if (d.zoom) body.zoom = d.zoom;  // unrounded: the base's distance must be exactly base + delta
+  }
+
+  let retryTimer = 0;
+  // Sends what is wanted if a slot is free and it was not asked for already.
+  function pump() {
+    if (state.inFlight >= MAX_IN_FLIGHT) return;
+    const wait = state.retryAt - performance.now();
+    if (wait > 0) {  // backing off after a 503: one timer, not one per input event
+      if (!retryTimer) retryTimer = setTimeout(() => { retryTimer = 0; pump(); }, wait + 1);
+      return;
+    }
+    const want = wantedFrame();
+    if (want.key === state.lastSentKey) return;
+    sendFrame(want);
+  }
+
+  async function sendFrame(want) {
+    const seq = state.nextSeq++;
+    const body = { ...want.body };
+    if (state.base) body.view = state.base;
+    addDeltas(body, want.totals);
+    state.lastSentKey = want.key;
+    state.lastSentSeq = seq;
+    state.inFlight += 1;
     const started = performance.now();
     try {
       const response = await fetch("/render", {
         method: "POST", headers: { "Content-Type": "application/json", ...authHeaders }, body: JSON.stringify(body),
       });
       if (response.ok) {
-        const view = response.headers.get("X-View");
-        if (view) state.view = JSON.parse(view);
-        state.lastServerTiming = response.headers.get("Server-Timing") || "";
         const blob = await response.blob();
-        const url = URL.createObjectURL(blob);
-        await new Promise((resolve) => { frame.onload = resolve; frame.onerror = resolve; frame.src = url; });
-        if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
-        state.objectUrl = url;
-        state.frames += 1;
-        showTiming(state.lastServerTiming, performance.now() - started);
-      } else if (response.status === 503) {
-        // Busy: put the deltas back and try again shortly.
-        addDeltas(body);
-        state.dirty = true;
-        await new Promise((r) => setTimeout(r, 200));
+        accept(seq, want, response, blob, performance.now() - started);
       } else {
-        const error = await response.json().catch(() => ({ error: response.statusText }));
-        timing.textContent = `error ${response.status}: ${error.error}` + (error.field ? ` (${error.field})` : "");
+        await refused(seq, response, body);
       }
     } catch (e) {
-      timing.textContent = `network error: ${e.message}`;
-      addDeltas(body);
-      await new Promise((r) => setTimeout(r, 1000));
+      showMessage(`network error: ${e.message}`);
+      askAgain(seq);
     } finally {
-      state.inFlight = false;
+      state.inFlight -= 1;
+      pump();
     }
-    send();
   }
 
-  function addDeltas(body) {
-    if (body.rotate) { state.pending.rotateDx += body.rotate.dx; state.pending.rotateDy += body.rotate.dy; }
-    if (body.pan) { state.pending.panDx += body.pan.dx; state.pending.panDy += body.pan.dy; }
-    if (body.zoom) state.pending.zoom += body.zoom;
+  // An answer: shown and adopted as the base only if nothing newer is on screen.
+  function accept(seq, want, response, blob, roundTripMs) {
+    if (seq <= state.shownSeq || seq < state.firstLiveSeq) {
+      state.dropped += 1;
+      return;
+    }
+    const view = JSON.parse(response.headers.get("X-View"));
+    state.base = view;
+    state.baseTotals = want.totals;
+    state.shownSeq = seq;
+    const contentType = response.headers.get("Content-Type") || blob.type;
+    state.shown = { seq, blob, contentType, body: { ...want.body, view } };
+    const url = URL.createObjectURL(blob);
+    const previous = state.objectUrl;
+    state.objectUrl = url;
+    frame.src = url;  // the old image stays painted until this one is decoded
+    if (previous) URL.revokeObjectURL(previous);
+    state.frames += 1;
+    showMessage("");
+    showScriptTools(url);
+    showTiming(response.headers.get("Server-Timing"), roundTripMs);
   }
 
-  // Pointer (mouse, touch, pen): drag rotates as the paper does; shift-drag pans.
-  let last = null;
-  frame.addEventListener("pointerdown", (e) => {
+  async function refused(seq, response, body) {
+    const error = await response.json().catch(() => ({ error: response.statusText }));
+    if (response.status === 503) {
+      // Busy: base and totals are untouched, so these deltas are still owed.
+      askAgain(seq);
+    } else if (response.status === 400 && (error.field === "width" || error.field === "height")) {
+      // The server's pixel limit is below what we assumed: shrink and ask again.
+      limits.maxPixels = Math.min(limits.maxPixels, Math.floor(body.width * body.height / 2));
+      limits.maxSide = Math.min(limits.maxSide, Math.max(body.width, body.height));
+      if (seq === state.lastSentSeq) state.lastSentKey = null;
+      showMessage(`the server refused ${body.width}×${body.height}; asking for fewer pixels`);
+    } else {
+      // Not retried (it would fail again); the next input sends its deltas with it.
+      showMessage(`error ${response.status}: ${error.error}` + (error.field ? ` (${error.field})` : ""));
+    }
+  }
+
+  // A newer request already carries these deltas; only the newest must be asked again.
+  function askAgain(seq) {
+    if (seq === state.lastSentSeq) state.lastSentKey = null;
+    state.retryAt = performance.now() + RETRY_MS;
+  }
+
+  function showMessage(text) {
+    if (message.textContent !== text) message.textContent = text;
+  }
+
+  const STAGES = ["queue", "render", "resolve", "readback", "encode"];
+
+  function parseServerTiming(header) {
+    const parts = new Map();
+    for (const item of (header || "").split(",")) {
+      const m = item.trim().match(/^([\w-]+)(?:;.*?dur=([\d.]+))?/);
+      if (m && m[2] !== undefined) parts.set(m[1], parseFloat(m[2]));
+    }
+    return parts;
+  }
+
+  function showTiming(header, roundTripMs) {
+    const parts = parseServerTiming(header);
+    const now = performance.now();
+    state.frameTimes.push(now);
+    while (state.frameTimes.length && now - state.frameTimes[0] > 1000) state.frameTimes.shift();
+    const names = [...STAGES.filter((s) => parts.has(s)), ...[...parts.keys()].filter((s) => !STAGES.includes(s))];
+    const stages = names.map((s) => `${s} ${parts.get(s).toFixed(1)}`).join(", ");
+    const s = state.shown;
+    const kind = s.body.format === "jpeg" ? `JPEG q${s.body.quality}` : `PNG, MSAA ${s.body.msaa || "off"}`;
+    timing.textContent =
+      `${kind} ${s.body.width}×${s.body.height}, ${(s.blob.size / 1024).toFixed(0)} KiB · ` +
+      `server ${stages || "?"} ms · round trip ${roundTripMs.toFixed(0)} ms · ${state.frameTimes.length} frames/s`;
+  }
+
+  // The curl command and the download repeat the frame on screen exactly: its
+  // view is the X-View it came with, its settings those it was asked with, no deltas.
+  function curlCommand(body) {
+    const quote = (s) => `'${s.replace(/'/g, "'\\''")}'`;
+    const endpoint = new URL("/render", location.href).href;
+    const auth = token ? ` -H "Authorization: Bearer $GLSERVE_TOKEN"` : "";
+    return `curl -s -X POST ${quote(endpoint)} -H 'Content-Type: application/json'${auth} ` +
+      `-d ${quote(JSON.stringify(body))} -o ${fileName(body)}`;
+  }
+
+  const fileName = (body) => `glserve-${body.width}x${body.height}.${body.format === "jpeg" ? "jpg" : "png"}`;
+
+  function showScriptTools(url) {
+    const body = state.shown.body;
+    curlText.value = curlCommand(body);
+    download.href = url;
+    download.download = fileName(body);
+    download.textContent = `Download this frame (${fileName(body)})`;
+  }
+
+  async function copyCurl() {
+    try {
+      await navigator.clipboard.writeText(curlText.value);
+      showMessage("curl command copied" + (token ? " (it reads the token from $GLSERVE_TOKEN)" : ""));
+    } catch {
+      curlText.select();  // no clipboard permission: leave it selected for Ctrl+C
+      showMessage("select and copy the command above (no clipboard access)");
+    }
+  }
+
+  // Back to the server's default view; answers sent before this are dropped.
+  function resetView() {
+    state.base = null;
+    state.baseTotals = { ...state.totals };
+    state.epoch += 1;
+    state.firstLiveSeq = state.nextSeq;
+    pump();
+  }
+
+  // Input: add to the totals and remember when, so frames stay cheap until it rests.
+  let restTimer = 0;
+  function input(kind, dx, dy) {
+    const t = state.totals;
+    const h = Math.max(state.cssSize.height, 1);
+    if (kind === "rotate") { t.rotateDx += dx; t.rotateDy += dy; }
+    else if (kind === "pan") { t.panX += dx / h; t.panY += dy / h; }  // in frame heights: any resolution
+    else if (kind === "zoom") t.zoom += dx;
+    state.lastInputAt = performance.now();
+    clearTimeout(restTimer);
+    restTimer = setTimeout(pump, REST_MS + 5);  // the exact frame once input rests
+    pump();
+  }
+
+  // The distance the page believes in now, for a pinch that scales it.
+  function currentDistance() {
+    const d = state.base ? state.base.distance : 8;
+    return d + state.totals.zoom - state.baseTotals.zoom;
+  }
+
+  // Pointers (mouse, pen, touch): one drags (rotate; shift: pan), two pinch (zoom) and pan.
+  const pointers = new Map();
+  let pair = null;  // the two-finger gesture's last centroid and spread
+
+  function pairGeometry() {
+    const [a, b] = [...pointers.values()];
+    return { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2, spread: Math.hypot(a.x - b.x, a.y - b.y) };
+  }
+
+  function onPointerDown(e) {
+    if (e.pointerType === "mouse" && e.button !== 0) return;
     frame.setPointerCapture(e.pointerId);
     frame.focus();
-    last = { x: e.clientX, y: e.clientY };
-    state.dragging = true;
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    pair = pointers.size === 2 ? pairGeometry() : null;
     frame.classList.add("dragging");
     e.preventDefault();
-  });
-  frame.addEventListener("pointermove", (e) => {
-    if (!last) return;
-    const dx = e.clientX - last.x, dy = e.clientY - last.y;
-    last = { x: e.clientX, y: e.clientY };
-    if (e.shiftKey) { state.pending.panDx += dx; state.pending.panDy += dy; }
-    else { state.pending.rotateDx += dx; state.pending.rotateDy += dy; }
-    send();
-  });
-  const endDrag = () => {
-    if (!last) return;
-    last = null;
-    state.dragging = false;
-    frame.classList.remove("dragging");
-    send();  // the full-quality frame, now that the pointer rests
-  };
-  frame.addEventListener("pointerup", endDrag);
-  frame.addEventListener("pointercancel", endDrag);
+  }
+
+  function onPointerMove(e) {
+    const p = pointers.get(e.pointerId);
+    if (!p) return;
+    const dx = e.clientX - p.x, dy = e.clientY - p.y;
+    p.x = e.clientX; p.y = e.clientY;
+    if (!dx && !dy) return;
+    if (pointers.size === 1) {
+      input(e.shiftKey ? "pan" : "rotate", dx, dy);
+    } else if (pointers.size === 2 && pair) {
+      const now = pairGeometry();
+      if (now.spread > 0 && pair.spread > 0 && now.spread !== pair.spread)
+        input("zoom", currentDistance() * (pair.spread / now.spread - 1));  // spread apart: closer
+      if (now.x !== pair.x || now.y !== pair.y) input("pan", now.x - pair.x, now.y - pair.y);
+      pair = now;
+    }
+  }
+
+  function onPointerUp(e) {
+    if (!pointers.delete(e.pointerId)) return;
+    pair = pointers.size === 2 ? pairGeometry() : null;  // a third finger lifted: a fresh pair
+    if (!pointers.size) frame.classList.remove("dragging");
+  }
+
+  frame.addEventListener("pointerdown", onPointerDown);
+  frame.addEventListener("pointermove", onPointerMove);
+  frame.addEventListener("pointerup", onPointerUp);
+  frame.addEventListener("pointercancel", onPointerUp);
 
   frame.addEventListener("wheel", (e) => {
     e.preventDefault();
-    state.pending.zoom += Math.sign(e.deltaY) * 0.1;
-    send();
+    input("zoom", Math.sign(e.deltaY) * 0.1);
   }, { passive: false });
 
-  // PgUp/PgDn zoom by the paper's 0.1 steps; arrows pan by 10 pixels.
+  // PgUp/PgDn zoom by the paper's 0.1 steps; arrows pan by 10 pixels; Home resets.
+  const KEYS = { PageUp: ["zoom", -0.1, 0], PageDown: ["zoom", 0.1, 0], ArrowLeft: ["pan", -10, 0],
+                 ArrowRight: ["pan", 10, 0], ArrowUp: ["pan", 0, -10], ArrowDown: ["pan", 0, 10] };
   document.addEventListener("keydown", (e) => {
-    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
-    const steps = { PageUp: ["zoom", -0.1], PageDown: ["zoom", 0.1], ArrowLeft: ["panDx", -10],
-                    ArrowRight: ["panDx", 10], ArrowUp: ["panDy", -10], ArrowDown: ["panDy", 10] };
-    const step = steps[e.key];
+    const t = e.target;
+    if (t instanceof HTMLInputElement || t instanceof HTMLSelectElement || t instanceof HTMLTextAreaElement) return;
+    if (e.key === "Home") { e.preventDefault(); resetView(); return; }
+    const step = KEYS[e.key];
     if (!step) return;
     e.preventDefault();  // no page scroll
-    state.pending[step[0]] += step[1];
-    send();
+    input(...step);
   });
 
-  controls.addEventListener("input", () => {
+  controls.addEventListener("input", (e) => {
     $("shininess-value").textContent = $("shininess").value;
-    state.dirty = true;
-    send();
+    if (e.target.type === "range") state.lastInputAt = performance.now();  // a slider moves: cheap frames
+    clearTimeout(restTimer);
+    restTimer = setTimeout(pump, REST_MS + 5);
+    pump();
   });
   controls.addEventListener("submit", (e) => e.preventDefault());
+  $("copy-curl").addEventListener("click", copyCurl);
+  $("reset").addEventListener("click", resetView);
 
-  send();  // replace the plain first frame with one whose X-View we hold
+  // The frame follows its CSS box and the screen's pixel ratio, asked anew once a resize stops.
+  let resizeTimer = 0;
+  function measure() {
+    const r = frame.getBoundingClientRect();
+    state.cssSize = { width: Math.max(1, Math.round(r.width)), height: Math.max(1, Math.round(r.height)) };
+  }
+  new ResizeObserver(() => {
+    clearTimeout(resizeTimer);
+    resizeTimer = setTimeout(() => { resizeTimer = 0; measure(); pump(); }, RESIZE_DEBOUNCE_MS);
+  }).observe(frame);
+  // devicePixelRatio changes (browser zoom, another screen) without a resize of the CSS box.
+  function watchPixelRatio() {
+    matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener("change", () => {
+      watchPixelRatio();
+      pump();
+    }, { once: true });
+  }
+  watchPixelRatio();
+
+  // Limits, if this server's /healthz says them (it need not: the defaults stand).
+  fetch("/healthz").then((r) => r.json()).then((h) => {
+    const l = h.limits || h;
+    if (Number.isInteger(l.max_pixels)) limits.maxPixels = l.max_pixels;
+    if (Number.isInteger(l.max_side)) limits.maxSide = l.max_side;
+  }).catch(() => {});
+
+  measure();
+  pump();  // the first frame, whose X-View we then hold
 })();
