@@ -254,7 +254,8 @@
     const kind = s.body.format === "jpeg" ? `JPEG q${s.body.quality}` : `PNG, MSAA ${s.body.msaa || "off"}`;
     timing.textContent =
       `${kind} ${s.body.width}×${s.body.height}, ${(s.blob.size / 1024).toFixed(0)} KiB · ` +
-      `server ${stages || "?"} ms · round trip ${roundTripMs.toFixed(0)} ms · ${state.frameTimes.length} frames/s`;
+      `${state.frameTimes.length} frames/s · round trip ${roundTripMs.toFixed(0)} ms\n` +
+      `server: ${stages || "no Server-Timing"} ms`;
   }
 
   // The curl command and the download repeat the frame on screen exactly: its

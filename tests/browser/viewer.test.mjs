@@ -286,6 +286,7 @@ try {
 
   await check("a screenshot of the page is saved", async () => {
     const file = path.join(outputDir, "viewer.png");
+    await page.evaluate(() => { document.activeElement.blur(); document.getElementById("controls").scrollTop = 0; });
     await page.screenshot({ path: file });
     console.log(`     saved ${file}`);
   });
