@@ -1,6 +1,8 @@
 -- wrk script: POST /render with a different view on every request.
 -- GLSERVE_SIZE sets the frame side (default 512); Phong, brick, no MSAA.
+-- GLSERVE_PIPELINE=N sends N requests back to back before reading any answer.
 local size = tonumber(os.getenv("GLSERVE_SIZE") or "512")
+local depth = tonumber(os.getenv("GLSERVE_PIPELINE") or "1")
 local threads = {}
 local counter = 0
 
@@ -13,12 +15,19 @@ function init(args)
   counter = (id or 0) * 1000003
 end
 
-function request()
+local function one()
   counter = counter + 1
   local body = string.format(
     '{"width":%d,"height":%d,"view":{"yaw":%.1f,"pitch":%.1f},"msaa":0,"texture":"brick","shading":"phong"}',
     size, size, (counter * 7.3) % 360, ((counter * 13.1) % 120) - 60)
   return wrk.format("POST", "/render", {["Content-Type"] = "application/json"}, body)
+end
+
+function request()
+  if depth <= 1 then return one() end
+  local batch = {}
+  for i = 1, depth do batch[i] = one() end
+  return table.concat(batch)
 end
 
 function done(summary, latency, requests)

@@ -8,6 +8,7 @@ add_library(server
   cli.cpp
   connection_pool.cpp
   connection_stream.cpp
+  encode_gate.cpp
   frame_encoding.cpp
   frame_etag.cpp
   http_service.cpp

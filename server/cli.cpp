@@ -79,6 +79,10 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         command.llvmpipeThreads = parseInt("--llvmpipe-threads", v, 0, 64);
     };
     handlers["--deadline-ms"] = [&](const std::string& v) { command.deadlineMs = parseInt("--deadline-ms", v, 1, 600000); };
+    handlers["--heavy-encodes"] = [&](const std::string& v) { command.heavyEncodes = parseInt("--heavy-encodes", v, 1, 64); };
+    handlers["--heavy-encode-ms"] = [&](const std::string& v) {
+        command.heavyEncodeMs = parseInt("--heavy-encode-ms", v, 1, 600000);
+    };
     handlers["--max-pixels"] = [&](const std::string& v) {
         command.policy.maxPixels = parseLong("--max-pixels", v, 1, 4096LL * 4096);
     };
@@ -154,6 +158,10 @@ Flags for serve:
   --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)
   --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 64)
   --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
+  --heavy-encodes N    encodes estimated over --heavy-encode-ms that may run at once (default 1);
+                       more are answered 503 + Retry-After before they render
+  --heavy-encode-ms N  what makes an encode heavy (default 100: level 9 at 2048x2048 is ~2 s, the
+                       default 512x512 frame ~0.5 ms)
   --http-threads N     HTTP connection threads (default max(128, queue + workers + 32))
   --keep-alive-s N     close idle connections, and new ones that send nothing, after N s (default 5)
   --llvmpipe-threads N Mesa llvmpipe rasterizer threads (default 0: rasterize on the GL worker, encode

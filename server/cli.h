@@ -39,6 +39,11 @@ struct ServeCommand {
     int queue = 64;
     int httpThreads = 0;      // 0: derived from workers and the keep-alive budget
     int deadlineMs = 5000;    // a request that waited longer is answered 503, not rendered late
+    // Encodes estimated above heavyEncodeMs (level 9 at 2048x2048: seconds)
+    // hold one of heavyEncodes slots from render to encode, or are 503 at once:
+    // they run on HTTP threads, outside the queue, and would take every core.
+    int heavyEncodes = 1;
+    int heavyEncodeMs = 100;
     // llvmpipe's rasterizer threads (LP_NUM_THREADS, unless already set): 0
     // rasterizes on the GL worker and leaves the other cores to PNG encoding,
     // 16% more frames/s at 8 connections than one thread per core (bench/results/load.md).

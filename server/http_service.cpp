@@ -166,6 +166,7 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPo
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
       mesh_(mesh),
       pool_(pool),
+      encodeGate_(options.heavyEncodes, options.heavyEncodeMs),
       requestIdPrefix_(std::random_device{}()),
       server_(std::make_unique<BacklogServer>()) {
     // A connection holds a pool thread for its whole life (keep-alive
@@ -320,7 +321,9 @@ void HttpService::handleHealth(httplib::Response& response) const {
                        {"gl_version", pool_.glVersion()},
                        {"workers", pool_.workers()},
                        {"queue_depth", pool_.queueDepth()},
-                       {"queue_capacity", pool_.capacity()}};
+                       {"queue_capacity", pool_.capacity()},
+                       {"heavy_encodes", encodeGate_.heavyInUse()},
+                       {"heavy_encode_slots", encodeGate_.heavySlots()}};
     response.set_content(body.dump(), "application/json");
 }
 
@@ -349,6 +352,14 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {
         response.status = 304;
         return;
+    }
+    std::optional<EncodeGate::Ticket> encodeTicket = encodeGate_.admit(parsed);
+    if (!encodeTicket) {
+        response.set_header("Retry-After", "1");
+        return sendError(response, 503,
+                         "too many expensive encodes at once (" + std::to_string(encodeGate_.heavySlots()) +
+                             " allowed; this one is estimated at " + std::to_string(int(estimatedEncodeMs(parsed))) +
+                             " ms: a lower png level, no \"all\" filter or fewer pixels is cheaper); retry shortly");
     }
     auto future = pool_.submit(frameSpecFor(parsed, view, mesh_.bounds), start + std::chrono::milliseconds(options_.deadlineMs));
     if (!future) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli.h"
+#include "encode_gate.h"
 #include "model/mesh.h"
 #include "metrics.h"
 #include "render_pool.h"
@@ -47,6 +48,7 @@ private:
     std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
     const Mesh& mesh_;
     RenderPool& pool_;
+    EncodeGate encodeGate_;
     Metrics metrics_;
     const unsigned requestIdPrefix_;
     std::atomic<std::uint64_t> requestCount_{0};

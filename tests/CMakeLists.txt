@@ -24,6 +24,7 @@ endfunction()
 glserve_test(unit_tests
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/encode_gate_test.cpp
   unit/fast_png_test.cpp
   unit/frame_error_test.cpp
   unit/frame_format_test.cpp

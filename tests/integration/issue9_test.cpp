@@ -79,7 +79,7 @@ TEST(Issue9Timing, ResolveIsItsOwnStage) {
     EXPECT_NE(body.find("glserve_stage_seconds_count{stage=\"resolve\"} 1"), std::string::npos) << body;
 }
 
-TEST(Issue9Encoding, DISABLED_ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
+TEST(Issue9Encoding, ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
     ServerProcess server({"--deadline-ms", "3000"});
     const std::string expensive = R"({"width": 2048, "height": 2048, "msaa": 0, "png": {"level": 9, "filter": "all"}})";
     std::vector<std::future<httplib::Result>> burst;
@@ -96,7 +96,8 @@ TEST(Issue9Encoding, DISABLED_ABurstOfExpensiveEncodesDoesNotStarveANormalReques
                                               "application/json");
         const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
         ASSERT_TRUE(res && res->status == 200) << describe(res);
-        EXPECT_LT(seconds, 0.5) << "a normal request waited " << seconds << " s behind the expensive encodes";
+        EXPECT_LT(seconds, 0.5) << "normal request " << i << " waited " << seconds
+                                << " s behind the expensive encodes; Server-Timing: " << res->get_header_value("Server-Timing");
     }
     int encoded = 0;
     for (auto& f : burst) {
