@@ -22,8 +22,12 @@
 "use strict";
 
 (() => {
+  // `/#mode=png-only`: the page before interactive frames (PNG always, one
+  // request at a time), kept so that bench/page can measure what they bought.
+  const hashParams = new URLSearchParams(location.hash.slice(1));
+  const PNG_ONLY = hashParams.get("mode") === "png-only";
   const REST_MS = 150;             // input quiet this long: the exact frame
-  const MAX_IN_FLIGHT = 2;         // two overlap a round trip with a render
+  const MAX_IN_FLIGHT = PNG_ONLY ? 1 : 2;  // two overlap a round trip with a render
   const DRAG_JPEG_QUALITY = 70;    // about what remote viewers use while moving
   const RESIZE_DEBOUNCE_MS = 120;  // a window being resized asks once it stops
   const RETRY_MS = 250;            // after a 503 or a network error
@@ -43,7 +47,8 @@
   // The server's defaults; /healthz may say otherwise, a 400 on width shrinks them.
   const limits = { maxSide: 4096, maxPixels: 4194304 };
 
-  const zeroDeltas = () => ({ rotateDx: 0, rotateDy: 0, panX: 0, panY: 0, zoom: 0 });
+  // `moves` counts inputs (no request field): which inputs a frame holds, for bench/page.
+  const zeroDeltas = () => ({ rotateDx: 0, rotateDy: 0, panX: 0, panY: 0, zoom: 0, moves: 0 });
   const state = {
     totals: zeroDeltas(),     // every input since the page loaded; panX/panY in frame heights
     base: null,               // X-View of the newest frame shown (null: the server's default view)
@@ -63,6 +68,9 @@
     frames: 0,
     dropped: 0,
     frameTimes: [],
+    // bench/page sets this to an empty array: each input and each frame shown
+    // is logged there (time, the rotation total it holds) to time input to frame.
+    trace: null,
   };
   window.glserveState = state;  // read by the browser test
   // Settled: nothing in flight, input at rest, and the frame shown is the one wanted now.
@@ -70,7 +78,7 @@
     state.shownSeq === state.lastSentSeq && wantedFrame().key === state.lastSentKey;
 
   // A server started with --auth-token: open the page as /#token=SECRET.
-  const token = new URLSearchParams(location.hash.slice(1)).get("token");
+  const token = hashParams.get("token");
   const authHeaders = token ? { Authorization: `Bearer ${token}` } : {};
 
   const hexToRgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
@@ -99,7 +107,7 @@
 
   // Everything that decides the frame except the view and the deltas: what the curl command repeats.
   function settings(cheap) {
-    const size = frameSize(cheap ? number("interactive-scale", 0.5) : 1);
+    const size = frameSize(cheap && !PNG_ONLY ? number("interactive-scale", 0.5) : 1);
     const body = {
       width: size.width, height: size.height,
       light: {
@@ -118,7 +126,8 @@
       shading: $("shading").value,
       msaa: cheap ? 0 : parseInt($("msaa").value, 10),
     };
-    if (cheap) Object.assign(body, { format: "jpeg", quality: DRAG_JPEG_QUALITY, subsampling: "420" });
+    if (cheap && PNG_ONLY) Object.assign(body, { format: "png", png: { level: 1 } });
+    else if (cheap) Object.assign(body, { format: "jpeg", quality: DRAG_JPEG_QUALITY, subsampling: "420" });
     else Object.assign(body, { format: "png", png: { level: 1 } });
     return body;
   }
@@ -127,7 +136,7 @@
   function wantedFrame() {
     const body = settings(interacting());
     const totals = { ...state.totals };
-    return { body, totals, key: JSON.stringify([body, totals, state.epoch]) };
+    return { body, totals, key: JSON.stringify([body, { ...totals, moves: undefined }, state.epoch]) };
   }
 
   // The deltas since the base, in the request's units (pan in pixels of this frame's height).
@@ -199,6 +208,10 @@
     state.objectUrl = url;
     frame.src = url;  // the old image stays painted until this one is decoded
     if (previous) URL.revokeObjectURL(previous);
+    if (state.trace) {
+      const held = want.totals.moves;
+      frame.decode().then(() => state.trace.push({ kind: "shown", t: performance.now(), moves: held }), () => {});
+    }
     state.frames += 1;
     showMessage("");
     showScriptTools(url);
@@ -305,7 +318,9 @@
     if (kind === "rotate") { t.rotateDx += dx; t.rotateDy += dy; }
     else if (kind === "pan") { t.panX += dx / h; t.panY += dy / h; }  // in frame heights: any resolution
     else if (kind === "zoom") t.zoom += dx;
+    t.moves += 1;
     state.lastInputAt = performance.now();
+    if (state.trace && state.trace.length < 100000) state.trace.push({ kind: "input", t: state.lastInputAt, moves: t.moves });
     clearTimeout(restTimer);
     restTimer = setTimeout(pump, REST_MS + 5);  // the exact frame once input rests
     pump();
