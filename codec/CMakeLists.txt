@@ -1,6 +1,7 @@
-# codec: image bytes (PNG, JPEG); CPU only, no GL.
+# codec: image bytes (PNG, JPEG), and the texture decoder handed to model/; CPU only, no GL.
 add_library(codec
   fast_png.cpp
+  image_decode.cpp
   jpeg_codec.cpp
   png_checksum.cpp
   png_codec.cpp

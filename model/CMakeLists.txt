@@ -1,14 +1,19 @@
 # model: CPU scene data, no GL and no image codecs: Image, the mesh and its loader,
-# textures and their mip chains, the camera, FrameSpec.
+# the glTF and OBJ models and their loaders, textures and their mip chains, the camera, FrameSpec.
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve::assets
   assets/house.json)
 
 add_library(model
   camera.cpp
   frame_spec.cpp
+  gltf_loader.cpp
   mesh.cpp
   mip_chain.cpp
+  model.cpp
+  model_files.cpp
+  obj_loader.cpp
   texture_gen.cpp
+  tinygltf_impl.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h")
 target_include_directories(model
   PUBLIC "${PROJECT_SOURCE_DIR}"
@@ -16,3 +21,9 @@ target_include_directories(model
 target_link_libraries(model
   PUBLIC glm::glm
   PRIVATE nlohmann_json::nlohmann_json)
+
+# tinygltf from Debian's header only: its .so decodes images with stb_image and
+# reads files itself; compiled here without either (model/tinygltf_impl.cpp).
+pkg_check_modules(TINYGLTF REQUIRED tinygltf>=2.7)
+target_include_directories(model SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIRS})
+target_compile_definitions(model PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_FS)

@@ -30,12 +30,14 @@ glserve_test(unit_tests
   unit/mesh_test.cpp
   unit/jpeg_codec_test.cpp
   unit/mip_chain_test.cpp
+  unit/model_samples_test.cpp
+  unit/model_test.cpp
   unit/phong_model_test.cpp
   unit/png_codec_test.cpp
   unit/reference_renderer_test.cpp
   unit/texture_sampler_test.cpp)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the reference checksums
-target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB)
+target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann_json)
 
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests

@@ -1,0 +1,225 @@
+#include "model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "model_build.h"
+#include "model_files.h"
+
+namespace glserve {
+namespace {
+
+// FNV-1a, fed field by field (never a struct: padding would make equal models differ).
+struct Fnv {
+    std::uint64_t hash = 0xcbf29ce484222325ull;
+    void bytes(const void* data, std::size_t length) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < length; ++i) {
+            hash ^= p[i];
+            hash *= 0x100000001b3ull;
+        }
+    }
+    template <class T>
+    void value(const T& v) { bytes(&v, sizeof v); }
+    template <class T>
+    void array(const std::vector<T>& v) {
+        value(static_cast<std::uint64_t>(v.size()));  // so that where one array ends is hashed too
+        bytes(v.data(), v.size() * sizeof(T));
+    }
+};
+
+static_assert(sizeof(glm::vec3) == 12 && sizeof(glm::vec2) == 8, "packed float vectors");
+
+std::uint64_t contentHash(const Model& model) {
+    Fnv f;
+    f.value(static_cast<std::uint64_t>(model.primitives.size()));
+    for (const Primitive& p : model.primitives) {
+        f.array(p.positions);
+        f.array(p.normals);
+        f.array(p.texCoords);
+        f.array(p.indices);
+        f.value(p.material);
+    }
+    f.value(static_cast<std::uint64_t>(model.materials.size()));
+    for (const PhongMaterial& m : model.materials) {
+        for (const glm::dvec3* c : {&m.ambient, &m.diffuse, &m.specular}) {
+            f.value(c->x);
+            f.value(c->y);
+            f.value(c->z);
+        }
+        f.value(m.shininess);
+        f.value(m.baseTexture);
+        f.value(static_cast<std::uint8_t>(m.doubleSided));
+    }
+    f.value(static_cast<std::uint64_t>(model.textures.size()));
+    for (const ModelTexture& t : model.textures) {
+        f.value(t.image.width);
+        f.value(t.image.height);
+        f.value(t.image.channels);
+        for (int y = 0; y < t.image.height; ++y) f.bytes(t.image.row(y).data(), t.image.rowBytes());
+    }
+    return f.hash;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Sum of the un-normalized face normals (twice each face's area) at every
+// vertex: big faces weigh more, slivers almost nothing.
+std::vector<glm::dvec3> areaWeightedNormals(const Primitive& p) {
+    std::vector<glm::dvec3> sum(p.positions.size(), glm::dvec3(0.0));
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+        const glm::dvec3 a(p.positions[p.indices[t]]), b(p.positions[p.indices[t + 1]]), c(p.positions[p.indices[t + 2]]);
+        const glm::dvec3 n = glm::cross(b - a, c - a);
+        for (int k = 0; k < 3; ++k) sum[p.indices[t + k]] += n;
+    }
+    return sum;
+}
+
+glm::vec3 unitOr(const glm::dvec3& v, const glm::vec3& fallback) {
+    const double length = glm::length(v);
+    return length > 0.0 && std::isfinite(length) ? glm::vec3(v / length) : fallback;
+}
+
+}  // namespace
+
+std::size_t Model::triangleCount() const {
+    std::size_t n = 0;
+    for (const Primitive& p : primitives) n += p.indices.size() / 3;
+    return n;
+}
+
+std::size_t Model::vertexCount() const {
+    std::size_t n = 0;
+    for (const Primitive& p : primitives) n += p.positions.size();
+    return n;
+}
+
+std::uint64_t Model::gpuBytes() const {
+    std::uint64_t bytes = 0;
+    for (const Primitive& p : primitives) bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
+    for (const ModelTexture& t : textures) {
+        std::uint64_t w = static_cast<std::uint64_t>(t.image.width), h = static_cast<std::uint64_t>(t.image.height);
+        for (;;) {
+            bytes += w * h * 16;
+            if (w == 1 && h == 1) break;
+            w = std::max<std::uint64_t>(w / 2, 1);
+            h = std::max<std::uint64_t>(h / 2, 1);
+        }
+    }
+    return bytes;
+}
+
+namespace detail {
+
+void finishModel(Model& model, const ModelLimits& limits) {
+    const std::string& name = model.name;
+    if (model.triangleCount() == 0) throw ModelError(name + ": no triangles to draw");
+    if (model.triangleCount() > limits.maxTriangles)
+        throw ModelError(name + ": " + std::to_string(model.triangleCount()) + " triangles, over the limit of " +
+                         std::to_string(limits.maxTriangles));
+    if (model.materials.empty()) model.materials.push_back(PhongMaterial{.name = "default"});
+
+    std::size_t computed = 0, repaired = 0, renormalized = 0;
+    for (std::size_t i = 0; i < model.primitives.size(); ++i) {
+        Primitive& p = model.primitives[i];
+        const std::string where = name + ": primitive " + std::to_string(i);
+        for (std::size_t v = 0; v < p.positions.size(); ++v)
+            if (!finite(p.positions[v]) || glm::length(glm::dvec3(p.positions[v])) > 1e30)
+                throw ModelError(where + ": position of vertex " + std::to_string(v) +
+                                 " is not a finite number within 1e30");
+        for (std::size_t v = 0; v < p.texCoords.size(); ++v)
+            if (!std::isfinite(p.texCoords[v].x) || !std::isfinite(p.texCoords[v].y))
+                throw ModelError(where + ": texture coordinate of vertex " + std::to_string(v) + " is not finite");
+        for (std::uint32_t index : p.indices)
+            if (index >= p.positions.size())  // the loaders check first; this guards the renderer
+                throw ModelError(where + ": index " + std::to_string(index) + " is out of range");
+        if (p.material >= model.materials.size())
+            throw ModelError(where + ": material " + std::to_string(p.material) + " does not exist");
+
+        if (p.normals.empty()) {
+            const auto sum = areaWeightedNormals(p);
+            p.normals.resize(p.positions.size());
+            for (std::size_t v = 0; v < sum.size(); ++v) p.normals[v] = unitOr(sum[v], {0, 0, 1});
+            ++computed;
+            continue;
+        }
+        std::vector<glm::dvec3> sum;  // only when a normal needs it
+        for (std::size_t v = 0; v < p.normals.size(); ++v) {
+            glm::vec3& n = p.normals[v];
+            const double length = finite(n) ? glm::length(glm::dvec3(n)) : 0.0;
+            if (length > 1e-20 && std::isfinite(length)) {
+                if (std::abs(length - 1.0) > 1e-3) ++renormalized;
+                n = glm::vec3(glm::dvec3(n) / length);
+                continue;
+            }
+            if (sum.empty()) sum = areaWeightedNormals(p);
+            n = unitOr(sum[v], {0, 0, 1});
+            ++repaired;
+        }
+    }
+    if (computed)
+        model.warnings.push_back(name + ": " + std::to_string(computed) +
+                                 " primitive(s) without normals; computed area-weighted from their faces");
+    if (repaired)
+        model.warnings.push_back(name + ": " + std::to_string(repaired) +
+                                 " normal(s) zero or not finite; replaced by their faces' area-weighted normal");
+    if (renormalized)
+        model.warnings.push_back(name + ": " + std::to_string(renormalized) + " normal(s) not of unit length; normalized");
+
+    bool first = true;
+    for (const Primitive& p : model.primitives)
+        for (const glm::vec3& v : p.positions) {
+            const glm::dvec3 d(v);
+            if (first) model.bounds = {d, d};
+            model.bounds.min = glm::min(model.bounds.min, d);
+            model.bounds.max = glm::max(model.bounds.max, d);
+            first = false;
+        }
+    if (!(model.bounds.radius() > 0.0)) throw ModelError(name + ": every vertex is at one point; nothing to see");
+    if (model.gpuBytes() > limits.maxGpuBytes)
+        throw ModelError(name + ": needs " + std::to_string(model.gpuBytes()) + " bytes of GPU memory, over the limit of " +
+                         std::to_string(limits.maxGpuBytes));
+    model.contentHash = contentHash(model);
+}
+
+ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::string& source,
+                           const ModelLoadOptions& options) {
+    ModelTexture texture{source, {}};
+    try {
+        texture.image = options.decodeImage(bytes, options.limits.maxTextureSide);
+    } catch (const std::exception& e) {
+        throw ModelError("texture " + source + " cannot be decoded: " + e.what());
+    }
+    Image& image = texture.image;
+    if (image.width <= 0 || image.height <= 0 || image.width > options.limits.maxTextureSide ||
+        image.height > options.limits.maxTextureSide)
+        throw ModelError("texture " + source + " is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                         ", outside 1.." + std::to_string(options.limits.maxTextureSide) + " a side");
+    if (image.pixels.size() != image.rowBytes() * static_cast<std::size_t>(image.height))
+        throw ModelError("texture " + source + ": the decoder returned a short image");
+    // The picture's top row is t = 1 in GL: store bottom-up, as makeTexture does.
+    Image flipped(image.width, image.height, image.channels);
+    for (int y = 0; y < image.height; ++y)
+        std::memcpy(flipped.row(y).data(), image.row(image.height - 1 - y).data(), image.rowBytes());
+    image = std::move(flipped);
+    return texture;
+}
+
+}  // namespace detail
+
+Model loadModel(const std::string& path, const ModelLoadOptions& options) {
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of('/');
+    std::string extension = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? "" : path.substr(dot + 1);
+    std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+    const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
+    if (extension != "gltf" && extension != "glb" && extension != "obj")
+        throw ModelError(path + ": not a model file (.gltf, .glb or .obj)");
+    const std::vector<std::uint8_t> bytes = readModelFile(path, options.limits.maxFileBytes);
+    if (extension == "obj")
+        return parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options);
+    return parseGltf(bytes, folder, path, options);
+}
+
+}  // namespace glserve

@@ -1,0 +1,122 @@
+// A user's scene for drawing: triangle primitives, Phong materials, decoded textures, bounds, hash.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "image.h"
+#include "mesh.h"  // Bounds
+
+namespace glserve {
+
+// One draw: a triangle list with one material. Node transforms are already
+// applied (positions in model space), so nothing above the loader walks a graph.
+struct Primitive {
+    std::vector<glm::vec3> positions;    // model space
+    std::vector<glm::vec3> normals;      // unit length, one per position
+    std::vector<glm::vec2> texCoords;    // one per position, or empty: no coordinates, drawn untextured;
+                                         // GL's convention: t = 0 at the bottom of the picture
+    std::vector<std::uint32_t> indices;  // triangles, three per face, each < positions.size()
+    std::uint32_t material = 0;          // index into Model::materials
+};
+
+// The paper's Phong coefficients, as the loader's rule derived them from the
+// file (glTF metallic-roughness or MTL; see loadModel). The texture
+// multiplies all three terms, as the house's does.
+struct PhongMaterial {
+    std::string name;
+    glm::dvec3 ambient{1.0};    // Ka
+    glm::dvec3 diffuse{1.0};    // Kd
+    glm::dvec3 specular{0.0};   // Ks
+    double shininess = 0.0;     // n, 0..10000
+    int baseTexture = -1;       // index into Model::textures, -1: none (white)
+    bool doubleSided = true;    // false: back faces of this material may be culled
+};
+
+// A decoded base color texture. RGBA8 with row 0 at t = 0 (GL's order, as
+// makeTexture's), so buildMipChain(image) gives the levels GL uploads.
+struct ModelTexture {
+    std::string source;         // where it came from (the uri or map_Kd path, or "bufferView 3"), for messages
+    Image image;
+};
+
+struct Model {
+    std::string name;                     // for messages and the catalog
+    std::vector<Primitive> primitives;
+    std::vector<PhongMaterial> materials; // every Primitive::material indexes here
+    std::vector<ModelTexture> textures;
+    Bounds bounds;                        // of all positions
+    std::vector<std::string> warnings;    // what was repaired or ignored, each said once, for the log
+    // 64-bit FNV-1a over everything that decides the pixels (geometry,
+    // materials, texture texels) in a fixed order: the ETag's model part.
+    std::uint64_t contentHash = 0;
+
+    std::size_t triangleCount() const;
+    std::size_t vertexCount() const;
+    // What an upload holds: 32 bytes a vertex (position, normal, texture
+    // coordinate in float), 4 an index, and each texture's float mip chain
+    // (16 bytes a texel, levels included) as the house's textures are uploaded.
+    std::uint64_t gpuBytes() const;
+};
+
+// A file that cannot be drawn, or one that breaks a limit. The message is one
+// line: the file, what is wrong, and where ("accessor 3", "line 12").
+struct ModelError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Turns an image file's bytes (PNG, JPEG) into RGBA8, row 0 at the top of the
+// picture, refusing a side over maxSide; throws a std::exception with the
+// reason. Supplied by a layer that has codecs (codec/image_decode.h), so that
+// model/ depends on no image library.
+using ImageDecoder = std::function<Image(std::span<const std::uint8_t> bytes, int maxSide)>;
+
+// Sizes past which a file is refused, so that no file costs unbounded memory or time.
+struct ModelLimits {
+    std::uint64_t maxFileBytes = 256ull << 20;  // each file read: the model, its buffers, images, MTL
+    std::uint64_t maxTriangles = 4'000'000;     // after instancing by nodes
+    int maxTextureSide = 8192;                  // texels, either side
+    int maxNodeDepth = 64;                      // glTF node nesting
+    std::uint64_t maxGpuBytes = 1ull << 30;     // Model::gpuBytes()
+};
+
+struct ModelLoadOptions {
+    ModelLimits limits;
+    ImageDecoder decodeImage;  // empty: textures are dropped (with a warning), the model draws untextured
+};
+
+// Loads a .gltf, .glb or .obj file (by its extension) and every file it
+// names, all confined to the file's folder. Throws ModelError.
+//
+// Materials onto Phong (the one rule, for the renderer and the reference alike):
+// - glTF metallic-roughness, with r = roughnessFactor and m = metallicFactor
+//   clamped to [0, 1], c = baseColorFactor.rgb:
+//     Ka = Kd = c (the base color texture multiplies them in the shader);
+//     Ks = (1 - r) * mix(0.5, 1, m) in each channel: roughness 1 shows no highlight;
+//     n  = (2 / max(r^4, 1e-4) - 2) / 4, at most 10000: Blinn-Phong's exponent for
+//          GGX's alpha = r^2, over 4 for the paper's R.V (roughness 0.5: n = 7.5).
+//   Alpha, emission, normal, occlusion and metallic-roughness textures are ignored.
+// - MTL: Ka, Kd, Ks, Ns as written (Ns clamped to 0..10000), map_Kd the texture.
+// - No material: white, Ka = Kd = 1, Ks = 0 (glTF's default material).
+// Colour: glTF's base color textures are sRGB-encoded. glserve lights, as the
+// paper does, in that encoded space: texels are used as stored and written to
+// the sRGB frame as computed, so a texture at full light shows its own colours;
+// the reference renderer does the same.
+Model loadModel(const std::string& path, const ModelLoadOptions& options = {});
+
+// The parts of loadModel, for tests and fuzzing. `folder` is where the
+// file's uris and mtllib/map_Kd names resolve ("" refuses every one);
+// `name` is used in messages. parseGltf reads GLB or JSON by the magic bytes.
+Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, const std::string& name,
+                const ModelLoadOptions& options);
+Model parseObj(std::string_view text, const std::string& folder, const std::string& name,
+               const ModelLoadOptions& options);
+
+}  // namespace glserve

@@ -1,0 +1,97 @@
+#include "model_files.h"
+
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "model.h"
+
+namespace glserve {
+namespace {
+
+std::string realPath(const std::string& path) {
+    std::unique_ptr<char, decltype(&std::free)> resolved(::realpath(path.c_str(), nullptr), &std::free);
+    return resolved ? std::string(resolved.get()) : std::string();
+}
+
+// Why `name` may not be used as a path below a folder, or "" when it may.
+std::string whyNotRelative(std::string_view name) {
+    if (name.empty()) return "the name is empty";
+    if (name.find('\0') != std::string_view::npos) return "the name holds a NUL byte";
+    if (name.front() == '/') return "it is an absolute path";
+    if (name.size() >= 2 && name[1] == ':') return "it is a drive-letter path";
+    if (name.find(':') != std::string_view::npos && name.find("://") != std::string_view::npos)
+        return "it is a URL, not a file in the model's folder";
+    std::size_t start = 0;
+    while (start <= name.size()) {
+        const std::size_t end = std::min(name.find('/', start), name.size());
+        const std::string_view part = name.substr(start, end - start);
+        if (part.empty()) return "it has an empty path component";
+        if (part == "..") return "it leaves the model's folder (\"..\")";
+        start = end + 1;
+    }
+    return "";
+}
+
+std::vector<std::uint8_t> readOpen(int fd, const std::string& shown, std::uint64_t maxBytes) {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) throw ModelError(shown + ": cannot stat: " + std::strerror(errno));
+    if (!S_ISREG(st.st_mode)) throw ModelError(shown + ": not a regular file");
+    if (static_cast<std::uint64_t>(st.st_size) > maxBytes)
+        throw ModelError(shown + ": " + std::to_string(st.st_size) + " bytes, over the limit of " +
+                         std::to_string(maxBytes) + " bytes");
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(st.st_size));
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw ModelError(shown + ": read failed: " + std::strerror(errno));
+        if (n == 0) break;  // shrank while we read: take what is there
+        done += static_cast<std::size_t>(n);
+    }
+    bytes.resize(done);
+    return bytes;
+}
+
+struct Fd {
+    int fd;
+    ~Fd() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+
+}  // namespace
+
+ModelFolder::ModelFolder(std::string folder) : folder_(std::move(folder)) {
+    if (!folder_.empty()) real_ = realPath(folder_);
+}
+
+std::vector<std::uint8_t> ModelFolder::read(std::string_view name, std::uint64_t maxBytes, std::string_view what) const {
+    const std::string shown = std::string(what) + " \"" + std::string(name) + "\"";
+    if (const std::string why = whyNotRelative(name); !why.empty()) throw ModelError(shown + " is refused: " + why);
+    if (real_.empty()) throw ModelError(shown + " is refused: the model has no folder to read it from");
+    const std::string joined = real_ + "/" + std::string(name);
+    const std::string target = realPath(joined);
+    if (target.empty()) throw ModelError(shown + " cannot be read: " + std::strerror(errno));
+    // Resolved, it must still lie below the folder: a symlink may point anywhere.
+    if (target.compare(0, real_.size() + 1, real_ + "/") != 0)
+        throw ModelError(shown + " is refused: it resolves outside the model's folder");
+    Fd file{::open(target.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK)};
+    if (file.fd < 0) throw ModelError(shown + " cannot be opened: " + std::strerror(errno));
+    return readOpen(file.fd, shown, maxBytes);
+}
+
+std::vector<std::uint8_t> readModelFile(const std::string& path, std::uint64_t maxBytes) {
+    // O_NONBLOCK: a FIFO named as a model must not hang start-up; fstat refuses it.
+    Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
+    if (file.fd < 0) throw ModelError(path + ": cannot open: " + std::strerror(errno));
+    return readOpen(file.fd, path, maxBytes);
+}
+
+}  // namespace glserve
