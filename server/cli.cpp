@@ -104,6 +104,9 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
             throw UsageError("--cors-origin wants one origin such as https://example.org, not \"" + v + "\"");
         command.corsOrigin = v;
     };
+    handlers["--cache-max-age"] = [&](const std::string& v) {
+        command.cacheMaxAgeSeconds = parseInt("--cache-max-age", v, 0, 31536000);
+    };
     handlers["--fault-every"] = [&](const std::string& v) { command.faultEvery = parseInt("--fault-every", v, 1, 1000000); };
     handlers["--fault-rebuild"] = [&](const std::string& v) {
         if (v != "fail") throw UsageError("--fault-rebuild takes the word fail");
@@ -166,6 +169,9 @@ Flags for serve:
   --auth-token T       /render and /metrics require "Authorization: Bearer T" (or set GLSERVE_TOKEN);
                        the page takes it from its address: http://host:port/#token=T
   --cors-origin O      let pages from origin O (https://example.org) call the API; default: none
+  --cache-max-age S    GET /render answers say "Cache-Control: public, max-age=S" (default 3600; 0:
+                       "no-cache", revalidate by ETag every time; with --auth-token "private"); POST
+                       answers always say "no-cache"
   --fault-every N      testing only: every Nth render fails as a lost GL context would
   --fault-rebuild fail testing only: and rebuilding the context fails too (the worker retires)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)

@@ -49,6 +49,11 @@ struct ServeCommand {
     int maxWaitingConnections = 256;  // accepted connections waiting for a thread; then the backlog
     std::string authToken;    // non-empty: /render and /metrics need "Authorization: Bearer <token>"
     std::string corsOrigin;   // non-empty: the one origin that may call from a browser
+    // GET /render answers may be reused this long without asking again
+    // (Cache-Control max-age; 0: "no-cache", stored but revalidated with the
+    // ETag every time). A frame's bytes follow from its URL alone, so an hour
+    // is safe; a new --mesh or GL driver changes them only within the hour.
+    int cacheMaxAgeSeconds = 3600;
     int faultEvery = 0;       // test hook: every Nth render fails as if the GL context were lost
     bool faultRebuild = false;  // test hook: and the context cannot be rebuilt after it
 };

@@ -152,6 +152,18 @@ std::string accessLogLine(const httplib::Request& request, const httplib::Respon
     return line.str();
 }
 
+// What caches may do with a /render frame (200, and the 304 that stands for
+// it). A frame's bytes follow from its request alone (the ETag says which), so
+// a GET, whose URL is the whole request, may be reused for --cache-max-age:
+// by shared caches too, unless a token guards /render (a shared cache would
+// hand the frame to clients without one). 0 keeps it but asks again each time
+// (If-None-Match). A POST's request is its body, which HTTP caches do not key
+// on: "no-cache" (nginx can key on the body: docs/nginx-replicas.conf).
+std::string renderCacheControl(const std::string& method, int maxAgeSeconds, bool tokenGuarded) {
+    if (method != "GET" || maxAgeSeconds <= 0) return "no-cache";
+    return std::string(tokenGuarded ? "private" : "public") + ", max-age=" + std::to_string(maxAgeSeconds);
+}
+
 std::string serverTiming(double queueMs, const RenderedFrame& frame, double encodeMs) {
     char text[200];
     std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
@@ -217,9 +229,11 @@ bool HttpService::screen(const httplib::Request& request, httplib::Response& res
     response.set_header(kRequestIdHeader, nextRequestId());
     const std::string origin = request.get_header_value("Origin");
     const bool allowedOrigin = !options_.corsOrigin.empty() && origin == options_.corsOrigin;
+    // With an origin configured, every answer depends on the request's Origin
+    // (allowed or not): a cache must not give one origin's answer to another.
+    if (!options_.corsOrigin.empty()) response.set_header("Vary", "Origin");
     if (allowedOrigin) {
         response.set_header("Access-Control-Allow-Origin", origin);
-        response.set_header("Vary", "Origin");
         response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id");
     }
     if (request.method == "OPTIONS") {
@@ -346,8 +360,11 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     const std::string etag = frameETag(parsed, view, rendererIdentity_, mesh_.contentHash);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
+    // Only on the frame and its 304 (which carries what the 200 would): never on an error.
+    const std::string cacheControl = renderCacheControl(request.method, options_.cacheMaxAgeSeconds, !options_.authToken.empty());
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {
         response.status = 304;
+        response.set_header("Cache-Control", cacheControl);
         return;
     }
     auto future = pool_.submit(frameSpecFor(parsed, view, mesh_.bounds), start + std::chrono::milliseconds(options_.deadlineMs));
@@ -382,7 +399,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     metrics_.countFrame();
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
-    response.set_header("Cache-Control", "no-cache");  // keep it, but ask again (If-None-Match)
+    response.set_header("Cache-Control", cacheControl);
     response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }
 

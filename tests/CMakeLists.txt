@@ -56,6 +56,8 @@ add_test(NAME cli.help COMMAND glserve --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Usage:")
 add_test(NAME cli.bad_flag COMMAND glserve serve --workers zero)
 set_tests_properties(cli.bad_flag PROPERTIES PASS_REGULAR_EXPRESSION "--workers wants a whole number")
+add_test(NAME cli.bad_cache_max_age COMMAND glserve serve --cache-max-age -5)
+set_tests_properties(cli.bad_cache_max_age PROPERTIES PASS_REGULAR_EXPRESSION "--cache-max-age wants a whole number in 0..31536000")
 add_test(NAME cli.damaged_mesh COMMAND glserve render --mesh "${GLSERVE_TEST_DATA_DIR}/paper_house_damaged.json"
                                    --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
 add_test(NAME cli.jpeg_needs_jpg_name COMMAND glserve render --request "${GLSERVE_TEST_DATA_DIR}/jpeg_request.json"
@@ -64,6 +66,7 @@ set_tests_properties(cli.jpeg_needs_jpg_name PROPERTIES PASS_REGULAR_EXPRESSION 
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
 
 glserve_test(http_tests
+  integration/caching_http_test.cpp
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp

@@ -71,7 +71,7 @@ TEST(FrameFormat, BadValuesNameTheirField) {
 
 TEST(FrameFormat, TheETagTellsFormatsAndQualitiesApart) {
     const View view;
-    const auto tag = [&](const char* body) { return frameETag(parseRenderRequest(body, {}), view, "gl"); };
+    const auto tag = [&](const char* body) { return frameETag(parseRenderRequest(body, {}), view, "gl", 0); };
     EXPECT_NE(tag("{}"), tag(R"({"format": "jpeg"})"));
     EXPECT_NE(tag(R"({"format": "jpeg", "quality": 70})"), tag(R"({"format": "jpeg", "quality": 71})"));
     EXPECT_NE(tag(R"({"format": "jpeg"})"), tag(R"({"format": "jpeg", "subsampling": "444"})"));
