@@ -497,7 +497,10 @@ TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
         obj += "v " + std::to_string(r * std::cos(a)) + " " + std::to_string(r * std::sin(a)) + " 0\n";
     }
     obj += "f";
-    for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+    for (int i = 1; i <= n; ++i) {
+        obj += ' ';  // appended apart: GCC 12 warns (-Wrestrict, a false positive) on " " + to_string
+        obj += std::to_string(i);
+    }
     const auto start = std::chrono::steady_clock::now();
     const Model m = parseObj(obj, "", "star.obj", withCodecs());
     EXPECT_EQ(m.triangleCount(), static_cast<std::size_t>(n - 2));
