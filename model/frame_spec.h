@@ -41,6 +41,13 @@ struct FrameSpec {
     Light light;
     Material material;
     TextureName texture = TextureName::Brick;
+    // Which scene: -1 the house (or the --mesh), else an index into the
+    // renderer's loaded models (Renderer's constructor order).
+    int model = -1;
+    // For a model: each material's own base texture (true), or `texture` on every one.
+    bool modelTextures = true;
+    // For a model: `material` replaces the coefficients of every material (the request gave one).
+    bool overrideMaterial = false;
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
     int msaaSamples = 0;                   // 0 or 1: none

@@ -10,6 +10,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h" glserve
 add_library(renderer
   gl_context.cpp
   gl_objects.cpp
+  gpu_model.cpp
   gpu_scene.cpp
   offscreen_target.cpp
   renderer.cpp

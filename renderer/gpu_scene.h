@@ -22,6 +22,10 @@ public:
     // Binds the VAO, the texture and sampler on unit 0, and draws every triangle.
     void draw(TextureName texture, TextureFilter filter) const;
 
+    // The built-in textures and the samplers, for GpuModel's draws.
+    GLuint texture(TextureName name) const { return textures_[static_cast<std::size_t>(name)].id(); }
+    GLuint sampler(TextureFilter filter) const { return samplers_[static_cast<std::size_t>(filter)].id(); }
+
 private:
     gl::VertexArray vertexArray_;
     gl::Buffer vertices_, indices_;

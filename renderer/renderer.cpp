@@ -20,9 +20,15 @@ GLint glInteger(GLenum name) {
 }  // namespace
 
 Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines)
+    : Renderer(std::move(display), mesh, {}, testShaderDefines) {}
+
+Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const std::vector<const Model*>& models,
+                   std::string_view testShaderDefines)
     : context_(std::move(display)), phong_(Shading::Phong, testShaderDefines),
       gouraud_(Shading::Gouraud, testShaderDefines),
       scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
+    models_.reserve(models.size());
+    for (const Model* model : models) models_.emplace_back(*model, context_.hasExtension("GL_OES_texture_float_linear"));
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
     maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
     // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe), and
@@ -67,6 +73,10 @@ void Renderer::validate(const FrameSpec& frame) const {
         throw RenderError("msaa " + std::to_string(frame.msaaSamples) + " exceeds this GL's maximum of " +
                           std::to_string(maxSamples_),
                           "msaa");
+    if (frame.model < -1 || frame.model >= static_cast<int>(models_.size()))
+        throw RenderError("model " + std::to_string(frame.model) + " is not loaded (" + std::to_string(models_.size()) +
+                          " models)",
+                          "model");
     if (frame.floatColor && !context_.hasExtension("GL_EXT_color_buffer_float"))
         throw RenderError("float frames need GL_EXT_color_buffer_float, which this GL lacks", "floatColor");
 }
@@ -88,8 +98,12 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);  // the house is open at the bottom: its inside shows
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    (frame.shading == Shading::Phong ? phong_ : gouraud_).use(frame);
-    scene_.draw(frame.texture, frame.filter);
+    const ShadingProgram& program = frame.shading == Shading::Phong ? phong_ : gouraud_;
+    program.use(frame);
+    if (frame.model < 0)
+        scene_.draw(frame.texture, frame.filter);
+    else
+        models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_);
     glFinish();
     gl::checkError("Renderer::render()");
 

@@ -10,9 +10,11 @@
 
 #include "model/frame_spec.h"
 #include "gl_context.h"
+#include "gpu_model.h"
 #include "gpu_scene.h"
 #include "model/image.h"
 #include "model/mesh.h"
+#include "model/model.h"
 #include "offscreen_target.h"
 #include "shading_program.h"
 #include "target_cache.h"
@@ -23,7 +25,7 @@ namespace glserve {
 struct RenderError : std::invalid_argument {
     RenderError(const std::string& message, std::string fieldName)
         : std::invalid_argument(message), field(std::move(fieldName)) {}
-    std::string field;  // the FrameSpec field at fault: "width" or "msaa"
+    std::string field;  // the FrameSpec field at fault: "width", "msaa" or "model"
 };
 
 struct RenderedFrame {
@@ -41,6 +43,9 @@ public:
     // only thread that uses it; compiles, uploads and renders one warm-up frame.
     // `testShaderDefines`: tests only, see ShadingProgram.
     Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines = {});
+    // The same, and uploads `models` once for this context (FrameSpec::model indexes them).
+    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const std::vector<const Model*>& models,
+             std::string_view testShaderDefines = {});
     // Makes its own context current before its GL objects are deleted (GL
     // deletes names on whatever context is current: another renderer's, else),
     // then gives the thread back the context that was current before.
@@ -73,6 +78,7 @@ private:
     EglContext context_;
     ShadingProgram phong_, gouraud_;
     GpuScene scene_;
+    std::vector<GpuModel> models_;
     TargetCache targets_;  // by size, samples and format: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;
 };

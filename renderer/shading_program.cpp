@@ -84,10 +84,14 @@ void ShadingProgram::use(const FrameSpec& frame) const {
     setVec3(lightAmbient_, frame.light.ambient);
     setVec3(lightDiffuse_, frame.light.diffuse);
     setVec3(lightSpecular_, frame.light.specular);
-    setVec3(materialAmbient_, frame.material.ambient);
-    setVec3(materialDiffuse_, frame.material.diffuse);
-    setVec3(materialSpecular_, frame.material.specular);
-    glUniform1f(shininess_, static_cast<float>(frame.material.shininess));
+    setMaterial(frame.material);
+}
+
+void ShadingProgram::setMaterial(const Material& material) const {
+    setVec3(materialAmbient_, material.ambient);
+    setVec3(materialDiffuse_, material.diffuse);
+    setVec3(materialSpecular_, material.specular);
+    glUniform1f(shininess_, static_cast<float>(material.shininess));
 }
 
 }  // namespace glserve

@@ -28,6 +28,8 @@ public:
 
     // Binds the program and sets every uniform of the frame.
     void use(const FrameSpec& frame) const;
+    // Sets the material's uniforms of the program in use (a model's draws, one material each).
+    void setMaterial(const Material& material) const;
 
 private:
     gl::Program program_;

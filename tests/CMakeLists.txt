@@ -43,6 +43,7 @@ target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann
 glserve_test(gl_tests
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
+  gl/model_render_gl_test.cpp
   gl/reference_gl_test.cpp
   gl/render_gl_test.cpp
   gl/target_cache_gl_test.cpp
