@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs each libFuzzer target for SECONDS (default 60) from the committed seed
-# corpora (tests/fuzz/corpus/*), new inputs kept under build/fuzz/. A crash
+# corpora (tests/fuzz/corpus/*), and for the model loaders also seeds copied
+# from Debian's sample packages at run time (the repository ships no
+# third-party model files), new inputs kept under build/fuzz/. A crash
 # fails the run and leaves its input in build/fuzz/artifacts/: turn it into a
 # regression test (tests/fuzz/regressions/) before fixing it.
 set -euo pipefail
@@ -23,8 +25,26 @@ run fuzz_request tests/fuzz/corpus/request tests/fuzz/corpus/query || status=1
 run fuzz_mesh tests/fuzz/corpus/mesh || status=1
 run fuzz_png tests/fuzz/corpus/png || status=1
 run fuzz_fast_png tests/fuzz/corpus/fast_png || status=1
+# Model seeds from assimp-testmodels and glmark2-data: small glTF/GLB files and
+# OBJ files (each OBJ followed by "\n#MTL\n" and its MTL, as fuzz_obj splits them).
+models=/usr/share/assimp/models
+seeds=build/fuzz/seeds
+rm -rf "$seeds" && mkdir -p "$seeds/gltf" "$seeds/obj"
+find "$models/glTF2" -maxdepth 2 \( -name '*.gltf' -o -name '*.glb' \) -size -200k | while read -r f; do
+  cp "$f" "$seeds/gltf/$(echo "${f#"$models"/}" | tr / _)"
+done
+for f in "$models"/OBJ/*.obj; do
+  [ "$(stat -c %s "$f")" -lt 200000 ] || continue
+  out="$seeds/obj/$(basename "$f")"
+  mtl="$(sed -n 's/^mtllib[[:space:]]*//p' "$f" | head -n1 | tr -d '\r')"
+  sed 's/^mtllib .*/mtllib fuzz.mtl/' "$f" > "$out"  # fuzz_obj writes the MTL part as fuzz.mtl
+  if [ -n "$mtl" ] && [ -f "$models/OBJ/$mtl" ]; then { printf '\n#MTL\n'; cat "$models/OBJ/$mtl"; } >> "$out"; fi
+done
+# glTF uris resolve in BoxTextured's folder: its .bin and PNG can be reached, nothing else.
+GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" run fuzz_gltf tests/fuzz/corpus/gltf "$seeds/gltf" || status=1
+run fuzz_obj tests/fuzz/corpus/obj "$seeds/obj" || status=1
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png; do
+for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/fuzz/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done
