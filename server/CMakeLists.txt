@@ -13,6 +13,7 @@ add_library(server
   http_service.cpp
   log.cpp
   metrics.cpp
+  model_catalog.cpp
   render_command.cpp
   render_pool.cpp
   render_request.cpp

@@ -241,7 +241,7 @@ RenderRequest parseRenderRequest(std::string_view body, const RequestPolicy& pol
 
 RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& policy) {
     const ObjectReader r(body, "");
-    r.allowOnly({"width", "height", "view", "rotate", "pan", "zoom", "light", "material", "texture", "shading",
+    r.allowOnly({"width", "height", "model", "view", "rotate", "pan", "zoom", "light", "material", "texture", "shading",
                  "sampling", "msaa", "background", "png", "format", "quality", "subsampling"});
     RenderRequest request;
     request.png = policy.png;
@@ -251,13 +251,30 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
         throw RequestError("frame of " + std::to_string(request.width) + "x" + std::to_string(request.height) +
                                " pixels exceeds the limit of " + std::to_string(policy.maxPixels) + " pixels",
                            r.has("width") ? "width" : "height");
-    if (r.has("view")) readView(r.child("view"), request.view);
+    if (r.has("model")) {
+        request.model = r.string("model");
+        if (request.model.empty() || request.model.size() > 512)
+            throw RequestError("model must name a model of GET /models", "model");
+    }
+    if (r.has("view")) {
+        readView(r.child("view"), request.view);
+        request.distanceGiven = r.child("view").has("distance");
+    }
     if (r.has("rotate")) readDrag(r.child("rotate"), request.change.rotateDx, request.change.rotateDy, kDragMax);
     if (r.has("pan")) readDrag(r.child("pan"), request.change.panDx, request.change.panDy, kLengthMax);
     r.number("zoom", request.change.zoom, -kLengthMax, kLengthMax);
     if (r.has("light")) readLight(r.child("light"), request.light);
-    if (r.has("material")) readMaterial(r.child("material"), request.material);
-    if (r.has("texture")) request.texture = readName(r, "texture", parseTextureName, "brick, wood, none");
+    if (r.has("material")) {
+        readMaterial(r.child("material"), request.material);
+        request.materialGiven = true;
+    }
+    if (r.has("texture")) {
+        request.textureGiven = true;
+        if (r.string("texture") == "model")
+            request.textureFromModel = true;
+        else
+            request.texture = readName(r, "texture", parseTextureName, "model, brick, wood, none");
+    }
     if (r.has("shading")) request.shading = readName(r, "shading", parseShading, "phong, gouraud");
     if (r.has("sampling")) request.filter = readName(r, "sampling", parseSampling, "nearest, bilinear, trilinear");
     if (r.has("msaa")) {

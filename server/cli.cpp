@@ -52,6 +52,18 @@ void addCommon(Handlers& handlers, CommonOptions& common) {
         common.eglPlatform = *p;
     };
     handlers["--mesh"] = [&](const std::string& v) { common.meshPath = v; };
+    ModelLimits& limits = common.modelLimits;
+    handlers["--max-model-bytes"] = [&](const std::string& v) {
+        limits.maxFileBytes = static_cast<std::uint64_t>(parseLong("--max-model-bytes", v, 1, 1LL << 40));
+    };
+    handlers["--max-triangles"] = [&](const std::string& v) {
+        limits.maxTriangles = static_cast<std::uint64_t>(parseLong("--max-triangles", v, 1, 1LL << 32));
+    };
+    handlers["--max-texture-side"] = [&](const std::string& v) { limits.maxTextureSide = parseInt("--max-texture-side", v, 1, 16384); };
+    handlers["--max-node-depth"] = [&](const std::string& v) { limits.maxNodeDepth = parseInt("--max-node-depth", v, 1, 4096); };
+    handlers["--max-gpu-bytes"] = [&](const std::string& v) {
+        limits.maxGpuBytes = static_cast<std::uint64_t>(parseLong("--max-gpu-bytes", v, 1, 1LL << 40));
+    };
 }
 
 RenderCommand parseRender(const std::vector<std::string>& args) {
@@ -60,6 +72,7 @@ RenderCommand parseRender(const std::vector<std::string>& args) {
     addCommon(handlers, command.common);
     handlers["--request"] = [&](const std::string& v) { command.requestPath = v; };
     handlers["--out"] = [&](const std::string& v) { command.outPath = v; };
+    handlers["--model"] = [&](const std::string& v) { command.modelPath = v; };
     parseFlags(args, 1, handlers);
     if (command.outPath.empty()) throw UsageError("render needs --out FILE.png (or FILE.jpg with \"format\": \"jpeg\")");
     return command;
@@ -71,6 +84,7 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
     Handlers handlers;
     addCommon(handlers, command.common);
     handlers["--host"] = [&](const std::string& v) { command.host = v; };
+    handlers["--models"] = [&](const std::string& v) { command.modelPaths.push_back(v); };
     handlers["--port"] = [&](const std::string& v) { command.port = parseInt("--port", v, 0, 65535); };
     handlers["--workers"] = [&](const std::string& v) { command.workers = parseInt("--workers", v, 1, 64); };
     handlers["--queue"] = [&](const std::string& v) { command.queue = parseInt("--queue", v, 1, 100000); };
@@ -138,8 +152,9 @@ std::string usageText() {
 
 Usage:
   glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /healthz, /metrics)
-  glserve render --request FILE|- --out FILE.png|FILE.jpg [flags]
-                                              render one frame from a JSON request (DESIGN.md schema)
+  glserve render --request FILE|- --out FILE.png|FILE.jpg [--model FILE] [flags]
+                                              render one frame from a JSON request (DESIGN.md schema);
+                                              --model: of a .gltf, .glb or .obj file instead of the house
   glserve texture brick|wood|none --out FILE.png
                                               write a built-in texture (row 0 of the file is t = 1)
   glserve --help
@@ -147,8 +162,17 @@ Usage:
 Flags for both:
   --egl-platform auto|device|surfaceless      auto: a GPU via EGL_EXT_platform_device, else Mesa surfaceless
   --mesh FILE                                 a mesh in the paper's JSON format instead of the built-in house
+  --max-model-bytes N                         largest model file, and each file it names (default 268435456)
+  --max-triangles N                           most triangles a model may draw (default 4000000)
+  --max-texture-side N                        widest model texture, texels (default 8192)
+  --max-node-depth N                          deepest glTF node nesting (default 64)
+  --max-gpu-bytes N                           GPU memory for a model, and for all of serve's together
+                                              (default 1073741824)
 
 Flags for serve:
+  --models PATH        a folder (every .gltf, .glb, .obj below it, named by its path there without
+                       the extension) or a file (named by its name); repeatable. GET /models lists
+                       them and each refused file with its reason; "house" is always there
   --host ADDR          listen address (default 127.0.0.1; 0.0.0.0 exposes the service)
   --port N             listen port (default 8080; 0 picks a free port and logs it)
   --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)

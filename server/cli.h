@@ -10,6 +10,7 @@
 #include "model/frame_spec.h"
 #include "renderer/gl_context.h"
 #include "codec/png_codec.h"
+#include "model/model.h"
 
 namespace glserve {
 
@@ -20,16 +21,19 @@ struct UsageError : std::invalid_argument {
 struct CommonOptions {
     EglPlatform eglPlatform = EglPlatform::Auto;
     std::string meshPath;  // empty: the built-in house
+    ModelLimits modelLimits;  // --max-model-bytes, --max-triangles, --max-texture-side, --max-node-depth, --max-gpu-bytes
 };
 
 struct RenderCommand {
     CommonOptions common;
     std::string requestPath = "-";  // "-": standard input
     std::string outPath;
+    std::string modelPath;  // --model FILE (.gltf, .glb, .obj): render it instead of the house
 };
 
 struct ServeCommand {
     CommonOptions common;
+    std::vector<std::string> modelPaths;  // --models PATH, repeatable: folders or files for the catalog
     std::string host = "127.0.0.1";
     int port = 8080;
     int workers = 1;          // GL contexts; on llvmpipe one is best (its rasterizer is already threaded)

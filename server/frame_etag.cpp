@@ -52,7 +52,9 @@ std::string frameETag(const RenderRequest& r, const View& view, std::string_view
                         static_cast<long long>(r.msaa), static_cast<long long>(r.png.level),
                         static_cast<long long>(r.png.filter), static_cast<long long>(r.png.engine),
                         static_cast<long long>(r.png.dropOpaqueAlpha), static_cast<long long>(r.format),
-                        static_cast<long long>(r.jpeg.quality), static_cast<long long>(r.jpeg.subsampling)})
+                        static_cast<long long>(r.jpeg.quality), static_cast<long long>(r.jpeg.subsampling),
+                        static_cast<long long>(r.textureFromModel), static_cast<long long>(r.textureGiven),
+                        static_cast<long long>(r.materialGiven)})
         h.integer(e);
     char text[24];
     std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h.value()));

@@ -114,7 +114,7 @@ void sendInternalError(httplib::Response& response, const std::string& requestId
 // The route label for metrics: the known paths, and one bucket for the rest,
 // so that a scan of random URLs cannot grow the metrics without bound.
 std::string routeLabel(const std::string& path) {
-    for (const char* known : {"/", "/render", "/healthz", "/metrics", "/app.js", "/style.css"})
+    for (const char* known : {"/", "/render", "/models", "/healthz", "/metrics", "/app.js", "/style.css"})
         if (path == known) return path;
     return "other";
 }
@@ -161,10 +161,11 @@ std::string serverTiming(double queueMs, const RenderedFrame& frame, double enco
 
 }  // namespace
 
-HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool)
+HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool)
     : options_(options),
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
       mesh_(mesh),
+      catalog_(catalog),
       pool_(pool),
       requestIdPrefix_(std::random_device{}()),
       server_(std::make_unique<BacklogServer>()) {
@@ -258,6 +259,9 @@ void HttpService::installRoutes() {
     s.Get("/app.js", page(web::app_js, "text/javascript; charset=utf-8"));
     s.Get("/style.css", page(web::style_css, "text/css; charset=utf-8"));
     s.Get("/healthz", [this](const httplib::Request&, httplib::Response& response) { handleHealth(response); });
+    s.Get("/models", [this](const httplib::Request&, httplib::Response& response) {
+        response.set_content(catalog_.toJson(mesh_), "application/json");
+    });
     s.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
         response.set_content(metrics_.render(pool_.queueDepth(), pool_.capacity(), pool_.workers()),
                              "text/plain; version=0.0.4");
@@ -273,7 +277,7 @@ void HttpService::installRoutes() {
             sendError(response, 405, request.method + " is not allowed on " + request.path + " (allowed: " + allow + ")");
         };
     };
-    for (const char* path : {"/", "/app.js", "/style.css", "/healthz", "/metrics"}) {
+    for (const char* path : {"/", "/app.js", "/style.css", "/models", "/healthz", "/metrics"}) {
         s.Post(path, notAllowed("GET"));
         s.Put(path, notAllowed("GET"));
         s.Delete(path, notAllowed("GET"));
@@ -285,7 +289,7 @@ void HttpService::installRoutes() {
 
     s.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
         if (!response.body.empty()) return;  // a handler already explained itself
-        if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /healthz, /metrics)");
+        if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /models, /healthz, /metrics)");
         else if (response.status == 413) sendError(response, 413, "request body over the 64 KiB limit");
         else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
     });
@@ -340,17 +344,29 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
         return sendError(response, 400, e.what(), e.field);
     }
 
-    const View view = resultingView(parsed, mesh_.bounds);
+    int model = -1;  // the house
+    const Bounds* bounds = &mesh_.bounds;
+    std::uint64_t modelHash = mesh_.contentHash;
+    if (parsed.model != "house") {
+        const auto found = catalog_.find(parsed.model);
+        if (!found)
+            return sendError(response, 400, "unknown model \"" + parsed.model + "\"; GET /models lists the names", "model");
+        model = *found;
+        const Model& m = catalog_.entries()[static_cast<std::size_t>(model)]->model;
+        bounds = &m.bounds;
+        modelHash = m.contentHash;
+    }
+    const View view = resultingView(parsed, *bounds, model < 0);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
-    const std::string etag = frameETag(parsed, view, rendererIdentity_, mesh_.contentHash);
+    const std::string etag = frameETag(parsed, view, rendererIdentity_, modelHash);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
     if (ifNoneMatchHits(request.get_header_value("If-None-Match"), etag)) {
         response.status = 304;
         return;
     }
-    auto future = pool_.submit(frameSpecFor(parsed, view, mesh_.bounds), start + std::chrono::milliseconds(options_.deadlineMs));
+    auto future = pool_.submit(frameSpecFor(parsed, view, *bounds, model), start + std::chrono::milliseconds(options_.deadlineMs));
     if (!future) {
         response.set_header("Retry-After", "1");
         return sendError(response, 503, "render queue full (" + std::to_string(pool_.capacity()) + " waiting); retry shortly");

@@ -1,4 +1,4 @@
-// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /healthz, /metrics.
+// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /models, /healthz, /metrics.
 #pragma once
 
 #include <atomic>
@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "model/mesh.h"
 #include "metrics.h"
+#include "model_catalog.h"
 #include "render_pool.h"
 
 namespace httplib {
@@ -22,7 +23,8 @@ class BacklogServer;
 
 class HttpService {
 public:
-    HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool);
+    // `mesh`, `catalog` and `pool` must outlive the service.
+    HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool);
     ~HttpService();
 
     // Binds host:port (port 0: any free one); throws if it cannot.
@@ -46,6 +48,7 @@ private:
     ServeCommand options_;
     std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
     const Mesh& mesh_;
+    const ModelCatalog& catalog_;
     RenderPool& pool_;
     Metrics metrics_;
     const unsigned requestIdPrefix_;

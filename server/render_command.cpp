@@ -2,9 +2,11 @@
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "api_json.h"
+#include "codec/image_decode.h"
 #include "frame_encoding.h"
 #include "log.h"
 #include "renderer/renderer.h"
@@ -51,12 +53,26 @@ void requireMatchingExtension(const std::string& path, FrameFormat format) {
 int runRenderCommand(const RenderCommand& command) {
     const RenderRequest request = parseRenderRequest(readAll(command.requestPath), RequestPolicy{});
     requireMatchingExtension(command.outPath, request.format);
+    if (request.model != "house")
+        throw std::runtime_error("the request names model \"" + request.model +
+                                 "\"; glserve render draws a file: pass --model FILE (and no \"model\" in the request)");
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
-    Renderer renderer(openDisplay(command.common.eglPlatform), mesh);
+    std::optional<Model> model;
+    if (!command.modelPath.empty()) {
+        // The same loader, limits and messages as serve's catalog; a refusal is this command's error.
+        model = loadModel(command.modelPath, {command.common.modelLimits, textureImageDecoder()});
+        for (const auto& w : model->warnings) logWarning(w);
+        logInfo("model " + command.modelPath + ": " + std::to_string(model->triangleCount()) + " triangles, " +
+                std::to_string(model->primitives.size()) + " primitives");
+    }
+    std::vector<const Model*> models;
+    if (model) models.push_back(&*model);
+    Renderer renderer(openDisplay(command.common.eglPlatform), mesh, models);
     logInfo("GL_RENDERER " + renderer.context().glRenderer() + ", GL_VERSION " + renderer.context().glVersion());
 
-    const View view = resultingView(request, mesh.bounds);
-    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, mesh.bounds));
+    const Bounds& bounds = model ? model->bounds : mesh.bounds;
+    const View view = resultingView(request, bounds, !model);
+    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, bounds, model ? 0 : -1));
     const EncodedFrame encoded = encodeFrame(frame.image, request);
     writeAll(command.outPath, encoded.bytes);
     std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << encoded.contentType

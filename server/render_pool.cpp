@@ -34,8 +34,9 @@ std::future<RenderOutcome> noWorkersNow() {
 }  // namespace
 
 RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery,
-                       bool faultRebuild)
-    : display_(std::move(display)), mesh_(mesh), capacity_(capacity), faultEvery_(faultEvery), faultRebuild_(faultRebuild) {
+                       bool faultRebuild, std::vector<const Model*> models)
+    : display_(std::move(display)), mesh_(mesh), models_(std::move(models)), capacity_(capacity), faultEvery_(faultEvery),
+      faultRebuild_(faultRebuild) {
     for (int i = 0; i < workers; ++i) {
         std::promise<void> ready;
         auto started = ready.get_future();
@@ -116,7 +117,7 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
 void RenderPool::workerLoop(int index, std::promise<void> ready) {
     std::unique_ptr<Renderer> renderer;
     try {
-        renderer = std::make_unique<Renderer>(display_, mesh_);
+        renderer = std::make_unique<Renderer>(display_, mesh_, models_);
         if (index == 0) {
             glRenderer_ = renderer->context().glRenderer();
             glVersion_ = renderer->context().glVersion();
@@ -149,7 +150,7 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
             try {
                 renderer.reset();
                 if (faultRebuild_) throw GlContextError("injected fault (--fault-rebuild): the context cannot be made again");
-                renderer = std::make_unique<Renderer>(display_, mesh_);
+                renderer = std::make_unique<Renderer>(display_, mesh_, models_);
             } catch (const std::exception& again) {
                 logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what() + "; it retires");
                 retire();

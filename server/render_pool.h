@@ -35,11 +35,12 @@ public:
     using Clock = std::chrono::steady_clock;
 
     // Starts `workers` threads and waits until each has its context and scene
-    // (throws the first start-up failure). `mesh` must outlive the pool.
+    // (throws the first start-up failure). `mesh` and `models` (uploaded by
+    // each worker to its context, FrameSpec::model indexes them) must outlive the pool.
     // Test hooks: `faultEvery`, every Nth render throws as a lost GL context
     // would; `faultRebuild`, rebuilding the context after it throws too.
     RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery = 0,
-               bool faultRebuild = false);
+               bool faultRebuild = false, std::vector<const Model*> models = {});
     ~RenderPool();
     RenderPool(const RenderPool&) = delete;
     RenderPool& operator=(const RenderPool&) = delete;
@@ -76,6 +77,7 @@ private:
 
     std::shared_ptr<EglDisplay> display_;
     const Mesh& mesh_;
+    const std::vector<const Model*> models_;
     const int capacity_;
     const int faultEvery_;
     const bool faultRebuild_;

@@ -31,6 +31,14 @@ struct RenderRequest {
     Light light;
     Material material;
     TextureName texture = TextureName::Brick;
+    // The catalog name of the model (GET /models); "house" is the house.
+    std::string model = "house";
+    // "texture": "model": the model's own (the house's own is brick). Without
+    // a "texture", a model shows its own textures and the house brick.
+    bool textureFromModel = false;
+    bool textureGiven = false;
+    bool materialGiven = false;      // a model's materials all take the request's coefficients
+    bool distanceGiven = false;      // else a model's view is framed by its bounding sphere (the house's: 8)
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
     int msaa = 4;
@@ -47,10 +55,16 @@ struct RequestError : std::invalid_argument {
     std::string field;
 };
 
-// The view after the request's deltas, clamped to the model: what X-View returns.
-View resultingView(const RenderRequest& request, const Bounds& bounds);
+// The distance at which a sphere of the bounds' radius just fills the vertical
+// field of view: a model's default view.distance (the house keeps the paper's 8).
+double framingDistance(const Bounds& bounds, double fovDegrees);
 
-// The frame to draw for `request` once its view has been resolved.
-FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds);
+// The view after the request's deltas, clamped to the model: what X-View
+// returns. `isHouse` false: without a view.distance, the model is framed.
+View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse = true);
+
+// The frame to draw for `request` once its view has been resolved; `model`
+// is the catalog index (FrameSpec::model), -1 the house.
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model = -1);
 
 }  // namespace glserve

@@ -30,6 +30,7 @@ glserve_test(unit_tests
   unit/mesh_test.cpp
   unit/jpeg_codec_test.cpp
   unit/mip_chain_test.cpp
+  unit/model_catalog_test.cpp
   unit/model_samples_test.cpp
   unit/model_test.cpp
   unit/phong_model_test.cpp
@@ -65,12 +66,24 @@ add_test(NAME cli.jpeg_needs_jpg_name COMMAND glserve render --request "${GLSERV
                                          --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
 set_tests_properties(cli.jpeg_needs_jpg_name PROPERTIES PASS_REGULAR_EXPRESSION "ends in .png but the request asks for")
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
+# glserve render --model: a sample renders; a hostile file fails with the loader's line (file, what, where).
+add_test(NAME cli.model_renders COMMAND glserve render --model /usr/share/assimp/models/OBJ/spider.obj
+                                   --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${CMAKE_BINARY_DIR}/cli_spider.png")
+set_tests_properties(cli.model_renders PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_spider.png \\(512x512, image/png")
+add_test(NAME cli.model_refused COMMAND glserve render --model /usr/share/assimp/models/glTF2/IndexOutOfRange/IndexOutOfRange.gltf
+                                   --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
+set_tests_properties(cli.model_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "IndexOutOfRange.gltf: accessor 0 \\(indices of mesh 0 primitive 0\\): element 0 is 255, out of range")
+add_test(NAME cli.model_limit COMMAND glserve render --model /usr/share/glmark2/models/bunny.obj --max-triangles 1000
+                                 --request "${GLSERVE_TEST_DATA_DIR}/empty_request.json" --out "${GLSERVE_TEST_OUTPUT_DIR}/never.png")
+set_tests_properties(cli.model_limit PROPERTIES PASS_REGULAR_EXPRESSION "over the limit of 1000 triangles")
 
 glserve_test(http_tests
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp
   integration/issue9_test.cpp
+  integration/models_http_test.cpp
   integration/server_process.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)

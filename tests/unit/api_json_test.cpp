@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "server/api_json.h"
@@ -138,6 +140,55 @@ TEST(ApiJson, ViewRoundTripsThroughXViewJson) {
     const std::string text = viewToJson(v);
     const RenderRequest r = parseRenderRequest(R"({"view": )" + text + "}", {});
     EXPECT_EQ(viewToJson(r.view), text);
+}
+
+}  // namespace
+}  // namespace glserve
+
+namespace glserve {
+namespace {
+
+TEST(ApiJsonModels, ModelTextureMaterialAndDistanceAreRecorded) {
+    const RenderRequest plain = parseRenderRequest("{}", {});
+    EXPECT_EQ(plain.model, "house");
+    EXPECT_FALSE(plain.textureGiven || plain.textureFromModel || plain.materialGiven || plain.distanceGiven);
+    const RenderRequest r = parseRenderRequest(
+        R"({"model": "glTF2/box", "texture": "model", "material": {"shininess": 4}, "view": {"distance": 3}})", {});
+    EXPECT_EQ(r.model, "glTF2/box");
+    EXPECT_TRUE(r.textureGiven);
+    EXPECT_TRUE(r.textureFromModel);
+    EXPECT_TRUE(r.materialGiven);
+    EXPECT_TRUE(r.distanceGiven);
+    const RenderRequest wood = parseRenderRequest(R"({"texture": "wood", "view": {"yaw": 3}})", {});
+    EXPECT_TRUE(wood.textureGiven);
+    EXPECT_FALSE(wood.textureFromModel);
+    EXPECT_EQ(wood.texture, TextureName::Wood);
+    EXPECT_FALSE(wood.distanceGiven);
+}
+
+TEST(ApiJsonModels, AModelNameMustBeANonEmptyString) {
+    for (const char* body : {R"({"model": 3})", R"({"model": ""})"}) {
+        try {
+            parseRenderRequest(body, {});
+            ADD_FAILURE() << body;
+        } catch (const RequestError& e) {
+            EXPECT_EQ(e.field, "model") << body;
+        }
+    }
+}
+
+TEST(ApiJsonModels, AModelIsFramedByItsSphereUnlessTheRequestGivesADistance) {
+    const Bounds box{glm::dvec3(-1), glm::dvec3(1)};  // radius sqrt(3)
+    const RenderRequest r = parseRenderRequest(R"({"width": 64, "height": 64})", {});
+    EXPECT_NEAR(resultingView(r, box, false).distance, std::sqrt(3.0) / std::sin(22.5 * M_PI / 180), 1e-12);
+    EXPECT_EQ(resultingView(r, box, true).distance, 8.0);  // the house keeps the paper's 8
+    const RenderRequest given = parseRenderRequest(R"({"width": 64, "height": 64, "view": {"distance": 6}})", {});
+    EXPECT_EQ(resultingView(given, box, false).distance, 6.0);
+    // The frame for a model: its own textures unless the request names one.
+    EXPECT_TRUE(frameSpecFor(r, View{}, box, 0).modelTextures);
+    EXPECT_FALSE(frameSpecFor(parseRenderRequest(R"({"texture": "none"})", {}), View{}, box, 0).modelTextures);
+    EXPECT_FALSE(frameSpecFor(r, View{}, box, -1).modelTextures);
+    EXPECT_EQ(frameSpecFor(parseRenderRequest(R"({"texture": "model"})", {}), View{}, box, -1).texture, TextureName::Brick);
 }
 
 }  // namespace

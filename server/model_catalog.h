@@ -1,0 +1,55 @@
+// The models a server offers beside the house: loaded and validated at start, each refused file said once.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/mesh.h"
+#include "model/model.h"
+
+namespace glserve {
+
+struct CatalogEntry {
+    std::string name;  // what a request's "model" says
+    std::string path;  // the file it came from
+    Model model;
+};
+
+struct RefusedModel {
+    std::string path;
+    std::string reason;  // ModelError's line
+};
+
+class ModelCatalog {
+public:
+    ModelCatalog() = default;
+
+    // Loads each path: a file (named by its file name without the extension),
+    // or a folder, every .gltf, .glb and .obj below it (named by the path
+    // relative to it without the extension), in sorted order. A file that
+    // fails is refused with its reason and skipped; so is a name already
+    // taken ("house" always is) and a model past limits.maxGpuBytes for all
+    // models together. Logs one line per model and per refusal.
+    static ModelCatalog load(const std::vector<std::string>& paths, const ModelLoadOptions& options);
+
+    const std::vector<std::unique_ptr<CatalogEntry>>& entries() const { return entries_; }
+    const std::vector<RefusedModel>& refused() const { return refused_; }
+    // The entry's index (FrameSpec::model), or nullopt; "house" is not in the catalog.
+    std::optional<int> find(std::string_view name) const;
+    // For Renderer: the models in index order (they live as long as the catalog).
+    std::vector<const Model*> models() const;
+    // GET /models: the house, every model (name, triangles, primitives,
+    // materials, textures, bounds, GPU bytes) and every refused file with its reason.
+    std::string toJson(const Mesh& house) const;
+
+private:
+    void add(const std::string& name, const std::string& path, const ModelLoadOptions& options, std::uint64_t& gpuBytes);
+
+    std::vector<std::unique_ptr<CatalogEntry>> entries_;  // stable addresses: renderers hold Model pointers
+    std::vector<RefusedModel> refused_;
+};
+
+}  // namespace glserve

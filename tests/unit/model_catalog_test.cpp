@@ -1,0 +1,62 @@
+// The server's model catalog: names from paths, refusals said and skipped, the GPU budget over all models.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "server/model_catalog.h"
+
+namespace glserve {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Folder {
+    fs::path path = fs::temp_directory_path() / ("glserve-catalog-test-" + std::to_string(std::random_device{}()));
+    Folder() { fs::create_directories(path / "deep"); }
+    ~Folder() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    void write(const std::string& name, const std::string& text) const { std::ofstream(path / name) << text; }
+};
+
+const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";  // 108 GPU bytes
+
+TEST(ModelCatalog, NamesModelsByTheirPathAndSkipsWhatIsRefused) {
+    Folder f;
+    f.write("a.obj", kTriangle);
+    f.write("deep/b.OBJ", kTriangle);
+    f.write("house.obj", kTriangle);                  // the house's name is taken
+    f.write("bad.obj", "v 0 0 0\nf 1 2 3\n");         // out of range
+    f.write("notes.txt", "not a model");              // not looked at
+    const ModelCatalog c = ModelCatalog::load({f.path.string(), (f.path / "a.obj").string()}, {});
+    ASSERT_EQ(c.entries().size(), 2u);
+    EXPECT_EQ(c.entries()[0]->name, "a");
+    EXPECT_EQ(c.entries()[1]->name, "deep/b");
+    EXPECT_EQ(c.find("deep/b"), 1);
+    EXPECT_FALSE(c.find("house"));
+    ASSERT_EQ(c.refused().size(), 3u);  // bad.obj, house.obj, and a.obj again by its file name
+    std::string reasons;
+    for (const auto& r : c.refused()) reasons += r.reason + "\n";
+    EXPECT_NE(reasons.find("bad.obj: line 2: vertex index 2 is out of range"), std::string::npos) << reasons;
+    EXPECT_NE(reasons.find("the name \"house\" is taken"), std::string::npos) << reasons;
+    EXPECT_NE(reasons.find("the name \"a\" is taken"), std::string::npos) << reasons;
+    EXPECT_EQ(c.models().size(), 2u);
+}
+
+TEST(ModelCatalog, TheGpuBudgetCoversAllModelsTogether) {
+    Folder f;
+    f.write("a.obj", kTriangle);
+    f.write("b.obj", kTriangle);
+    ModelLoadOptions options;
+    options.limits.maxGpuBytes = 200;  // one triangle model fits, two do not
+    const ModelCatalog c = ModelCatalog::load({f.path.string()}, options);
+    ASSERT_EQ(c.entries().size(), 1u);
+    ASSERT_EQ(c.refused().size(), 1u);
+    EXPECT_NE(c.refused()[0].reason.find("over the limit of 200 (--max-gpu-bytes)"), std::string::npos) << c.refused()[0].reason;
+}
+
+}  // namespace
+}  // namespace glserve
