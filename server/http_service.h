@@ -1,4 +1,4 @@
-// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /healthz, /metrics.
+// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /models, /healthz, /metrics.
 #pragma once
 
 #include <atomic>
@@ -10,6 +10,7 @@
 #include "encode_gate.h"
 #include "model/mesh.h"
 #include "metrics.h"
+#include "model_catalog.h"
 #include "render_pool.h"
 
 namespace httplib {
@@ -23,7 +24,8 @@ class BacklogServer;
 
 class HttpService {
 public:
-    HttpService(const ServeCommand& options, const Mesh& mesh, RenderPool& pool);
+    // `mesh`, `catalog` and `pool` must outlive the service.
+    HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool);
     ~HttpService();
 
     // Binds host:port (port 0: any free one); throws if it cannot.
@@ -47,6 +49,7 @@ private:
     ServeCommand options_;
     std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
     const Mesh& mesh_;
+    const ModelCatalog& catalog_;
     RenderPool& pool_;
     EncodeGate encodeGate_;
     Metrics metrics_;
