@@ -29,6 +29,26 @@ enum class TextureName { Brick, Wood, None };
 enum class Shading { Phong, Gouraud };
 enum class TextureFilter { Nearest, Bilinear, Trilinear };
 
+// How a frame's edges are anti-aliased (issue 12; bench/results/antialiasing.md).
+enum class Antialiasing {
+    Msaa,        // FrameSpec::msaaSamples per pixel (0 or 1: none), resolved by glBlitFramebuffer
+    MsaaShader,  // msaaSamples (2 or 4) per pixel in a multisampled texture, averaged by a shader (GLES 3.1)
+    Fxaa,        // one sample per pixel, then an edge filter over the frame (shaders/fxaa.frag)
+    Ssaa2,       // 2x2 samples per pixel: drawn at twice the width and height, averaged down
+};
+
+// A request's `aa` name: the method and its sample count.
+struct AntialiasingChoice {
+    Antialiasing method = Antialiasing::Msaa;
+    int msaaSamples = 0;
+    bool operator==(const AntialiasingChoice&) const = default;
+};
+
+// "none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2".
+std::optional<AntialiasingChoice> parseAntialiasing(std::string_view name);
+std::string_view antialiasingName(const AntialiasingChoice& choice);  // "" for a choice without a name
+inline constexpr std::string_view kAntialiasingNames = "none, msaa2, msaa4, msaa2-shader, msaa4-shader, fxaa, ssaa2";
+
 std::optional<TextureName> parseTextureName(std::string_view name);
 std::string_view textureNameString(TextureName name);
 std::optional<Shading> parseShading(std::string_view name);
@@ -43,7 +63,8 @@ struct FrameSpec {
     TextureName texture = TextureName::Brick;
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
-    int msaaSamples = 0;                   // 0 or 1: none
+    Antialiasing antialiasing = Antialiasing::Msaa;
+    int msaaSamples = 0;                   // 0 or 1: none; 2 or 4 with Msaa and MsaaShader only
     glm::dvec3 background{0.1, 0.1, 0.15};
     // Render into RGBA32F (EXT_color_buffer_float) and read floats back, so a
     // test sees a NaN or Inf that an 8-bit target would hide. No MSAA.

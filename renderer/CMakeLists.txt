@@ -5,13 +5,16 @@
 set(GLSERVE_SHADER_DIR "${PROJECT_SOURCE_DIR}/shaders" CACHE PATH "Folder the embedded shaders are read from")
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h" glserve::shaders
   "${GLSERVE_SHADER_DIR}/lighting.glsl" "${GLSERVE_SHADER_DIR}/phong.vert" "${GLSERVE_SHADER_DIR}/phong.frag"
-  "${GLSERVE_SHADER_DIR}/gouraud.vert" "${GLSERVE_SHADER_DIR}/gouraud.frag")
+  "${GLSERVE_SHADER_DIR}/gouraud.vert" "${GLSERVE_SHADER_DIR}/gouraud.frag"
+  "${GLSERVE_SHADER_DIR}/fullscreen.vert" "${GLSERVE_SHADER_DIR}/msaa_resolve.frag"
+  "${GLSERVE_SHADER_DIR}/fxaa.frag" "${GLSERVE_SHADER_DIR}/downsample.frag")
 
 add_library(renderer
   gl_context.cpp
   gl_objects.cpp
   gpu_scene.cpp
   offscreen_target.cpp
+  post_program.cpp
   renderer.cpp
   shading_program.cpp
   target_cache.cpp

@@ -1,5 +1,7 @@
 #include "offscreen_target.h"
 
+#include <GLES3/gl31.h>  // multisampled textures (MsaaShader)
+
 #include <algorithm>
 #include <cstring>
 #include <utility>
@@ -36,14 +38,55 @@ void flipRows(float* data, std::size_t rowLength, int height) {
     }
 }
 
+GLint renderbufferSamples(const gl::Renderbuffer& buffer) {
+    GLint samples = 0;
+    glBindRenderbuffer(GL_RENDERBUFFER, buffer.id());
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &samples);
+    return samples;
+}
+
 }  // namespace
 
-OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatColor)
-    : width_(width), height_(height), samples_(samples > 1 && !floatColor ? samples : 0), floatColor_(floatColor) {
-    allocate(color_, samples_, floatColor ? GL_RGBA32F : GL_RGBA8, width, height);
-    allocate(depth_, samples_, GL_DEPTH_COMPONENT24, width, height);
+OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatColor, Antialiasing method)
+    : width_(width), height_(height),
+      samples_(samples > 1 && !floatColor && (method == Antialiasing::Msaa || method == Antialiasing::MsaaShader) ? samples : 0),
+      floatColor_(floatColor), method_(floatColor ? Antialiasing::Msaa : method),
+      drawWidth_(method_ == Antialiasing::Ssaa2 ? 2 * width : width),
+      drawHeight_(method_ == Antialiasing::Ssaa2 ? 2 * height : height) {
+    if (method_ == Antialiasing::MsaaShader && samples_ < 2)
+        throw gl::GlError("OffscreenTarget: a shader resolve needs 2 or more samples, not " + std::to_string(samples));
+    allocate(depth_, samples_, GL_DEPTH_COMPONENT24, drawWidth_, drawHeight_);
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
+    if (method_ == Antialiasing::Msaa) {
+        allocate(color_, samples_, floatColor ? GL_RGBA32F : GL_RGBA8, width, height);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_.id());
+        actualSamples_ = samples_ > 1 ? renderbufferSamples(color_) : 0;
+        glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
+    } else if (method_ == Antialiasing::MsaaShader) {
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, colorTexture_.id());
+        // Fixed sample locations: the same pattern as the depth renderbuffer's.
+        glTexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples_, GL_RGBA8, width, height, GL_TRUE);
+        glGetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &actualSamples_);
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE, colorTexture_.id(), 0);
+        // The depth renderbuffer must have as many samples as the color.
+        if (renderbufferSamples(depth_) != actualSamples_)
+            throw gl::GlError("OffscreenTarget: the multisampled color texture has " + std::to_string(actualSamples_) +
+                              " samples, its depth buffer " + std::to_string(renderbufferSamples(depth_)));
+        glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
+    } else {
+        glBindTexture(GL_TEXTURE_2D, colorTexture_.id());
+        glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, drawWidth_, drawHeight_);
+        // FXAA's taps fall between texel centers on purpose: bilinear. The
+        // downsampling pass uses texelFetch, which filters nothing.
+        const GLint filter = method_ == Antialiasing::Fxaa ? GL_LINEAR : GL_NEAREST;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colorTexture_.id(), 0);
+    }
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
     if (floatColor_) {
         allocate(unclampedColor_, 0, GL_RGBA32F, width, height);
@@ -52,7 +95,7 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
         glDrawBuffers(2, buffers);
     }
     requireComplete("draw");
-    if (samples_ > 1) {
+    if (hasResolveTarget()) {
         allocate(resolveColor_, 0, GL_RGBA8, width, height);
         glBindFramebuffer(GL_FRAMEBUFFER, resolveFramebuffer_.id());
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveColor_.id());
@@ -63,24 +106,34 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
 
 std::size_t OffscreenTarget::bytes() const {
     const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
+    const std::size_t drawn = static_cast<std::size_t>(drawWidth_) * drawHeight_;
     const std::size_t perSample = (floatColor_ ? 16 : 4) + 4;  // color + 24-bit depth, padded
-    return pixels * perSample * std::max(samples_, 1) + (samples_ > 1 ? pixels * 4 : 0);
+    return drawn * perSample * std::max({actualSamples_, samples_, 1}) + (hasResolveTarget() ? pixels * 4 : 0);
 }
 
 void OffscreenTarget::bindForDrawing() const {
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
+    glViewport(0, 0, drawWidth_, drawHeight_);
+}
+
+void OffscreenTarget::bindForPostPass() const {
+    if (method_ == Antialiasing::Msaa) throw gl::GlError("OffscreenTarget::bindForPostPass(): MSAA resolves by a blit");
+    glBindFramebuffer(GL_FRAMEBUFFER, resolveFramebuffer_.id());
     glViewport(0, 0, width_, height_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindSampler(0, 0);  // the scene's sampler objects would override this texture's own filter
+    glBindTexture(method_ == Antialiasing::MsaaShader ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D, colorTexture_.id());
 }
 
 void OffscreenTarget::resolve() const {
-    if (samples_ <= 1) return;
+    if (method_ != Antialiasing::Msaa || samples_ <= 1) return;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
 void OffscreenTarget::bindForReading() const {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, samples_ > 1 ? resolveFramebuffer_.id() : drawFramebuffer_.id());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, hasResolveTarget() ? resolveFramebuffer_.id() : drawFramebuffer_.id());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
 }
 

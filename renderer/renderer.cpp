@@ -1,7 +1,10 @@
 #include "renderer.h"
 
+#include <GLES3/gl31.h>  // GL_MAX_COLOR_TEXTURE_SAMPLES
+
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <string>
 
 namespace glserve {
@@ -17,14 +20,31 @@ GLint glInteger(GLenum name) {
     return value;
 }
 
+// "OpenGL ES 3.2 Mesa 22.3.6" -> true for 3.1 and up: multisampled textures and GLSL ES 3.10.
+bool atLeastGles31(const std::string& version) {
+    int major = 0, minor = 0;
+    if (std::sscanf(version.c_str(), "OpenGL ES %d.%d", &major, &minor) != 2) return false;
+    return major > 3 || (major == 3 && minor >= 1);
+}
+
+std::string aaName(const FrameSpec& frame) {
+    const std::string_view name = antialiasingName({frame.antialiasing, frame.msaaSamples});
+    return name.empty() ? "msaa " + std::to_string(frame.msaaSamples) : std::string(name);
+}
+
 }  // namespace
 
 Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines)
     : context_(std::move(display)), phong_(Shading::Phong, testShaderDefines),
-      gouraud_(Shading::Gouraud, testShaderDefines),
+      gouraud_(Shading::Gouraud, testShaderDefines), fxaa_(PostProgram::Pass::Fxaa),
+      downsample_(PostProgram::Pass::Downsample),
       scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
     maxSide_ = std::min(glInteger(GL_MAX_RENDERBUFFER_SIZE), glInteger(GL_MAX_VIEWPORT_DIMS));
+    if (atLeastGles31(context_.glVersion())) {
+        msaaResolve_.emplace(PostProgram::Pass::MsaaResolve);
+        maxTextureSamples_ = glInteger(GL_MAX_COLOR_TEXTURE_SAMPLES);
+    }
     // Warm-up: the first draw JITs the shaders (100-150 ms on llvmpipe), and
     // the first frame of a shape allocates its target (about 40 ms with MSAA):
     // pay both now for the default frame, with and without MSAA, not in a request.
@@ -63,17 +83,40 @@ void Renderer::validate(const FrameSpec& frame) const {
         throw RenderError("frame size " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
                           " is outside 1.." + std::to_string(maxSide_) + " per side",
                           "width");
-    if (frame.msaaSamples > maxSamples_)
-        throw RenderError("msaa " + std::to_string(frame.msaaSamples) + " exceeds this GL's maximum of " +
-                          std::to_string(maxSamples_),
-                          "msaa");
+    if (frame.floatColor) {
+        // Float frames (tests) are never anti-aliased: nothing more to check.
+    } else if (frame.antialiasing == Antialiasing::Msaa) {
+        if (frame.msaaSamples > maxSamples_)
+            throw RenderError("msaa " + std::to_string(frame.msaaSamples) + " exceeds this GL's maximum of " +
+                                  std::to_string(maxSamples_),
+                              "msaa");
+    } else if (frame.antialiasing == Antialiasing::MsaaShader) {
+        if (!msaaResolve_)
+            throw RenderError("aa " + aaName(frame) + " needs OpenGL ES 3.1 (multisampled textures); this GL is " +
+                                  context_.glVersion() + ": use msaa2 or msaa4",
+                              "aa");
+        if (frame.msaaSamples < 2 || frame.msaaSamples > std::min(maxSamples_, maxTextureSamples_))
+            throw RenderError("aa " + aaName(frame) + ": a shader resolve takes 2 to " +
+                                  std::to_string(std::min(maxSamples_, maxTextureSamples_)) + " samples here, not " +
+                                  std::to_string(frame.msaaSamples),
+                              "aa");
+    } else {
+        if (frame.msaaSamples > 1)
+            throw RenderError("aa " + aaName(frame) + " draws one sample a pixel; it takes no msaa samples", "aa");
+        if (frame.antialiasing == Antialiasing::Ssaa2 && (2 * frame.width > maxSide_ || 2 * frame.height > maxSide_))
+            throw RenderError("aa ssaa2 draws " + std::to_string(2 * frame.width) + "x" + std::to_string(2 * frame.height) +
+                                  ", beyond this GL's " + std::to_string(maxSide_) + " per side; ask for a smaller frame",
+                              "width");
+    }
     if (frame.floatColor && !context_.hasExtension("GL_EXT_color_buffer_float"))
         throw RenderError("float frames need GL_EXT_color_buffer_float, which this GL lacks", "floatColor");
 }
 
 OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
-    const int samples = frame.msaaSamples > 1 && !frame.floatColor ? frame.msaaSamples : 0;
-    return targets_.acquire(frame.width, frame.height, samples, frame.floatColor);
+    const Antialiasing method = frame.floatColor ? Antialiasing::Msaa : frame.antialiasing;
+    const bool multisampled = method == Antialiasing::Msaa || method == Antialiasing::MsaaShader;
+    const int samples = multisampled && frame.msaaSamples > 1 && !frame.floatColor ? frame.msaaSamples : 0;
+    return targets_.acquire(frame.width, frame.height, samples, frame.floatColor, method);
 }
 
 RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
@@ -99,9 +142,25 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     // Finished on its own, so that readback times glReadPixels alone: on
     // llvmpipe the blit is most of an MSAA frame's cost beyond drawing.
     const auto resolveStart = std::chrono::steady_clock::now();
-    target.resolve();
+    switch (target.method()) {
+        case Antialiasing::Msaa: target.resolve(); break;
+        case Antialiasing::MsaaShader:
+            target.bindForPostPass();
+            msaaResolve_->draw(target.actualSamples(), frame.width, frame.height);
+            break;
+        case Antialiasing::Fxaa:
+            target.bindForPostPass();
+            fxaa_.draw(0, frame.width, frame.height);
+            break;
+        case Antialiasing::Ssaa2:
+            target.bindForPostPass();
+            downsample_.draw(2, frame.width, frame.height);
+            break;
+    }
     glFinish();
+    gl::checkError("Renderer::render(): resolving");
     out.resolveMs = millisecondsSince(resolveStart);
+    out.samples = target.method() == Antialiasing::Ssaa2 ? 4 : std::max(target.actualSamples(), 1);
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)
         target.readPixels(out.floatPixels, out.unclampedPixels);

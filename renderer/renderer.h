@@ -14,6 +14,7 @@
 #include "model/image.h"
 #include "model/mesh.h"
 #include "offscreen_target.h"
+#include "post_program.h"
 #include "shading_program.h"
 #include "target_cache.h"
 
@@ -23,7 +24,7 @@ namespace glserve {
 struct RenderError : std::invalid_argument {
     RenderError(const std::string& message, std::string fieldName)
         : std::invalid_argument(message), field(std::move(fieldName)) {}
-    std::string field;  // the FrameSpec field at fault: "width" or "msaa"
+    std::string field;  // the request field at fault: "width", "msaa" or "aa"
 };
 
 struct RenderedFrame {
@@ -31,7 +32,8 @@ struct RenderedFrame {
     std::vector<float> floatPixels;      // RGBA32F, rows top to bottom, when FrameSpec::floatColor
     std::vector<float> unclampedPixels;  // the same before the shader's clamp: NaN and Inf show here
     double drawMs = 0.0;      // clear + draw, until the GPU finished
-    double resolveMs = 0.0;   // the MSAA resolve blit, until the GPU finished (0 without MSAA)
+    double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
+    int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
 };
 
@@ -53,6 +55,8 @@ public:
 
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }
+    // Whether Antialiasing::MsaaShader works here (GLES 3.1: multisampled textures).
+    bool shaderResolve() const { return msaaResolve_.has_value(); }
     int maxSide() const { return maxSide_; }
     // Render targets allocated so far: switching between cached shapes adds none.
     long targetAllocations() const { return targets_.allocations(); }
@@ -72,9 +76,12 @@ private:
     RestoreCurrent restore_;
     EglContext context_;
     ShadingProgram phong_, gouraud_;
+    PostProgram fxaa_, downsample_;
+    std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     GpuScene scene_;
-    TargetCache targets_;  // by size, samples and format: a quality switch reallocates nothing
+    TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;
+    int maxTextureSamples_ = 0;  // GL_MAX_COLOR_TEXTURE_SAMPLES, 0 below GLES 3.1
 };
 
 }  // namespace glserve

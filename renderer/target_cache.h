@@ -1,4 +1,4 @@
-// A few render targets kept by size, sample count and format, so switching quality does not reallocate.
+// A few render targets kept by size, sample count, format and anti-aliasing method, so switching quality does not reallocate.
 #pragma once
 
 #include <cstddef>
@@ -15,7 +15,8 @@ public:
     explicit TargetCache(std::size_t maxTargets = 4, std::size_t maxBytes = std::size_t{256} << 20);
 
     // The target for this shape: a kept one, or a new one (which may evict others).
-    OffscreenTarget& acquire(int width, int height, int samples, bool floatColor);
+    OffscreenTarget& acquire(int width, int height, int samples, bool floatColor,
+                             Antialiasing method = Antialiasing::Msaa);
 
     std::size_t size() const { return targets_.size(); }
     // Targets allocated since construction: what a quality switch must not add to.

@@ -242,7 +242,7 @@ RenderRequest parseRenderRequest(std::string_view body, const RequestPolicy& pol
 RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& policy) {
     const ObjectReader r(body, "");
     r.allowOnly({"width", "height", "view", "rotate", "pan", "zoom", "light", "material", "texture", "shading",
-                 "sampling", "msaa", "background", "png", "format", "quality", "subsampling"});
+                 "sampling", "msaa", "aa", "background", "png", "format", "quality", "subsampling"});
     RenderRequest request;
     request.png = policy.png;
     r.integer("width", request.width, 1, policy.maxSide);
@@ -265,6 +265,15 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
         r.integer("msaa", samples, 0, 64);
         if (!parseMsaa(samples)) throw RequestError("msaa must be 0, 1, 2 or 4", "msaa");
         request.msaa = samples;
+    }
+    if (r.has("aa")) {
+        // `msaa` stays what it was (blit-resolved MSAA); `aa` names every method.
+        // Both at once could disagree: say so rather than pick one.
+        if (r.has("msaa")) throw RequestError("give aa or msaa, not both (aa \"msaa4\" is msaa 4)", "aa");
+        const auto choice = parseAntialiasing(r.string("aa"));
+        if (!choice) throw RequestError("aa must be one of " + std::string(kAntialiasingNames), "aa");
+        request.antialiasing = choice->method;
+        request.msaa = choice->msaaSamples;
     }
     r.vector<3>("background", request.background, 0.0, 1.0);
     if (r.has("png")) readPng(r.child("png"), request.png);

@@ -49,7 +49,8 @@ std::string frameETag(const RenderRequest& r, const View& view, std::string_view
         h.vec(v);
     h.number(r.material.shininess);
     for (long long e : {static_cast<long long>(r.texture), static_cast<long long>(r.shading), static_cast<long long>(r.filter),
-                        static_cast<long long>(r.msaa), static_cast<long long>(r.png.level),
+                        static_cast<long long>(r.msaa), static_cast<long long>(r.antialiasing),
+                        static_cast<long long>(r.png.level),
                         static_cast<long long>(r.png.filter), static_cast<long long>(r.png.engine),
                         static_cast<long long>(r.png.dropOpaqueAlpha), static_cast<long long>(r.format),
                         static_cast<long long>(r.jpeg.quality), static_cast<long long>(r.jpeg.subsampling)})

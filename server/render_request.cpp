@@ -20,6 +20,7 @@ FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bou
     frame.texture = request.texture;
     frame.shading = request.shading;
     frame.filter = request.filter;
+    frame.antialiasing = request.antialiasing;
     frame.msaaSamples = request.msaa;
     frame.background = request.background;
     return frame;

@@ -33,7 +33,8 @@ struct RenderRequest {
     TextureName texture = TextureName::Brick;
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
-    int msaa = 4;
+    int msaa = 4;                                    // samples; with `aa`, the choice's
+    Antialiasing antialiasing = Antialiasing::Msaa;  // `aa`; Msaa with `msaa` samples when only `msaa` is given
     glm::dvec3 background{0.1, 0.1, 0.15};
     FrameFormat format = FrameFormat::Png;
     PngOptions png;

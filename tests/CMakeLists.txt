@@ -22,6 +22,7 @@ function(glserve_test name)
 endfunction()
 
 glserve_test(unit_tests
+  unit/antialiasing_test.cpp
   unit/api_json_test.cpp
   unit/camera_test.cpp
   unit/fast_png_test.cpp
@@ -39,6 +40,7 @@ target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB)
 
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
+  gl/antialiasing_gl_test.cpp
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/reference_gl_test.cpp
@@ -66,6 +68,7 @@ set_tests_properties(cli.jpeg_needs_jpg_name PROPERTIES PASS_REGULAR_EXPRESSION 
 set_tests_properties(cli.damaged_mesh PROPERTIES PASS_REGULAR_EXPRESSION "vertexPositions has 76 numbers, not a multiple of 3")
 
 glserve_test(http_tests
+  integration/antialiasing_http_test.cpp
   integration/caching_http_test.cpp
   integration/formats_http_test.cpp
   integration/hostile_test.cpp

@@ -58,7 +58,8 @@ int portFromLog(const std::string& log) {
     if (line == std::string::npos) return 0;
     const auto at = log.find(marker, line);
     const auto end = log.find('\n', line);
-    if (at == std::string::npos || (end != std::string::npos && at > end)) return 0;
+    // Only a whole line: read while the server writes it, "port 44377" may show as "port 44".
+    if (at == std::string::npos || end == std::string::npos || at > end) return 0;
     return std::atoi(log.c_str() + at + marker.size());
 }
 

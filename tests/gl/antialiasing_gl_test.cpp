@@ -1,0 +1,159 @@
+// Issue 12's anti-aliasing methods on llvmpipe: each smooths the silhouette
+// against the 8x8-supersampled reference, and each does what it says: the
+// shader resolve is the blit's, SSAA 2x2 is the double-size frame box-filtered,
+// FXAA leaves flat interiors alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include "model/camera.h"
+#include "reference/accuracy_views.h"
+#include "reference/frame_error.h"
+#include "reference/reference_renderer.h"
+#include "renderer/renderer.h"
+#include "tests/support/image_expect.h"
+
+namespace glserve {
+namespace {
+
+class AntialiasingGLTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), builtinHouse()); }
+    static void TearDownTestSuite() { renderer_.reset(); }
+    static Image render(FrameSpec f, AntialiasingChoice aa) {
+        f.antialiasing = aa.method;
+        f.msaaSamples = aa.msaaSamples;
+        return renderer_->render(f).image;
+    }
+    static inline std::unique_ptr<Renderer> renderer_;
+};
+
+// A turned view of the house: slanted silhouette edges and roof creases.
+FrameSpec turnedHouse(int width, int height) {
+    View view;
+    view.orientation = fromYawPitchRoll({30, 20, 0});
+    FrameSpec f = accuracyFrame(view, width, height);
+    f.filter = TextureFilter::Bilinear;
+    return f;
+}
+
+int maxChannelDifference(const Image& a, const Image& b) {
+    int worst = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])));
+    return worst;
+}
+
+TEST_F(AntialiasingGLTest, EveryMethodCutsTheEdgeErrorAgainstTheSupersampledReference) {
+    const FrameSpec f = turnedHouse(128, 128);
+    const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
+    const double none = compareWithReference(render(f, {Antialiasing::Msaa, 0}), truth, truth).edge.rmse;
+    ASSERT_GT(none, 4.0 / 255) << "the aliased frame should be well off at its edges";
+    for (const char* name : {"msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2"}) {
+        const AntialiasingChoice aa = *parseAntialiasing(name);
+        if (aa.method == Antialiasing::MsaaShader && !renderer_->shaderResolve()) continue;
+        const Image gl = render(f, aa);
+        const FrameError e = compareWithReference(gl, truth, truth);
+        SCOPED_TRACE(std::string(name) + ": edge " + describe(e.edge) + "; interior " + describe(e.interior));
+        const Image expected = test_support::imageFromColors(truth.width, truth.height, truth.color);
+        const test_support::ImageFailureDump dump(name, gl, expected);
+        EXPECT_LT(e.edge.rmse, 0.85 * none) << "no better than no anti-aliasing (" << none * 255 << "/255)";
+    }
+}
+
+TEST_F(AntialiasingGLTest, TheShaderResolveIsTheBlitResolve) {
+    if (!renderer_->shaderResolve()) GTEST_SKIP() << "no GLES 3.1 here: " << renderer_->context().glVersion();
+    const FrameSpec f = turnedHouse(160, 120);
+    for (const int samples : {2, 4}) {
+        const Image blit = render(f, {Antialiasing::Msaa, samples});
+        const Image shader = render(f, {Antialiasing::MsaaShader, samples});
+        const Image single = render(f, {Antialiasing::Msaa, 0});
+        const test_support::ImageFailureDump dump("msaa" + std::to_string(samples), shader, blit);
+        // The same samples, the same mean: at most a rounding apart.
+        EXPECT_LE(maxChannelDifference(blit, shader), 1) << samples << " samples";
+        EXPECT_GT(maxChannelDifference(single, shader), 16) << "the shader resolve left the edges aliased";
+    }
+}
+
+TEST_F(AntialiasingGLTest, Ssaa2IsTheDoubleSizeFrameBoxFiltered) {
+    const FrameSpec f = turnedHouse(96, 72);
+    const Image ssaa = render(f, {Antialiasing::Ssaa2, 0});
+    FrameSpec big = f;
+    big.width *= 2;
+    big.height *= 2;  // the same aspect, so the same camera
+    const Image large = render(big, {Antialiasing::Msaa, 0});
+    ASSERT_EQ(ssaa.width, f.width);
+    ASSERT_EQ(ssaa.height, f.height);
+    Image expected(f.width, f.height, 4);
+    expected.bottomUp = false;
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                int sum = 0;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) sum += large.at(2 * x + dx, 2 * y + dy)[c];
+                expected.at(x, y)[c] = static_cast<std::uint8_t>((sum + 2) / 4);
+            }
+    const test_support::ImageFailureDump dump("ssaa2", ssaa, expected);
+    EXPECT_LE(maxChannelDifference(ssaa, expected), 1);
+}
+
+TEST_F(AntialiasingGLTest, FxaaLeavesFlatInteriorsAloneAndSoftensTheSilhouette) {
+    FrameSpec f = turnedHouse(128, 128);
+    f.texture = TextureName::None;  // smooth shading only: no contrast inside a face
+    const Image plain = render(f, {Antialiasing::Msaa, 0});
+    const Image fxaa = render(f, {Antialiasing::Fxaa, 0});
+    const ReferenceFrame coverage = renderReference(builtinHouse(), f, 4);
+    std::size_t interior = 0, interiorChanged = 0, edge = 0, edgeChanged = 0;
+    for (int y = 1; y + 1 < f.height; ++y)
+        for (int x = 1; x + 1 < f.width; ++x) {
+            bool inside = true;  // this pixel and its 8 neighbours show one face entirely
+            const int face = coverage.face[std::size_t(y) * f.width + x];
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    inside = inside && coverage.face[std::size_t(y + dy) * f.width + x + dx] == face &&
+                             face != ReferenceFrame::kMixedFaces;
+            const double c = coverage.coverage[std::size_t(y) * f.width + x];
+            const bool changed = std::memcmp(plain.at(x, y), fxaa.at(x, y), 3) != 0;
+            if (inside) {
+                ++interior;
+                interiorChanged += changed;
+            } else if (c > 0.2 && c < 0.8) {
+                ++edge;
+                edgeChanged += changed;
+            }
+        }
+    const test_support::ImageFailureDump dump("fxaa", fxaa, plain);
+    ASSERT_GT(interior, 1000u);
+    ASSERT_GT(edge, 50u);
+    EXPECT_EQ(interiorChanged, 0u) << "of " << interior << " interior pixels";
+    EXPECT_GT(double(edgeChanged) / edge, 0.5) << edgeChanged << " of " << edge << " silhouette pixels changed";
+}
+
+TEST_F(AntialiasingGLTest, SwitchingBetweenTwoMethodsAllocatesNothingOnceWarm) {
+    const FrameSpec f = turnedHouse(200, 150);
+    render(f, {Antialiasing::Fxaa, 0});
+    render(f, {Antialiasing::Ssaa2, 0});
+    const long warm = renderer_->targetAllocations();
+    for (int i = 0; i < 4; ++i) render(f, i % 2 ? AntialiasingChoice{Antialiasing::Fxaa, 0} : AntialiasingChoice{Antialiasing::Ssaa2, 0});
+    EXPECT_EQ(renderer_->targetAllocations(), warm);
+}
+
+TEST_F(AntialiasingGLTest, MethodsWithoutSamplesRefuseThem) {
+    FrameSpec f = turnedHouse(64, 64);
+    f.antialiasing = Antialiasing::Fxaa;
+    f.msaaSamples = 4;
+    try {
+        renderer_->render(f);
+        ADD_FAILURE() << "fxaa with 4 samples was rendered";
+    } catch (const RenderError& e) {
+        EXPECT_EQ(e.field, "aa") << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace glserve

@@ -1,0 +1,77 @@
+// The request's `aa` field (issue 12): names, the old `msaa` beside it, the frame spec, the ETag.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "server/api_json.h"
+#include "server/frame_etag.h"
+#include "server/render_request.h"
+
+namespace glserve {
+namespace {
+
+RenderRequest parse(const char* body) { return parseRenderRequest(body, {}); }
+
+TEST(Antialiasing, EveryNameMapsToItsMethodAndSamples) {
+    const std::pair<const char*, AntialiasingChoice> cases[] = {
+        {"none", {Antialiasing::Msaa, 0}},          {"msaa2", {Antialiasing::Msaa, 2}},
+        {"msaa4", {Antialiasing::Msaa, 4}},         {"msaa2-shader", {Antialiasing::MsaaShader, 2}},
+        {"msaa4-shader", {Antialiasing::MsaaShader, 4}}, {"fxaa", {Antialiasing::Fxaa, 0}},
+        {"ssaa2", {Antialiasing::Ssaa2, 0}},
+    };
+    for (const auto& [name, choice] : cases) {
+        const RenderRequest r = parse((std::string(R"({"aa": ")") + name + "\"}").c_str());
+        EXPECT_EQ(r.antialiasing, choice.method) << name;
+        EXPECT_EQ(r.msaa, choice.msaaSamples) << name;
+        EXPECT_EQ(antialiasingName(choice), name);
+        const FrameSpec f = frameSpecFor(r, r.view, builtinHouse().bounds);
+        EXPECT_EQ(f.antialiasing, choice.method) << name;
+        EXPECT_EQ(f.msaaSamples, choice.msaaSamples) << name;
+    }
+}
+
+TEST(Antialiasing, TheMsaaFieldKeepsItsMeaning) {
+    const RenderRequest byDefault = parse("{}");
+    EXPECT_EQ(byDefault.antialiasing, Antialiasing::Msaa);
+    EXPECT_EQ(byDefault.msaa, 4);
+    const RenderRequest two = parse(R"({"msaa": 2})");
+    EXPECT_EQ(two.antialiasing, Antialiasing::Msaa);
+    EXPECT_EQ(two.msaa, 2);
+    EXPECT_EQ(antialiasingName({Antialiasing::Msaa, 1}), "none");  // one sample is none
+}
+
+TEST(Antialiasing, BadOrDoubleChoicesNameTheField) {
+    for (const char* body : {R"({"aa": "msaa8"})", R"({"aa": 4})", R"({"aa": "fxaa", "msaa": 0})",
+                             R"({"aa": "msaa4", "msaa": 4})"}) {
+        try {
+            parse(body);
+            ADD_FAILURE() << body << " was accepted";
+        } catch (const RequestError& e) {
+            EXPECT_EQ(e.field, "aa") << body;
+        }
+    }
+    try {
+        parse(R"({"aa": "smaa"})");
+    } catch (const RequestError& e) {
+        EXPECT_NE(std::string(e.what()).find("msaa4-shader"), std::string::npos) << e.what();  // lists the names
+    }
+}
+
+TEST(Antialiasing, TheQueryFormTakesTheNames) {
+    const RenderRequest r = renderRequestFromJson(jsonFromQuery({{"aa", "msaa4-shader"}}), {});
+    EXPECT_EQ(r.antialiasing, Antialiasing::MsaaShader);
+    EXPECT_EQ(r.msaa, 4);
+}
+
+TEST(Antialiasing, TheETagTellsMethodsApart) {
+    const View view;
+    const auto tag = [&](const char* body) { return frameETag(parse(body), view, "gl", 0); };
+    EXPECT_NE(tag(R"({"aa": "msaa4"})"), tag(R"({"aa": "msaa4-shader"})"));
+    EXPECT_NE(tag(R"({"aa": "none"})"), tag(R"({"aa": "fxaa"})"));
+    EXPECT_NE(tag(R"({"aa": "fxaa"})"), tag(R"({"aa": "ssaa2"})"));
+    EXPECT_EQ(tag(R"({"aa": "msaa4"})"), tag(R"({"msaa": 4})"));  // the same frame, the same tag
+    EXPECT_EQ(tag(R"({"aa": "none"})"), tag(R"({"msaa": 0})"));
+}
+
+}  // namespace
+}  // namespace glserve
