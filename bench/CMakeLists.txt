@@ -10,3 +10,6 @@ target_link_libraries(glserve-ceiling PRIVATE renderer reference codec)
 
 add_executable(glserve-formats formats_bench.cpp)
 target_link_libraries(glserve-formats PRIVATE codec renderer)
+
+add_executable(glserve-antialiasing antialiasing_bench.cpp)
+target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Threads::Threads)

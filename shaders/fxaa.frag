@@ -19,7 +19,11 @@ const float kEdgeMin = 0.0312;
 const float kEdgeShare = 0.125;
 // How much of the sub-pixel blend to apply (0: none, 1: softest).
 const float kSubpixel = 0.75;
-const int kSteps = 12;  // search steps each way along the edge
+// Search steps each way along the edge: FXAA 3.11's quality preset 12 (5
+// steps, strides 1, 1.5, 2, 4, 12 pixels). Its 12-step presets cost twice as
+// much on llvmpipe, which runs every step for every pixel of a SIMD block,
+// for a larger edge error here (bench/results/antialiasing.md).
+const int kSteps = 5;
 
 float luma(vec3 color) { return dot(color, vec3(0.299, 0.587, 0.114)); }
 vec3 frameAt(vec2 uv) { return textureLod(u_frame, uv, 0.0).rgb; }
@@ -27,13 +31,12 @@ float lumaAt(vec2 uv) { return luma(frameAt(uv)); }
 // A neighbour's luma: textureLodOffset's offset must be a constant expression, so a macro.
 #define LUMA_OFFSET(uv, offset) luma(textureLodOffset(u_frame, uv, 0.0, offset).rgb)
 
-// The search's stride at step i, in pixels: fine near the pixel, coarse far.
+// The search's stride at step i (1..kSteps-1; step 0 is one pixel), in pixels: fine near the pixel, coarse far.
 float stepScale(int i) {
-    if (i < 5) return 1.0;
-    if (i == 5) return 1.5;
-    if (i < 10) return 2.0;
-    if (i == 10) return 4.0;
-    return 8.0;
+    if (i == 1) return 1.5;
+    if (i == 2) return 2.0;
+    if (i == 3) return 4.0;
+    return 12.0;
 }
 
 void main() {
