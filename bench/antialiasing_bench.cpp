@@ -127,8 +127,17 @@ void writeSvg(const std::string& path, const std::vector<Row>& rows, const std::
             maxX = std::max(maxX, median(r.total));
             maxY = std::max(maxY, median(r.edge) * 255);
         }
-    maxX = std::max(1.0, std::ceil(maxX * 1.1));
-    maxY = std::max(1.0, std::ceil(maxY * 1.1));
+    // Axes end at a round number past the largest value: steps of 1, 2 or 5 times a power of ten, five or so.
+    auto niceStep = [](double top) {
+        const double raw = std::max(top, 1e-9) / 5, power = std::pow(10.0, std::floor(std::log10(raw)));
+        for (const double m : {1.0, 2.0, 5.0})
+            if (raw <= m * power) return m * power;
+        return 10 * power;
+    };
+    const double stepX = niceStep(maxX * 1.05), stepY = niceStep(maxY * 1.05);
+    const int ticksX = int(std::ceil(maxX * 1.05 / stepX)), ticksY = int(std::ceil(maxY * 1.05 / stepY));
+    maxX = stepX * ticksX;
+    maxY = stepY * ticksY;
     auto px = [&](double ms) { return left + (W - left - right) * ms / maxX; };
     auto py = [&](double e) { return H - bottom - (H - top - bottom) * e / maxY; };
     std::ofstream svg(path);
@@ -136,13 +145,16 @@ void writeSvg(const std::string& path, const std::vector<Row>& rows, const std::
         << "<rect width='100%' height='100%' fill='white'/>\n"
         << "<text x='" << left << "' y='22' font-size='14'>glserve anti-aliasing: cost against edge error</text>\n"
         << "<text x='" << left << "' y='" << H - 8 << "' font-size='10' fill='#555'>" << machine.substr(0, 110) << "</text>\n";
-    for (int i = 0; i <= 5; ++i) {  // grid and ticks
-        const double xv = maxX * i / 5, yv = maxY * i / 5;
-        char label[32];
-        std::snprintf(label, sizeof label, "%.1f", xv);
+    char label[32];
+    for (int i = 0; i <= ticksX; ++i) {  // grid and ticks
+        const double xv = stepX * i;
+        std::snprintf(label, sizeof label, "%g", xv);
         svg << "<line x1='" << px(xv) << "' y1='" << py(0) << "' x2='" << px(xv) << "' y2='" << py(maxY) << "' stroke='#ddd'/>"
             << "<text x='" << px(xv) << "' y='" << py(0) + 16 << "' text-anchor='middle'>" << label << "</text>\n";
-        std::snprintf(label, sizeof label, "%.1f", yv);
+    }
+    for (int i = 0; i <= ticksY; ++i) {
+        const double yv = stepY * i;
+        std::snprintf(label, sizeof label, "%g", yv);
         svg << "<line x1='" << px(0) << "' y1='" << py(yv) << "' x2='" << px(maxX) << "' y2='" << py(yv) << "' stroke='#ddd'/>"
             << "<text x='" << px(0) - 6 << "' y='" << py(yv) + 4 << "' text-anchor='end'>" << label << "</text>\n";
     }
@@ -330,6 +342,9 @@ int run(int argc, char** argv) {
                           pick->method.c_str(), median(pick->total), median(pick->edge) * 255, median(msaa4->total),
                           median(msaa4->edge) * 255);
             md << line;
+            if (pick != msaa4 && pick->samples == msaa4->samples && pick->edge == msaa4->edge)
+                md << "That pick is msaa4's frame (the same samples, the same errors): it differs from msaa4 by "
+                      "noise in the ms only, so by this rule msaa4 stays as good a default.\n\n";
         }
     }
     md << "![render ms against edge RMSE](antialiasing.svg)\n";
