@@ -72,6 +72,7 @@ fa=$(frames $a) fb=$(frames $b)
 
 # The turntable replay, without the cache and then with it (emptied first), GET then POST.
 replay_rows=""
+cache_ok=yes
 for method in GET POST; do
   for via in plain cache; do
     port=$plain
@@ -80,6 +81,13 @@ for method in GET POST; do
     line=$(python3 bench/turntable.py "http://127.0.0.1:$port" "$method" --views 36 --rounds "$rounds" --concurrency 8)
     rendered=$(( $(frames $a) + $(frames $b) - before ))
     echo "$via $method: $line (rendered $rendered)" >&2
+    # With the cache, every round after the first must be served by it (nearly: 90% of those).
+    if [ "$via" = cache ] && ((rounds > 1)) && ! python3 -c '
+import json, sys
+r = json.loads(sys.argv[1])
+sys.exit(0 if r["hit_ratio"] >= 0.9 * (r["rounds"] - 1) / r["rounds"] else 1)' "$line"; then
+      cache_ok=NO
+    fi
     replay_rows+=$(python3 -c '
 import json, sys
 r = json.loads(sys.argv[1])
@@ -119,9 +127,10 @@ mkdir -p bench/results
   printf '%s' "$replay_rows"
   echo
   echo "- A frame served from the cache (X-Cache-Status **${hit_status:-none}**) against the same request straight to replica A: identical bytes: **$hit_same**."
+  echo "- Every round after the first served by the cache (at least 90% of those answers HIT, GET and POST): **$cache_ok**."
   echo
   echo "One machine has two cores: two replicas share them, so this shows that replicas serve alike,"
   echo "not that they add throughput here; on N machines each replica brings its own cores."
 } >bench/results/scale.md
 cat bench/results/scale.md
-[ "$same" = yes ] && [ "$hit_same" = yes ] && [ "${fa:-0}" -gt 0 ] && [ "${fb:-0}" -gt 0 ]
+[ "$same" = yes ] && [ "$hit_same" = yes ] && [ "$cache_ok" = yes ] && [ "${fa:-0}" -gt 0 ] && [ "${fb:-0}" -gt 0 ]
