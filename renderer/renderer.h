@@ -16,6 +16,7 @@
 #include "model/mesh.h"
 #include "model/model.h"
 #include "offscreen_target.h"
+#include "post_program.h"
 #include "shading_program.h"
 #include "target_cache.h"
 
@@ -25,7 +26,7 @@ namespace glserve {
 struct RenderError : std::invalid_argument {
     RenderError(const std::string& message, std::string fieldName)
         : std::invalid_argument(message), field(std::move(fieldName)) {}
-    std::string field;  // the FrameSpec field at fault: "width", "msaa" or "model"
+    std::string field;  // the request field at fault: "width", "msaa", "aa" or "model"
 };
 
 struct RenderedFrame {
@@ -33,7 +34,8 @@ struct RenderedFrame {
     std::vector<float> floatPixels;      // RGBA32F, rows top to bottom, when FrameSpec::floatColor
     std::vector<float> unclampedPixels;  // the same before the shader's clamp: NaN and Inf show here
     double drawMs = 0.0;      // clear + draw, until the GPU finished
-    double resolveMs = 0.0;   // the MSAA resolve blit, until the GPU finished (0 without MSAA)
+    double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
+    int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
 };
 
@@ -58,6 +60,8 @@ public:
 
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }
+    // Whether Antialiasing::MsaaShader works here (GLES 3.1: multisampled textures).
+    bool shaderResolve() const { return msaaResolve_.has_value(); }
     int maxSide() const { return maxSide_; }
     // Render targets allocated so far: switching between cached shapes adds none.
     long targetAllocations() const { return targets_.allocations(); }
@@ -77,10 +81,13 @@ private:
     RestoreCurrent restore_;
     EglContext context_;
     ShadingProgram phong_, gouraud_;
+    PostProgram fxaa_, downsample_;
+    std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     GpuScene scene_;
     std::vector<GpuModel> models_;
-    TargetCache targets_;  // by size, samples and format: a quality switch reallocates nothing
+    TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;
+    int maxTextureSamples_ = 0;  // GL_MAX_COLOR_TEXTURE_SAMPLES, 0 below GLES 3.1
 };
 
 }  // namespace glserve

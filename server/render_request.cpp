@@ -31,6 +31,7 @@ FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bou
     frame.overrideMaterial = request.materialGiven;
     frame.shading = request.shading;
     frame.filter = request.filter;
+    frame.antialiasing = request.antialiasing;
     frame.msaaSamples = request.msaa;
     frame.background = request.background;
     return frame;

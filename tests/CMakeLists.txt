@@ -22,6 +22,7 @@ function(glserve_test name)
 endfunction()
 
 glserve_test(unit_tests
+  unit/antialiasing_test.cpp
   unit/api_json_test.cpp
   unit/camera_test.cpp
   unit/encode_gate_test.cpp
@@ -43,6 +44,7 @@ target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann
 
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
+  gl/antialiasing_gl_test.cpp
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/model_render_gl_test.cpp
@@ -82,6 +84,7 @@ add_test(NAME cli.model_limit COMMAND glserve render --model /usr/share/glmark2/
 set_tests_properties(cli.model_limit PROPERTIES PASS_REGULAR_EXPRESSION "over the limit of 1000 triangles")
 
 glserve_test(http_tests
+  integration/antialiasing_http_test.cpp
   integration/caching_http_test.cpp
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
