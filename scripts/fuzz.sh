@@ -20,11 +20,27 @@ run() {  # target, seed folders...
   # libFuzzer exits non-zero on a crash; grep above hides its status, so ask again:
   ! ls build/fuzz/artifacts/"$target"-* >/dev/null 2>&1 || { echo "fuzz: $target crashed; see build/fuzz/artifacts" >&2; return 1; }
 }
+# Two targets at a time, one per core (libFuzzer runs one process each):
+# half the wall time for the same runs. Each one's lines are printed when it ends.
 status=0
-run fuzz_request tests/fuzz/corpus/request tests/fuzz/corpus/query || status=1
-run fuzz_mesh tests/fuzz/corpus/mesh || status=1
-run fuzz_png tests/fuzz/corpus/png || status=1
-run fuzz_fast_png tests/fuzz/corpus/fast_png || status=1
+pids=() logs=()
+start() {  # target, seed folders... (in the background)
+  local log="build/fuzz/$1.log"
+  run "$@" >"$log" 2>&1 &
+  pids+=($!) logs+=("$log")
+  ((${#pids[@]} < ${GLSERVE_FUZZ_PARALLEL:-2})) || finish
+}
+finish() {
+  for i in "${!pids[@]}"; do
+    wait "${pids[i]}" || status=1
+    cat "${logs[i]}"
+  done
+  pids=() logs=()
+}
+start fuzz_request tests/fuzz/corpus/request tests/fuzz/corpus/query
+start fuzz_mesh tests/fuzz/corpus/mesh
+start fuzz_png tests/fuzz/corpus/png
+start fuzz_fast_png tests/fuzz/corpus/fast_png
 # Model seeds from assimp-testmodels and glmark2-data: small glTF/GLB files and
 # OBJ files (each OBJ followed by "\n#MTL\n" and its MTL, as fuzz_obj splits them).
 models=/usr/share/assimp/models
@@ -41,8 +57,9 @@ for f in "$models"/OBJ/*.obj; do
   if [ -n "$mtl" ] && [ -f "$models/OBJ/$mtl" ]; then { printf '\n#MTL\n'; cat "$models/OBJ/$mtl"; } >> "$out"; fi
 done
 # glTF uris resolve in BoxTextured's folder: its .bin and PNG can be reached, nothing else.
-GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" run fuzz_gltf tests/fuzz/corpus/gltf "$seeds/gltf" || status=1
-run fuzz_obj tests/fuzz/corpus/obj "$seeds/obj" || status=1
+GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" start fuzz_gltf tests/fuzz/corpus/gltf "$seeds/gltf"
+start fuzz_obj tests/fuzz/corpus/obj "$seeds/obj"
+finish
 # Every committed regression input must still pass.
 for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
   dir="tests/fuzz/regressions/$target"
