@@ -325,7 +325,7 @@ public:
                                                                     : std::span<const std::uint8_t>(image.image);
         if (bytes.empty()) throw reader_.error(shown + " has no data");
         try {
-            model_.textures.push_back(detail::decodeTexture(bytes, shown, options_));
+            model_.textures.push_back(detail::decodeTexture(bytes, shown, options_, textureBytes_));
         } catch (const ModelError& e) {
             throw reader_.error(e.what());
         }
@@ -337,6 +337,7 @@ private:
     const ModelLoadOptions& options_;
     Model& model_;
     std::map<int, int> decoded_;
+    std::uint64_t textureBytes_ = 0;
 };
 
 // ---------------------------------------------------------------- [SECTION] the node tree, flattened
@@ -509,9 +510,14 @@ private:
         } else if (count % 3 != 0) {
             throw reader_.error(where + ": " + std::to_string(count) + " vertices without indices, not a multiple of 3");
         }
-        if (model_.triangleCount() + triangles > options_.limits.maxTriangles)
+        // Running counts, not Model::triangleCount(): a file may instance millions of primitives.
+        if (triangles_ + triangles > options_.limits.maxTriangles)
             throw reader_.error("over the limit of " + std::to_string(options_.limits.maxTriangles) +
                                 " triangles (at " + where + ")");
+        if (model_.primitives.size() + 1 > options_.limits.maxPrimitives)
+            throw reader_.error("over the limit of " + std::to_string(options_.limits.maxPrimitives) +
+                                " primitives (at " + where + ")");
+        triangles_ += triangles;
 
         const glm::dmat3 linear(world);
         const double det = glm::determinant(linear);
@@ -609,6 +615,7 @@ private:
     TextureTable textures_;
     std::vector<int> materialIndex_;  // glTF material -> Model material, -1 until used
     int defaultMaterial_ = -1;
+    std::size_t triangles_ = 0;      // so far, over every instance
     std::set<std::string> ignored_;   // said once each, in one warning
     std::string skipped_;             // primitives not drawn, and why
 };

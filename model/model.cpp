@@ -98,23 +98,30 @@ std::size_t Model::vertexCount() const {
 std::uint64_t Model::gpuBytes() const {
     std::uint64_t bytes = 0;
     for (const Primitive& p : primitives) bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
-    for (const ModelTexture& t : textures) {
-        std::uint64_t w = static_cast<std::uint64_t>(t.image.width), h = static_cast<std::uint64_t>(t.image.height);
-        for (;;) {
-            bytes += w * h * 16;
-            if (w == 1 && h == 1) break;
-            w = std::max<std::uint64_t>(w / 2, 1);
-            h = std::max<std::uint64_t>(h / 2, 1);
-        }
-    }
+    for (const ModelTexture& t : textures) bytes += detail::textureGpuBytes(t.image.width, t.image.height);
     return bytes;
 }
 
 namespace detail {
 
+std::uint64_t textureGpuBytes(int width, int height) {
+    std::uint64_t bytes = 0;
+    std::uint64_t w = static_cast<std::uint64_t>(std::max(width, 1)), h = static_cast<std::uint64_t>(std::max(height, 1));
+    for (;;) {
+        bytes += w * h * 16;
+        if (w == 1 && h == 1) break;
+        w = std::max<std::uint64_t>(w / 2, 1);
+        h = std::max<std::uint64_t>(h / 2, 1);
+    }
+    return bytes;
+}
+
 void finishModel(Model& model, const ModelLimits& limits) {
     const std::string& name = model.name;
     if (model.triangleCount() == 0) throw ModelError(name + ": no triangles to draw");
+    if (model.primitives.size() > limits.maxPrimitives)
+        throw ModelError(name + ": " + std::to_string(model.primitives.size()) + " primitives, over the limit of " +
+                         std::to_string(limits.maxPrimitives));
     if (model.triangleCount() > limits.maxTriangles)
         throw ModelError(name + ": " + std::to_string(model.triangleCount()) + " triangles, over the limit of " +
                          std::to_string(limits.maxTriangles));
@@ -184,7 +191,7 @@ void finishModel(Model& model, const ModelLimits& limits) {
 }
 
 ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::string& source,
-                           const ModelLoadOptions& options) {
+                           const ModelLoadOptions& options, std::uint64_t& textureBytes) {
     ModelTexture texture{source, {}};
     try {
         texture.image = options.decodeImage(bytes, options.limits.maxTextureSide);
@@ -198,6 +205,10 @@ ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::strin
                          ", outside 1.." + std::to_string(options.limits.maxTextureSide) + " a side");
     if (image.pixels.size() != image.rowBytes() * static_cast<std::size_t>(image.height))
         throw ModelError("texture " + source + ": the decoder returned a short image");
+    textureBytes += textureGpuBytes(image.width, image.height);
+    if (textureBytes > options.limits.maxGpuBytes)
+        throw ModelError("texture " + source + ": the textures so far need " + std::to_string(textureBytes) +
+                         " bytes of GPU memory, over the limit of " + std::to_string(options.limits.maxGpuBytes));
     // The picture's top row is t = 1 in GL: store bottom-up, as makeTexture does.
     Image flipped(image.width, image.height, image.channels);
     for (int y = 0; y < image.height; ++y)

@@ -85,6 +85,7 @@ struct ModelLimits {
     int maxTextureSide = 8192;                  // texels, either side
     int maxNodeDepth = 64;                      // glTF node nesting
     std::uint64_t maxGpuBytes = 1ull << 30;     // Model::gpuBytes()
+    std::uint64_t maxPrimitives = 100'000;      // draw calls (glTF primitives once instanced, OBJ materials used)
 };
 
 struct ModelLoadOptions {

@@ -16,9 +16,14 @@ namespace glserve::detail {
 // count); then the bounds and the content hash.
 void finishModel(Model& model, const ModelLimits& limits);
 
+// The GPU bytes of an image's float mip chain (16 bytes a texel, every level).
+std::uint64_t textureGpuBytes(int width, int height);
+
 // Decodes one texture with options.decodeImage and stores it in GL's row
-// order; ModelError (without the model's name) on failure.
+// order; adds its GPU bytes to `textureBytes` and refuses it past
+// limits.maxGpuBytes, so that many textures cannot add up before
+// finishModel looks. ModelError (without the model's name) on failure.
 ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::string& source,
-                           const ModelLoadOptions& options);
+                           const ModelLoadOptions& options, std::uint64_t& textureBytes);
 
 }  // namespace glserve::detail

@@ -280,6 +280,9 @@ private:
             current_ = it->second;
             return;
         }
+        if (groups_.size() >= options_.limits.maxPrimitives)
+            throw src_.error(line, "more than " + std::to_string(options_.limits.maxPrimitives) +
+                                       " materials in use, each a draw call: over the limit");
         PhongMaterial phong;  // white, no highlight: the default of model.h
         phong.name = name.empty() ? "default" : name;
         if (auto m = mtl_.find(name); m != mtl_.end()) {
@@ -302,7 +305,7 @@ private:
         }
         try {
             const auto bytes = ModelFolder(folder_).read(file, options_.limits.maxFileBytes, "map_Kd");
-            model_.textures.push_back(detail::decodeTexture(bytes, "\"" + file + "\"", options_));
+            model_.textures.push_back(detail::decodeTexture(bytes, "\"" + file + "\"", options_, textureBytes_));
         } catch (const ModelError& e) {
             throw src_.error(line, e.what());
         }
@@ -428,6 +431,7 @@ private:
     std::map<std::string, int> textureOf_;
     std::size_t current_ = 0;
     std::size_t triangles_ = 0, degenerate_ = 0, skippedElements_ = 0;
+    std::uint64_t textureBytes_ = 0;
     bool mixedTexCoords_ = false, mixedNormals_ = false;
     std::set<std::string> unknownMaterials_, ignored_;
 };

@@ -379,6 +379,38 @@ TEST(GltfLoader, NodeDepthTrianglesTextureSideAndGpuBytesHaveLimits) {
     EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"big.png\" cannot be decoded");
 }
 
+TEST(GltfLoader, AMillionInstancesAreRefusedQuicklyByThePrimitiveLimit) {
+    TempDir dir;
+    Gltf g;
+    g.triangleScene(kTriangle);
+    json children = json::array();
+    json nodes = json::array({json::object()});
+    for (int i = 1; i <= 200000; ++i) {
+        children.push_back(i);
+        nodes.push_back({{"mesh", 0}});
+    }
+    nodes[0]["children"] = children;
+    g.doc["nodes"] = nodes;
+    const std::string path = dir.write("t.gltf", g.text());
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_HAS(loadError(path), "over the limit of 100000 primitives (at mesh 0 primitive 0)");
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10)) << "linear in the instances";
+}
+
+TEST(GltfLoader, TexturesAreChargedToTheGpuBudgetAsTheyAreDecoded) {
+    TempDir dir;
+    dir.write("a.png", encodePng(Image(64, 64)));
+    Gltf g;
+    g.triangleScene(kTriangle);
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    g.doc["images"] = {{{"uri", "a.png"}}};
+    ModelLoadOptions o = withCodecs();
+    o.limits.maxGpuBytes = 64 * 64 * 16;  // level 0 fits, the mip chain does not
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"a.png\": the textures so far need 87376 bytes");
+}
+
 TEST(GltfLoader, RefusesDeeplyNestedJsonBeforeTinygltfRecursesIntoIt) {
     TempDir dir;
     Gltf g;
@@ -497,7 +529,10 @@ TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
         obj += "v " + std::to_string(r * std::cos(a)) + " " + std::to_string(r * std::sin(a)) + " 0\n";
     }
     obj += "f";
-    for (int i = 1; i <= n; ++i) obj += " " + std::to_string(i);
+    for (int i = 1; i <= n; ++i) {
+        obj += ' ';
+        obj += std::to_string(i);
+    }
     const auto start = std::chrono::steady_clock::now();
     const Model m = parseObj(obj, "", "star.obj", withCodecs());
     EXPECT_EQ(m.triangleCount(), static_cast<std::size_t>(n - 2));
