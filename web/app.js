@@ -118,6 +118,12 @@
       shading: $("shading").value,
       msaa: cheap ? 0 : parseInt($("msaa").value, 10),
     };
+    // A model keeps its own materials unless asked; the house's request stays as it always was.
+    const model = $("model").value;
+    if (model !== "house") {
+      body.model = model;
+      if (!$("material-override").checked) delete body.material;
+    }
     if (cheap) Object.assign(body, { format: "jpeg", quality: DRAG_JPEG_QUALITY, subsampling: "420" });
     else Object.assign(body, { format: "png", png: { level: 1 } });
     return body;
@@ -383,6 +389,7 @@
   });
 
   controls.addEventListener("input", (e) => {
+    if (e.target.id === "model") return;  // its change handler resets the view first, then asks
     $("shininess-value").textContent = $("shininess").value;
     if (e.target.type === "range") state.lastInputAt = performance.now();  // a slider moves: cheap frames
     clearTimeout(restTimer);
@@ -392,6 +399,24 @@
   controls.addEventListener("submit", (e) => e.preventDefault());
   $("copy-curl").addEventListener("click", copyCurl);
   $("reset").addEventListener("click", resetView);
+  // Another model: its own textures, and the server's framing of it (the old view's distance was the old model's).
+  $("model").addEventListener("change", () => {
+    const isHouse = $("model").value === "house";
+    $("texture").value = isHouse ? "brick" : "model";
+    $("material-override-label").hidden = isHouse;
+    resetView();
+  });
+
+  // The catalog (GET /models): the house is always there; the rest fill the picker.
+  fetch("/models").then((r) => r.json()).then((catalog) => {
+    for (const m of catalog.models || []) {
+      if (m.name === "house") continue;
+      const option = document.createElement("option");
+      option.value = m.name;
+      option.textContent = `${m.name} (${m.triangles} triangles)`;
+      $("model").append(option);
+    }
+  }).catch(() => {});
 
   // The frame follows its CSS box and the screen's pixel ratio, asked anew once a resize stops.
   let resizeTimer = 0;
