@@ -394,7 +394,8 @@ TEST(GltfLoader, AMillionInstancesAreRefusedQuicklyByThePrimitiveLimit) {
     const std::string path = dir.write("t.gltf", g.text());
     const auto start = std::chrono::steady_clock::now();
     EXPECT_HAS(loadError(path), "over the limit of 100000 primitives (at mesh 0 primitive 0)");
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10)) << "linear in the instances";
+    // A guard against a hang, loose enough for ASan on a loaded machine (4 s in release here).
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60)) << "linear in the instances";
 }
 
 TEST(GltfLoader, TexturesAreChargedToTheGpuBudgetAsTheyAreDecoded) {
@@ -521,9 +522,10 @@ TEST(ObjLoader, RepairsAndSaysWhatItSkipped) {
     EXPECT_HAS(parseObjError("v 0 0 0\nv 1 0 0\np 1 2\n"), "no triangles to draw (the file has only points or lines)");
 }
 
-TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
+TEST(ObjLoader, ATwoHundredThousandCornerFaceIsLinearWork) {
+    // Quadratic ear clipping (tinyobjloader's) would take about 84 s at -O2; a fan takes milliseconds.
     std::string obj;
-    const int n = 20000;
+    const int n = 200000;
     for (int i = 0; i < n; ++i) {
         const double a = 2 * M_PI * i / n, r = 1 + 0.3 * (i % 2);  // a star: not convex
         obj += "v " + std::to_string(r * std::cos(a)) + " " + std::to_string(r * std::sin(a)) + " 0\n";
@@ -536,7 +538,7 @@ TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
     const auto start = std::chrono::steady_clock::now();
     const Model m = parseObj(obj, "", "star.obj", withCodecs());
     EXPECT_EQ(m.triangleCount(), static_cast<std::size_t>(n - 2));
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
 }
 
 TEST(ModelHash, ChangesWithOneTexelOrOneCoordinate) {
