@@ -379,6 +379,39 @@ TEST(GltfLoader, NodeDepthTrianglesTextureSideAndGpuBytesHaveLimits) {
     EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"big.png\" cannot be decoded");
 }
 
+TEST(GltfLoader, AMillionInstancesAreRefusedQuicklyByThePrimitiveLimit) {
+    TempDir dir;
+    Gltf g;
+    g.triangleScene(kTriangle);
+    json children = json::array();
+    json nodes = json::array({json::object()});
+    for (int i = 1; i <= 200000; ++i) {
+        children.push_back(i);
+        nodes.push_back({{"mesh", 0}});
+    }
+    nodes[0]["children"] = children;
+    g.doc["nodes"] = nodes;
+    const std::string path = dir.write("t.gltf", g.text());
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_HAS(loadError(path), "over the limit of 100000 primitives (at mesh 0 primitive 0)");
+    // A guard against a hang, loose enough for ASan on a loaded machine (4 s in release here).
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60)) << "linear in the instances";
+}
+
+TEST(GltfLoader, TexturesAreChargedToTheGpuBudgetAsTheyAreDecoded) {
+    TempDir dir;
+    dir.write("a.png", encodePng(Image(64, 64)));
+    Gltf g;
+    g.triangleScene(kTriangle);
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    g.doc["images"] = {{{"uri", "a.png"}}};
+    ModelLoadOptions o = withCodecs();
+    o.limits.maxGpuBytes = 64 * 64 * 16;  // level 0 fits, the mip chain does not
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"a.png\": the textures so far need 87376 bytes");
+}
+
 TEST(GltfLoader, RefusesDeeplyNestedJsonBeforeTinygltfRecursesIntoIt) {
     TempDir dir;
     Gltf g;
@@ -489,9 +522,10 @@ TEST(ObjLoader, RepairsAndSaysWhatItSkipped) {
     EXPECT_HAS(parseObjError("v 0 0 0\nv 1 0 0\np 1 2\n"), "no triangles to draw (the file has only points or lines)");
 }
 
-TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
+TEST(ObjLoader, ATwoHundredThousandCornerFaceIsLinearWork) {
+    // Quadratic ear clipping (tinyobjloader's) would take about 84 s at -O2; a fan takes milliseconds.
     std::string obj;
-    const int n = 20000;
+    const int n = 200000;
     for (int i = 0; i < n; ++i) {
         const double a = 2 * M_PI * i / n, r = 1 + 0.3 * (i % 2);  // a star: not convex
         obj += "v " + std::to_string(r * std::cos(a)) + " " + std::to_string(r * std::sin(a)) + " 0\n";
@@ -504,7 +538,7 @@ TEST(ObjLoader, ATwentyThousandCornerFaceIsLinearWork) {
     const auto start = std::chrono::steady_clock::now();
     const Model m = parseObj(obj, "", "star.obj", withCodecs());
     EXPECT_EQ(m.triangleCount(), static_cast<std::size_t>(n - 2));
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
 }
 
 TEST(ModelHash, ChangesWithOneTexelOrOneCoordinate) {
