@@ -1,8 +1,10 @@
 -- wrk script: POST /render with a different view on every request.
 -- GLSERVE_SIZE sets the frame side (default 512); Phong, brick, no MSAA.
 -- GLSERVE_PIPELINE=N sends N requests back to back before reading any answer.
+-- GLSERVE_AA=default leaves msaa out: the server's default anti-aliasing, what a user gets.
 local size = tonumber(os.getenv("GLSERVE_SIZE") or "512")
 local depth = tonumber(os.getenv("GLSERVE_PIPELINE") or "1")
+local msaa = os.getenv("GLSERVE_AA") == "default" and "" or '"msaa":0,'
 local threads = {}
 local counter = 0
 
@@ -18,8 +20,8 @@ end
 local function one()
   counter = counter + 1
   local body = string.format(
-    '{"width":%d,"height":%d,"view":{"yaw":%.1f,"pitch":%.1f},"msaa":0,"texture":"brick","shading":"phong"}',
-    size, size, (counter * 7.3) % 360, ((counter * 13.1) % 120) - 60)
+    '{"width":%d,"height":%d,"view":{"yaw":%.1f,"pitch":%.1f},%s"texture":"brick","shading":"phong"}',
+    size, size, (counter * 7.3) % 360, ((counter * 13.1) % 120) - 60, msaa)
   return wrk.format("POST", "/render", {["Content-Type"] = "application/json"}, body)
 end
 

@@ -2,6 +2,8 @@
 # Throughput and latency under load, every figure from this one run:
 #   ours      glserve as ./run starts it (defaults)
 #   workers2  the same with --workers 2 (is a second GL context worth it?)
+#   lp2       --llvmpipe-threads 2: Mesa rasterizes on two threads beside the worker
+#   w2lp1     --workers 2 --llvmpipe-threads 1
 #   naive     --workers 1 --png-level 6 --png-filter all --png-engine libpng (libpng's defaults)
 #   peer      headless Chromium rendering the house with three.js (WebGL), PNG by screenshot and by toDataURL
 #   ceiling   render + readback alone, in process, no encoding
@@ -44,9 +46,9 @@ stop_server() { kill -TERM "$server_pid"; wait "$server_pid" || true; }
 run_wrk() {  # name, connections, size
   local threads=$(( $2 < 2 ? 1 : 2 ))
   # Warm-up, then the measured run.
-  GLSERVE_SIZE="$3" wrk -t"$threads" -c"$2" -d2s -s bench/load.lua "http://127.0.0.1:$port" >/dev/null
+  GLSERVE_SIZE="$3" GLSERVE_AA="${aa:-}" wrk -t"$threads" -c"$2" -d2s -s bench/load.lua "http://127.0.0.1:$port" >/dev/null
   local line
-  line=$(GLSERVE_SIZE="$3" wrk -t"$threads" -c"$2" -d"${seconds}s" --timeout 10s -s bench/load.lua "http://127.0.0.1:$port" | grep GLSERVE_WRK)
+  line=$(GLSERVE_SIZE="$3" GLSERVE_AA="${aa:-}" wrk -t"$threads" -c"$2" -d"${seconds}s" --timeout 10s -s bench/load.lua "http://127.0.0.1:$port" | grep GLSERVE_WRK)
   echo "config=$1 connections=$2 size=$3 $line" | tee -a "$raw"
 }
 
@@ -58,10 +60,12 @@ for size in 512 1024; do
   LP_NUM_THREADS=0 "build/release/bench/glserve-ceiling" "$size" 3 | sed 's/^/lp=0 /' | tee -a "$raw"
 done
 
-for config in ours workers2 naive; do
+for config in ours workers2 lp2 w2lp1 naive; do
   case "$config" in
     ours) flags=() ;;
     workers2) flags=(--workers 2) ;;
+    lp2) flags=(--llvmpipe-threads 2) ;;
+    w2lp1) flags=(--workers 2 --llvmpipe-threads 1) ;;
     naive) flags=(--workers 1 --png-level 6 --png-filter all --png-engine libpng) ;;
   esac
   echo "== $config ${flags[*]}" >&2
@@ -69,10 +73,13 @@ for config in ours workers2 naive; do
   echo "GLSERVE_RSS config=$config when=start kib=$(rss_kib "$server_pid")" | tee -a "$raw"
   for size in 512 1024; do
     for conns in 1 8 64; do
-      [ "$config" = workers2 ] && [ "$size" = 1024 ] && continue
+      case "$config" in workers2|lp2|w2lp1) [ "$size" = 1024 ] && continue ;; esac
       run_wrk "$config" "$conns" "$size"
     done
   done
+  if [ "$config" = ours ]; then  # the default request, anti-aliased as the server chooses
+    aa=default run_wrk ours-aa 8 512
+  fi
   echo "GLSERVE_RSS config=$config when=end kib=$(rss_kib "$server_pid")" | tee -a "$raw"
   stop_server
 done

@@ -40,13 +40,14 @@ renderer = next(iter(ceiling.values()))["renderer"].strip('"') if ceiling else "
 out = ["# Load: frames per second and latency", "",
        f"Made by `{command}` on {cpu()}, {subprocess.getoutput('nproc')} cores, {renderer}.",
        "Every figure below comes from that one run. wrk posts a different view on every request "
-       "(bench/load.lua): Phong, brick texture, no MSAA.", "",
+       "(bench/load.lua): Phong, brick texture, no MSAA, except **ours-aa**: the same requests without `msaa`, "
+       "so anti-aliased as the server's default is.", "",
        "| config | size | connections | frames/s | p50 ms | p90 ms | p99 ms | non-2xx | socket errors |",
        "|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
     out.append(f"| {r['config']} | {r['size']} | {r['connections']} | {float(r['rps']):.1f} | {float(r['p50_ms']):.1f} | "
                f"{float(r['p90_ms']):.1f} | {float(r['p99_ms']):.1f} | {r['non2xx']} | {r['socket_errors']} |")
-out += ["", "Configs: **ours** = `glserve serve` defaults; **workers2** = `--workers 2`; **naive** = `--workers 1 "
+out += ["", "Configs: **ours** = `glserve serve` defaults; **workers2** = `--workers 2`; **lp2** = `--llvmpipe-threads 2` (Mesa's rasterizer on two threads of its own); **w2lp1** = `--workers 2 --llvmpipe-threads 1`; **naive** = `--workers 1 "
         "--png-level 6 --png-filter all --png-engine libpng` (libpng's defaults).", ""]
 out += ["| peer: headless Chromium + three.js (SwiftShader WebGL) | size | frames/s | mean KiB |", "|---|---|---|---|"]
 for (mode, size), p in sorted(peer.items()):
@@ -72,9 +73,16 @@ if ours:
     if single and frame_ms:
         p50 = float(single["p50_ms"])
         out.append(f"- One client: p50 {p50:.2f} ms against {frame_ms:.2f} ms in process: **{p50 / frame_ms:.2f}x** (goal at most 1.2x).")
-    w2 = best("workers2", "512")
-    if w2: out.append(f"- `--workers 2` best: {w2:.1f} frames/s against {ours:.1f} with one worker: {w2 / ours:.2f}x.")
-    for config in ("ours", "workers2", "naive"):
+    for config, flags in (("workers2", "--workers 2"), ("lp2", "--llvmpipe-threads 2"), ("w2lp1", "--workers 2 --llvmpipe-threads 1")):
+        other = best(config, "512")
+        if other: out.append(f"- `{flags}` best: {other:.1f} frames/s against {ours:.1f} with the defaults: {other / ours:.2f}x.")
+    eight = one("ours", "512", "8")
+    if eight and ceil:
+        fps8 = float(eight["rps"])
+        out.append(f"- No MSAA, 8 connections, defaults: {fps8:.1f} frames/s (goal 500), {100 * fps8 / ceil:.0f}% of the ceiling (goal 75%).")
+    aa8 = one("ours-aa", "512", "8")
+    if aa8: out.append(f"- The default request (anti-aliased by the server's default), 8 connections: {float(aa8['rps']):.1f} frames/s (issue 12's goal 250).")
+    for config in ("ours", "workers2", "lp2", "w2lp1", "naive"):
         if (config, "start") in rss:
             out.append(f"- RSS of {config}: {rss[(config, 'start')] / 1024:.0f} MiB at start, {rss[(config, 'end')] / 1024:.0f} MiB at the end.")
 open(md_path, "w").write("\n".join(line for line in out if line is not None) + "\n")

@@ -61,9 +61,12 @@ EGLDisplay initialize(EGLDisplay display) {
     return display;
 }
 
+// Which EGL devices openDevice takes.
+enum class DeviceChoice { Gpu, Any, Software };
+
 // EGL_EXT_platform_device: each device is a GPU (or Mesa's software device,
 // which `Auto` skips so that the CPU path is always the surfaceless one).
-EGLDisplay openDevice(bool acceptSoftware, std::string& description, std::string& why) {
+EGLDisplay openDevice(DeviceChoice choice, std::string& description, std::string& why) {
     const char* clientExtensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!hasToken(clientExtensions, "EGL_EXT_platform_device")) {
         why = "EGL_EXT_platform_device is not available";
@@ -87,10 +90,11 @@ EGLDisplay openDevice(bool acceptSoftware, std::string& description, std::string
     for (EGLint i = 0; i < count; ++i) {
         const char* extensions = queryDeviceString(devices[i], EGL_EXTENSIONS);
         const bool software = hasToken(extensions, "EGL_MESA_device_software");
-        if (software && !acceptSoftware) {
+        if (software && choice == DeviceChoice::Gpu) {
             why = "only Mesa's software device is listed (no GPU)";
             continue;
         }
+        if (!software && choice == DeviceChoice::Software) continue;
         EGLDisplay display = initialize(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
         if (display == EGL_NO_DISPLAY) {
             why = "eglInitialize failed on device " + std::to_string(i) + ": " + eglErrorName(eglGetError());
@@ -170,7 +174,7 @@ std::shared_ptr<EglDisplay> EglDisplay::open(EglPlatform platform) {
     if (platform != EglPlatform::Surfaceless) {
         // Device first: on a GPU machine it is the only headless path that
         // reaches the GPU; a forced `device` accepts Mesa's software device too.
-        display = openDevice(platform == EglPlatform::Device, description, deviceWhy);
+        display = openDevice(platform == EglPlatform::Device ? DeviceChoice::Any : DeviceChoice::Gpu, description, deviceWhy);
         used = EglPlatform::Device;
     }
     if (display == EGL_NO_DISPLAY && platform != EglPlatform::Device) {
@@ -183,10 +187,25 @@ std::shared_ptr<EglDisplay> EglDisplay::open(EglPlatform platform) {
         if (!surfacelessWhy.empty()) reasons += (reasons.empty() ? "" : "; ") + std::string("surfaceless: ") + surfacelessWhy;
         throw GlContextError("EglDisplay::open(): no headless EGL display (" + reasons + "); " + kInstallHint);
     }
+    return ownerOf(display, used, description);
+}
+
+std::shared_ptr<EglDisplay> EglDisplay::openSibling(const EglDisplay& first) {
+    if (first.platform() != EglPlatform::Surfaceless) return nullptr;
+    DisplayRegistry& registry = displayRegistry();
+    const std::lock_guard lock(registry.mutex);
+    std::string description, why;
+    const EGLDisplay display = openDevice(DeviceChoice::Software, description, why);
+    if (display == EGL_NO_DISPLAY || display == first.handle()) return nullptr;
+    return ownerOf(display, EglPlatform::Device, description);
+}
+
+// Called with the registry's mutex held.
+std::shared_ptr<EglDisplay> EglDisplay::ownerOf(EGLDisplay display, EglPlatform used, const std::string& description) {
     // eglInitialize of an initialized display is a no-op that returns the same
     // handle: hand out its live owner rather than a second one whose
     // destructor would terminate it under the first.
-    auto& entry = registry.owners[display];
+    auto& entry = displayRegistry().owners[display];
     if (auto live = entry.owner.lock()) return live;
     std::shared_ptr<EglDisplay> owner(new EglDisplay(display, used, description));
     entry = {owner, owner.get()};

@@ -29,6 +29,12 @@ struct GlContextError : std::runtime_error {
 class EglDisplay {
 public:
     static std::shared_ptr<EglDisplay> open(EglPlatform platform);
+    // A second display on the same software renderer with a driver screen of
+    // its own, or nullptr (first is not Mesa's surfaceless platform, or Mesa
+    // lists no software device). llvmpipe rasterizes one scene at a time per
+    // screen (its rast_mutex), so contexts on one display take turns; the
+    // surfaceless platform and the software EGL device are two screens.
+    static std::shared_ptr<EglDisplay> openSibling(const EglDisplay& first);
     ~EglDisplay();
     EglDisplay(const EglDisplay&) = delete;
     EglDisplay& operator=(const EglDisplay&) = delete;
@@ -38,6 +44,7 @@ public:
     const std::string& description() const { return description_; }
 
 private:
+    static std::shared_ptr<EglDisplay> ownerOf(EGLDisplay display, EglPlatform used, const std::string& description);
     EglDisplay(EGLDisplay display, EglPlatform platform, std::string description)
         : display_(display), platform_(platform), description_(std::move(description)) {}
     EGLDisplay display_;

@@ -338,6 +338,7 @@ void HttpService::handleHealth(httplib::Response& response) const {
                        {"gl_renderer", pool_.glRenderer()},
                        {"gl_version", pool_.glVersion()},
                        {"workers", pool_.workers()},
+                       {"gl_displays", pool_.displaysInUse()},
                        {"queue_depth", pool_.queueDepth()},
                        {"queue_capacity", pool_.capacity()},
                        {"heavy_encodes", encodeGate_.heavyInUse()},

@@ -37,6 +37,7 @@ RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, in
                        bool faultRebuild, std::vector<const Model*> models)
     : display_(std::move(display)), mesh_(mesh), models_(std::move(models)), capacity_(capacity), faultEvery_(faultEvery),
       faultRebuild_(faultRebuild) {
+    if (workers > 1) sibling_ = EglDisplay::openSibling(*display_);
     for (int i = 0; i < workers; ++i) {
         std::promise<void> ready;
         auto started = ready.get_future();
@@ -114,10 +115,27 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
     return outcome;
 }
 
+// Odd workers take the sibling display when there is one (render_pool.h),
+// unless its renderer is not worker 0's: every worker must give the same bytes.
+std::unique_ptr<Renderer> RenderPool::makeRenderer(int index) {
+    if (index % 2 == 1 && sibling_ && siblingMatches_) {
+        auto renderer = std::make_unique<Renderer>(sibling_, mesh_, models_);
+        if (renderer->context().glRenderer() == glRenderer_) {
+            logInfo("worker " + std::to_string(index) + ": " + sibling_->description() +
+                    ", a rasterizer of its own beside " + display_->description());
+            return renderer;
+        }
+        logWarning("worker " + std::to_string(index) + ": " + sibling_->description() + " is " +
+                   renderer->context().glRenderer() + ", not " + glRenderer_ + "; it shares " + display_->description());
+        siblingMatches_ = false;
+    }
+    return std::make_unique<Renderer>(display_, mesh_, models_);
+}
+
 void RenderPool::workerLoop(int index, std::promise<void> ready) {
     std::unique_ptr<Renderer> renderer;
     try {
-        renderer = std::make_unique<Renderer>(display_, mesh_, models_);
+        renderer = makeRenderer(index);
         if (index == 0) {
             glRenderer_ = renderer->context().glRenderer();
             glVersion_ = renderer->context().glVersion();
@@ -150,7 +168,7 @@ void RenderPool::workerLoop(int index, std::promise<void> ready) {
             try {
                 renderer.reset();
                 if (faultRebuild_) throw GlContextError("injected fault (--fault-rebuild): the context cannot be made again");
-                renderer = std::make_unique<Renderer>(display_, mesh_, models_);
+                renderer = makeRenderer(index);
             } catch (const std::exception& again) {
                 logError("worker " + std::to_string(index) + ": cannot rebuild its context: " + again.what() + "; it retires");
                 retire();

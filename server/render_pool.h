@@ -59,6 +59,8 @@ public:
     int workers() const { return static_cast<int>(threads_.size()); }
     // Workers still able to render (one whose context cannot be rebuilt retires).
     int aliveWorkers() const { return alive_.load(); }
+    // EGL displays the workers render on: 2 where odd workers have the sibling (a rasterizer of their own).
+    int displaysInUse() const { return workers() > 1 && sibling_ && siblingMatches_ ? 2 : 1; }
     const std::string& glRenderer() const { return glRenderer_; }
     const std::string& glVersion() const { return glVersion_; }
 
@@ -74,8 +76,13 @@ private:
     // fails what is queued, so that no request waits for a render that cannot come.
     void retire();
     RenderOutcome run(Renderer& renderer, Job& job, Image reuse);
+    std::unique_ptr<Renderer> makeRenderer(int index);
 
     std::shared_ptr<EglDisplay> display_;
+    // On llvmpipe, workers on one display rasterize in turn; odd workers use
+    // this second display (EglDisplay::openSibling) so two render at once.
+    std::shared_ptr<EglDisplay> sibling_;  // set before the workers start, never changed
+    std::atomic<bool> siblingMatches_{true};
     const Mesh& mesh_;
     const std::vector<const Model*> models_;
     const int capacity_;

@@ -42,6 +42,21 @@ TEST(ContextGLTest, DroppingOneOpenedDisplayLeavesTheOtherWorking) {
     EXPECT_EQ(late->render(houseFrame()).image, expected);
 }
 
+TEST(ContextGLTest, TheSiblingDisplayIsAnotherScreenThatDrawsTheSameBytes) {
+    auto first = EglDisplay::open(EglPlatform::Auto);
+    if (first->platform() != EglPlatform::Surfaceless) GTEST_SKIP() << "a sibling is for Mesa's surfaceless llvmpipe only";
+    auto sibling = EglDisplay::openSibling(*first);
+    ASSERT_NE(sibling, nullptr) << "Mesa lists no software EGL device";
+    EXPECT_NE(sibling->handle(), first->handle());
+    EXPECT_EQ(EglDisplay::openSibling(*first), sibling) << "one owner per handle";
+    EXPECT_EQ(EglDisplay::openSibling(*sibling), nullptr) << "a sibling has no sibling of its own";
+    Renderer a(first, builtinHouse()), b(sibling, builtinHouse());
+    EXPECT_EQ(a.context().glRenderer(), b.context().glRenderer());
+    FrameSpec f = houseFrame();
+    f.msaaSamples = 4;
+    EXPECT_EQ(b.render(f).image, a.render(f).image);
+}
+
 TEST(ContextGLTest, AContextThatCannotBeMadeCurrentIsDestroyed) {
     auto display = EglDisplay::open(EglPlatform::Auto);
     failNextEglMakeCurrentForTesting();

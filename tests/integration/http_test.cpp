@@ -256,6 +256,40 @@ TEST_F(HttpTest, IdleAndSlowConnectionsDoNotStarveANewClient) {
     for (int fd : sockets) ::close(fd);
 }
 
+TEST(HttpWorkers, TwoWorkersOnLlvmpipeRenderOnTwoDisplaysAndAnswerTheSameBytes) {
+    ServerProcess server({"--workers", "2"});
+    const auto health = server.client().Get("/healthz");
+    ASSERT_TRUE(health) << describe(health);
+    const json h = json::parse(health->body);
+    EXPECT_EQ(h["workers"], 2);
+    if (h["gl_renderer"].get<std::string>().find("llvmpipe") != std::string::npos) {
+        EXPECT_EQ(h["gl_displays"], 2) << "workers on one llvmpipe display rasterize in turn";
+        EXPECT_NE(server.log().find("a rasterizer of its own"), std::string::npos) << server.log();
+    }
+    constexpr int kRequests = 16;
+    auto request = [](int i) {
+        return json{{"width", 128}, {"height", 128}, {"view", {{"yaw", i * 23}, {"pitch", i * 5 - 30}}}}.dump();
+    };
+    std::vector<std::string> alone(kRequests);
+    for (int i = 0; i < kRequests; ++i) {
+        const auto res = server.client().Post("/render", request(i), "application/json");
+        ASSERT_TRUE(res && res->status == 200) << describe(res);
+        alone[static_cast<std::size_t>(i)] = res->body;
+    }
+    std::vector<std::future<httplib::Result>> together;
+    for (int round = 0; round < 2; ++round)
+        for (int i = 0; i < kRequests; ++i)
+            together.push_back(std::async(std::launch::async, [&server, &request, i] {
+                return server.client().Post("/render", request(i), "application/json");
+            }));
+    for (std::size_t k = 0; k < together.size(); ++k) {
+        const auto res = together[k].get();
+        ASSERT_TRUE(res && res->status == 200) << describe(res);
+        EXPECT_EQ(res->body, alone[k % kRequests]) << "request " << k % kRequests << ": the workers' frames differ";
+    }
+    EXPECT_EQ(server.terminate(), 0);
+}
+
 TEST(HttpQueue, AFullQueueAnswers503WithRetryAfter) {
     ServerProcess server({"--queue", "1", "--workers", "1"});
     constexpr int kBurst = 24;
