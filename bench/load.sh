@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Throughput and latency under load, every figure from this one run:
 #   ours      glserve as ./run starts it (defaults)
-#   workers2  the same with --workers 2 (is a second GL context worth it?)
-#   lp2       --llvmpipe-threads 2: Mesa rasterizes on two threads beside the worker
-#   w2lp1     --workers 2 --llvmpipe-threads 1
+#   workers1  the same with --workers 1 (is the second GL worker worth it?)
+#   lp2       --workers 1 --llvmpipe-threads 2: Mesa rasterizes on two threads beside the worker
+#   w2lp1     --llvmpipe-threads 1 (two workers, each with a rasterizer thread)
 #   naive     --workers 1 --png-level 6 --png-filter all --png-engine libpng (libpng's defaults)
 #   peer      headless Chromium rendering the house with three.js (WebGL), PNG by screenshot and by toDataURL
 #   ceiling   render + readback alone, in process, no encoding
@@ -60,12 +60,12 @@ for size in 512 1024; do
   LP_NUM_THREADS=0 "build/release/bench/glserve-ceiling" "$size" 3 | sed 's/^/lp=0 /' | tee -a "$raw"
 done
 
-for config in ours workers2 lp2 w2lp1 naive; do
+for config in ours workers1 lp2 w2lp1 naive; do
   case "$config" in
     ours) flags=() ;;
-    workers2) flags=(--workers 2) ;;
-    lp2) flags=(--llvmpipe-threads 2) ;;
-    w2lp1) flags=(--workers 2 --llvmpipe-threads 1) ;;
+    workers1) flags=(--workers 1) ;;
+    lp2) flags=(--workers 1 --llvmpipe-threads 2) ;;
+    w2lp1) flags=(--llvmpipe-threads 1) ;;
     naive) flags=(--workers 1 --png-level 6 --png-filter all --png-engine libpng) ;;
   esac
   echo "== $config ${flags[*]}" >&2
@@ -73,7 +73,7 @@ for config in ours workers2 lp2 w2lp1 naive; do
   echo "GLSERVE_RSS config=$config when=start kib=$(rss_kib "$server_pid")" | tee -a "$raw"
   for size in 512 1024; do
     for conns in 1 8 64; do
-      case "$config" in workers2|lp2|w2lp1) [ "$size" = 1024 ] && continue ;; esac
+      case "$config" in workers1|lp2|w2lp1) [ "$size" = 1024 ] && continue ;; esac
       run_wrk "$config" "$conns" "$size"
     done
   done

@@ -47,7 +47,7 @@ out = ["# Load: frames per second and latency", "",
 for r in rows:
     out.append(f"| {r['config']} | {r['size']} | {r['connections']} | {float(r['rps']):.1f} | {float(r['p50_ms']):.1f} | "
                f"{float(r['p90_ms']):.1f} | {float(r['p99_ms']):.1f} | {r['non2xx']} | {r['socket_errors']} |")
-out += ["", "Configs: **ours** = `glserve serve` defaults; **workers2** = `--workers 2`; **lp2** = `--llvmpipe-threads 2` (Mesa's rasterizer on two threads of its own); **w2lp1** = `--workers 2 --llvmpipe-threads 1`; **naive** = `--workers 1 "
+out += ["", "Configs: **ours** = `glserve serve` defaults; **workers1** = `--workers 1`; **lp2** = `--workers 1 --llvmpipe-threads 2` (Mesa's rasterizer on two threads of its own); **w2lp1** = `--llvmpipe-threads 1` (two workers, a rasterizer thread each); **naive** = `--workers 1 "
         "--png-level 6 --png-filter all --png-engine libpng` (libpng's defaults).", ""]
 out += ["| peer: headless Chromium + three.js (SwiftShader WebGL) | size | frames/s | mean KiB |", "|---|---|---|---|"]
 for (mode, size), p in sorted(peer.items()):
@@ -73,7 +73,7 @@ if ours:
     if single and frame_ms:
         p50 = float(single["p50_ms"])
         out.append(f"- One client: p50 {p50:.2f} ms against {frame_ms:.2f} ms in process: **{p50 / frame_ms:.2f}x** (goal at most 1.2x).")
-    for config, flags in (("workers2", "--workers 2"), ("lp2", "--llvmpipe-threads 2"), ("w2lp1", "--workers 2 --llvmpipe-threads 1")):
+    for config, flags in (("workers1", "--workers 1"), ("lp2", "--workers 1 --llvmpipe-threads 2"), ("w2lp1", "--llvmpipe-threads 1")):
         other = best(config, "512")
         if other: out.append(f"- `{flags}` best: {other:.1f} frames/s against {ours:.1f} with the defaults: {other / ours:.2f}x.")
     eight = one("ours", "512", "8")
@@ -82,7 +82,7 @@ if ours:
         out.append(f"- No MSAA, 8 connections, defaults: {fps8:.1f} frames/s (goal 500), {100 * fps8 / ceil:.0f}% of the ceiling (goal 75%).")
     aa8 = one("ours-aa", "512", "8")
     if aa8: out.append(f"- The default request (anti-aliased by the server's default), 8 connections: {float(aa8['rps']):.1f} frames/s (issue 12's goal 250).")
-    for config in ("ours", "workers2", "lp2", "w2lp1", "naive"):
+    for config in ("ours", "workers1", "lp2", "w2lp1", "naive"):
         if (config, "start") in rss:
             out.append(f"- RSS of {config}: {rss[(config, 'start')] / 1024:.0f} MiB at start, {rss[(config, 'end')] / 1024:.0f} MiB at the end.")
 open(md_path, "w").write("\n".join(line for line in out if line is not None) + "\n")

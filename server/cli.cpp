@@ -182,7 +182,8 @@ Flags for serve:
                        them and each refused file with its reason; "house" is always there
   --host ADDR          listen address (default 127.0.0.1; 0.0.0.0 exposes the service)
   --port N             listen port (default 8080; 0 picks a free port and logs it)
-  --workers N          GL worker threads, one EGL context each (default 1: llvmpipe already threads)
+  --workers N          GL worker threads, one EGL context each (default 2; on llvmpipe two
+                       displays, so two frames rasterize at once)
   --queue N            renders that may wait for a worker; beyond that 503 + Retry-After (default 64)
   --deadline-ms N      a render that waited longer is answered 503 instead (default 5000)
   --heavy-encodes N    encodes estimated over --heavy-encode-ms that may run at once (default 1);

@@ -36,7 +36,7 @@ struct ServeCommand {
     std::vector<std::string> modelPaths;  // --models PATH, repeatable: folders or files for the catalog
     std::string host = "127.0.0.1";
     int port = 8080;
-    int workers = 1;          // GL contexts; on llvmpipe one is best (its rasterizer is already threaded)
+    int workers = 2;          // GL contexts; on llvmpipe the second has a display (a rasterizer) of its own: 1.43x (bench/results/load.md)
     // Renders waiting for a worker; beyond it, 503. 64 holds 64 busy clients
     // (about 0.2 s of work here); a small queue turns a hammering client into a
     // storm of 503s that leaves little CPU for frames (80 frames/s at queue 16).

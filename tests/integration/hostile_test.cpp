@@ -223,7 +223,7 @@ TEST(HttpFaults, ALostContextAnswers500AndTheWorkerIsRebuilt) {
 }
 
 TEST(HttpFaults, WhenNoWorkerCanBeRebuiltRequestsFailAtOnce) {
-    ServerProcess server({"--fault-every", "2", "--fault-rebuild", "fail"});
+    ServerProcess server({"--workers", "1", "--fault-every", "2", "--fault-rebuild", "fail"});
     auto client = server.client();
     const auto first = client.Post("/render", kNormal, "application/json");
     ASSERT_TRUE(first && first->status == 200) << describe(first);

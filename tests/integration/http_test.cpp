@@ -102,7 +102,7 @@ TEST_F(HttpTest, PageScriptStylesheetHealthAndMetrics) {
     const json h = json::parse(health->body);
     EXPECT_EQ(h["status"], "ok");
     EXPECT_FALSE(h["gl_renderer"].get<std::string>().empty());
-    EXPECT_EQ(h["workers"], 1);
+    EXPECT_EQ(h["workers"], 2);
     EXPECT_TRUE(h.contains("queue_depth"));
 
     ASSERT_TRUE(post({{"width", 32}, {"height", 32}}));
