@@ -66,7 +66,8 @@ for config in ours workers1 lp2 w2lp1 naive; do
     workers1) flags=(--workers 1) ;;
     lp2) flags=(--workers 1 --llvmpipe-threads 2) ;;
     w2lp1) flags=(--llvmpipe-threads 1) ;;
-    naive) flags=(--workers 1 --png-level 6 --png-filter all --png-engine libpng) ;;
+    # The gate on expensive encodes would answer most of libpng's 1024 frames 503: off for the baseline.
+    naive) flags=(--workers 1 --png-level 6 --png-filter all --png-engine libpng --heavy-encode-ms 600000) ;;
   esac
   echo "== $config ${flags[*]}" >&2
   start_server "$config" "${flags[@]}"

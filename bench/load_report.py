@@ -27,8 +27,11 @@ def cpu():
             return line.split(":", 1)[1].strip()
     return platform.processor()
 
+def valid(r):  # a run answered mostly with errors measures the errors, not frames
+    return int(r["non2xx"]) + int(r["socket_errors"]) <= 0.01 * int(r["requests"])
+
 def best(config, size):
-    return max((float(r["rps"]) for r in rows if r["config"] == config and r["size"] == size), default=0.0)
+    return max((float(r["rps"]) for r in rows if r["config"] == config and r["size"] == size and valid(r)), default=0.0)
 
 def one(config, size, conns):
     for r in rows:
@@ -45,10 +48,12 @@ out = ["# Load: frames per second and latency", "",
        "| config | size | connections | frames/s | p50 ms | p90 ms | p99 ms | non-2xx | socket errors |",
        "|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
-    out.append(f"| {r['config']} | {r['size']} | {r['connections']} | {float(r['rps']):.1f} | {float(r['p50_ms']):.1f} | "
+    fps = f"{float(r['rps']):.1f}" if valid(r) else f"({float(r['rps']):.0f}: errors, not frames)"
+    out.append(f"| {r['config']} | {r['size']} | {r['connections']} | {fps} | {float(r['p50_ms']):.1f} | "
                f"{float(r['p90_ms']):.1f} | {float(r['p99_ms']):.1f} | {r['non2xx']} | {r['socket_errors']} |")
 out += ["", "Configs: **ours** = `glserve serve` defaults; **workers1** = `--workers 1`; **lp2** = `--workers 1 --llvmpipe-threads 2` (Mesa's rasterizer on two threads of its own); **w2lp1** = `--llvmpipe-threads 1` (two workers, a rasterizer thread each); **naive** = `--workers 1 "
-        "--png-level 6 --png-filter all --png-engine libpng` (libpng's defaults).", ""]
+        "--png-level 6 --png-filter all --png-engine libpng --heavy-encode-ms 600000` (libpng's defaults; the gate on "
+        "expensive encodes off, or it would answer libpng's 1024 frames 503).", ""]
 out += ["| peer: headless Chromium + three.js (SwiftShader WebGL) | size | frames/s | mean KiB |", "|---|---|---|---|"]
 for (mode, size), p in sorted(peer.items()):
     out.append(f"| {mode} | {size} | {float(p['fps']):.1f} | {p['mean_kib']} |")
