@@ -9,7 +9,7 @@ add_executable(glserve-ceiling ceiling_bench.cpp)
 target_link_libraries(glserve-ceiling PRIVATE renderer reference codec)
 
 add_executable(glserve-formats formats_bench.cpp)
-target_link_libraries(glserve-formats PRIVATE codec renderer)
+target_link_libraries(glserve-formats PRIVATE codec renderer model)
 
 add_executable(glserve-antialiasing antialiasing_bench.cpp)
 target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Threads::Threads)

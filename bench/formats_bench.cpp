@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/image_decode.h"
 #include "codec/jpeg_codec.h"
 #include "codec/png_codec.h"
 #include "model/camera.h"
@@ -65,19 +66,39 @@ FrameSpec houseFrame(const View& view, int size) {
     return f;
 }
 
+constexpr const char* kBunny = "/usr/share/glmark2/models/bunny.obj";  // Debian's glmark2-data
+
+// The bunny framed as the server frames a model: its bounding sphere fills the field of view.
+FrameSpec bunnyFrame(const Model& bunny, int size) {
+    View view;
+    view.orientation = fromYawPitchRoll({20, 10, 0});
+    view.distance = bunny.bounds.radius() / std::sin(view.fovDegrees * M_PI / 360.0);
+    FrameSpec f;
+    f.width = f.height = size;
+    f.msaaSamples = 4;
+    f.camera = cameraMatrices(view, bunny.bounds, 1.0);
+    f.model = 0;
+    return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::string out = argc > 1 ? argv[1] : "bench/results";
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
-    std::vector<std::pair<std::string, View>> views;
-    views.emplace_back("front", View{});
+    std::vector<Model> models;
+    if (std::filesystem::exists(kBunny)) models.push_back(loadModel(kBunny, {{}, textureImageDecoder()}));
+    std::vector<const Model*> modelPointers;
+    for (const Model& m : models) modelPointers.push_back(&m);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), modelPointers);
+    std::vector<std::pair<std::string, FrameSpec>> views;
+    views.emplace_back("front", houseFrame(View{}, 512));
     View turned;
     turned.orientation = fromYawPitchRoll({30, 15, 0});
-    views.emplace_back("yaw 30, pitch 15", turned);
+    views.emplace_back("yaw 30, pitch 15", houseFrame(turned, 512));
     View close = turned;
     close.distance = 4.0;
-    views.emplace_back("close-up (distance 4)", close);
+    views.emplace_back("close-up (distance 4)", houseFrame(close, 512));
+    if (!models.empty()) views.emplace_back("the bunny (glmark2-data), framed, yaw 20, pitch 10", bunnyFrame(models[0], 512));
 
     std::filesystem::create_directories(out);
     std::ofstream md(out + "/formats.md");
@@ -85,18 +106,17 @@ int main(int argc, char** argv) {
        << renderer.context().glRenderer() << ". The house at 512x512, Phong, brick, MSAA 4 (the default request). "
        << "Encode time: median of " << kReps << " encodes after a warm-up, one thread. PSNR of the decoded frame "
        << "against the exact (PNG) frame over R, G, B.\n\n";
-    for (const auto& [name, view] : views) {
-        const Image frame = renderer.render(houseFrame(view, 512)).image;
+    for (const auto& [name, spec] : views) {
+        const Image frame = renderer.render(spec).image;
         std::vector<Row> rows;
-        const auto png = [&](int level, PngFilter filter) {
-            const PngOptions o{level, filter, true, PngEngine::Libdeflate};
-            rows.push_back(measure("PNG level " + std::to_string(level) + ", filter " + std::string(pngFilterName(filter)),
-                                   frame, [o](const Image& i) { return encodePng(i, o); },
+        const auto png = [&](const std::string& label, const PngOptions& o) {
+            rows.push_back(measure(label, frame, [o](const Image& i) { return encodePng(i, o); },
                                    [](const std::string& b) { return decodePng(b); }));
         };
-        png(1, PngFilter::None);  // the default
-        png(1, PngFilter::Paeth);
-        png(6, PngFilter::Paeth);
+        png("PNG, the default (our encoder)", PngOptions{});
+        for (const auto& [level, filter] : {std::pair{1, PngFilter::None}, {1, PngFilter::Paeth}, {6, PngFilter::Paeth}})
+            png("PNG level " + std::to_string(level) + ", filter " + std::string(pngFilterName(filter)) + " (libdeflate)",
+                PngOptions{level, filter, true, PngEngine::Libdeflate});
         for (const ChromaSubsampling s : {ChromaSubsampling::S420, ChromaSubsampling::S444})
             for (const int q : {50, 70, 85, 95}) {
                 const JpegOptions o{q, s};
