@@ -118,6 +118,10 @@ View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixel
     return view;
 }
 
+double framingDistance(const Bounds& bounds, double fovDegrees) {
+    return bounds.radius() / std::sin(fovDegrees * std::numbers::pi / 360.0);  // the expression the server had: same bits
+}
+
 CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double aspect) {
     CameraMatrices out;
     const glm::dmat3 r = rotationMatrix(view.orientation);

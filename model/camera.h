@@ -54,6 +54,11 @@ View applyPan(View view, double dxPixels, double dyPixels, int heightPixels);
 // Clamps distance and offset into their ranges (used for any view a client sends).
 View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixels);
 
+// The distance at which a sphere of the bounds' radius just fills the vertical
+// field of view: a model's default view.distance (the house keeps the paper's 8).
+// Here, below the server, so that the reference frames a model as a request does.
+double framingDistance(const Bounds& bounds, double fovDegrees);
+
 // Everything the renderers need from the camera, in double.
 struct CameraMatrices {
     glm::dmat4 modelView{1.0};    // model space -> eye space

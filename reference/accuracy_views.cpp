@@ -48,4 +48,42 @@ FrameSpec accuracyFrame(const View& view, int width, int height) {
     return f;
 }
 
+std::vector<ModelView> modelAccuracyViews(const Bounds& bounds, int width, int height) {
+    struct Spec {
+        const char* name;
+        double yaw, pitch, roll, distanceScale, fov;
+        glm::dvec2 offset;  // in bounding radii
+    };
+    const Spec specs[] = {
+        {"front", 0, 0, 0, 1, 45, {0, 0}},         {"yaw30", 30, 0, 0, 1, 45, {0, 0}},
+        {"yaw-45-pitch20", -45, 20, 0, 1, 45, {0, 0}}, {"yaw90", 90, 0, 0, 1, 45, {0, 0}},
+        {"yaw150-pitch-20", 150, -20, 0, 1, 45, {0, 0}}, {"back", 180, 0, 0, 1, 45, {0, 0}},
+        {"above", 20, 60, 0, 1, 45, {0, 0}},       {"below", -30, -45, 0, 1, 45, {0, 0}},
+        {"roll25", 35, 15, 25, 1, 45, {0, 0}},     {"close", 60, 10, 0, 0.6, 45, {0, 0}},
+        {"far", -60, 25, 0, 2.5, 45, {0, 0}},      {"panned", 25, 15, 0, 1, 45, {0.3, -0.2}},
+        {"wide-fov", -20, 10, 0, 1, 80, {0, 0}},
+    };
+    std::vector<ModelView> views;
+    for (const Spec& s : specs) {
+        View v;
+        v.orientation = fromYawPitchRoll({s.yaw, s.pitch, s.roll});
+        v.fovDegrees = s.fov;
+        v.distance = framingDistance(bounds, s.fov) * s.distanceScale;
+        v.offset = s.offset * bounds.radius();
+        views.push_back({s.name, clampView(v, bounds, width, height), views.size() % 2 == 1});
+    }
+    return views;
+}
+
+FrameSpec modelAccuracyFrame(const Model& model, const ModelView& view, int width, int height) {
+    FrameSpec f;
+    f.width = width;
+    f.height = height;
+    f.camera = cameraMatrices(view.view, model.bounds, static_cast<double>(width) / height);
+    f.model = 0;
+    f.modelTextures = true;
+    f.overrideMaterial = view.overrideMaterial;
+    return f;
+}
+
 }  // namespace glserve

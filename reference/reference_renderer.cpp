@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <memory>
+#include <numeric>
 
 #include "phong_model.h"
+#include "model/mip_chain.h"
 #include "model/texture_gen.h"
 #include "texture_sampler.h"
 
@@ -74,9 +78,20 @@ public:
         : frame_(frame),
           n_(samplesPerAxis),
           sampler_(samplerFor(frame.texture)),
+          material_(frame.material),
           depth_(static_cast<std::size_t>(frame.width) * frame.height * n_ * n_, std::numeric_limits<double>::infinity()),
           color_(depth_.size(), frame.background),
           face_(depth_.size(), ReferenceFrame::kMixedFaces) {}
+
+    // What the triangles that follow are drawn with (a model's primitive); the
+    // house keeps the frame's. `sampler` null: white.
+    void use(const Material& material, const TextureSampler* sampler) {
+        material_ = material;
+        sampler_ = sampler;
+    }
+    // Also treat depth discontinuities inside one surface as edges (a model
+    // folding over itself): see resolve().
+    void markDepthEdges() { markDepthEdges_ = true; }
 
     void triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, int face) {
         currentFace_ = face;
@@ -115,10 +130,52 @@ public:
                 }
                 if (oneFace) out.face[dst] = first;
             }
+        if (markDepthEdges_) markDepthDiscontinuities(out);
         return out;
     }
 
 private:
+    // Eye-space distance along -Z of a window depth (0..1), by the frame's projection.
+    double eyeDepth(double windowZ) const {
+        const double n = frame_.camera.nearPlane, f = frame_.camera.farPlane;
+        return 2.0 * f * n / ((f + n) - (2.0 * windowZ - 1.0) * (f - n));
+    }
+
+    // Where a surface folds over itself (the bunny's ear before its head) the
+    // pixel's neighbours show another part of the same surface: which part a
+    // pixel near that line shows depends on the rasterizer's snapping, so it is
+    // an edge, not interior. Found by the eye depth's second difference across
+    // the pixel, along x or y, exceeding 4 pixel footprints (a plane or a smooth
+    // surface stays far below; a depth step of a few footprints does not).
+    void markDepthDiscontinuities(ReferenceFrame& out) const {
+        const int w = frame_.width, h = frame_.height;
+        std::vector<double> depth(static_cast<std::size_t>(w) * h, std::numeric_limits<double>::infinity());
+        for (int py = 0; py < h; ++py)
+            for (int px = 0; px < w; ++px) {
+                double sum = 0.0;
+                int count = 0;
+                for (int s = 0; s < n_ * n_; ++s) {
+                    const double z = depth_[sampleIndex(px, py, s)];
+                    if (std::isfinite(z)) sum += eyeDepth(z), ++count;
+                }
+                if (count == n_ * n_) depth[static_cast<std::size_t>(h - 1 - py) * w + px] = sum / count;
+            }
+        const double footprint = 2.0 / (frame_.camera.projection[1][1] * h);  // eye units a pixel, per unit of depth
+        auto at = [&](int x, int y) { return depth[static_cast<std::size_t>(y) * w + x]; };
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double z = at(x, y);
+                if (!std::isfinite(z)) continue;
+                const double limit = 4.0 * footprint * z;
+                auto step = [&](int dx, int dy) {
+                    const int x0 = x - dx, y0 = y - dy, x1 = x + dx, y1 = y + dy;
+                    if (x0 < 0 || y0 < 0 || x1 >= w || y1 >= h) return false;
+                    return !(std::abs(at(x0, y0) + at(x1, y1) - 2.0 * z) <= limit);  // an infinite neighbour: a step
+                };
+                if (step(1, 0) || step(0, 1)) out.face[static_cast<std::size_t>(y) * w + x] = ReferenceFrame::kMixedFaces;
+            }
+    }
+
     std::size_t sampleIndex(int px, int py, int s) const {
         return (static_cast<std::size_t>(py) * frame_.width + px) * n_ * n_ + s;
     }
@@ -197,7 +254,7 @@ private:
             // face; the fallback already faces the eye.
             const glm::dvec3 normal = interpolate(a, b, c, l, &ClipVertex::normal);
             const glm::dvec3 n = safeNormalize(frontFacing ? normal : -normal, face);
-            light = phongLighting(frame_.light, frame_.material, position, n);
+            light = phongLighting(frame_.light, material_, position, n);
         }
         return glm::clamp(texel * light, 0.0, 1.0);
     }
@@ -205,6 +262,8 @@ private:
     const FrameSpec& frame_;
     const int n_;
     const TextureSampler* sampler_;
+    Material material_;
+    bool markDepthEdges_ = false;
     std::vector<double> depth_;
     std::vector<glm::dvec3> color_;
     std::vector<int> face_;
@@ -233,7 +292,7 @@ std::vector<int> faceIds(const Mesh& mesh) {
     return ids;
 }
 
-ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame) {
+ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame, const Material& material) {
     const CameraMatrices& m = frame.camera;
     ClipVertex out;
     const glm::dvec4 eye = m.modelView * glm::dvec4(v.position, 1.0);
@@ -243,18 +302,80 @@ ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame) {
     out.uv = v.texCoord;
     if (frame.shading == Shading::Gouraud) {
         const glm::dvec3 n = safeNormalize(out.normal, glm::dvec3(0, 0, 1));
-        out.front = phongLighting(frame.light, frame.material, out.eye, n);
-        out.back = phongLighting(frame.light, frame.material, out.eye, -n);
+        out.front = phongLighting(frame.light, material, out.eye, n);
+        out.back = phongLighting(frame.light, material, out.eye, -n);
     }
     return out;
 }
 
+// Numbers a primitive's surfaces: triangles joined through shared vertices
+// (union-find, near-linear) interpolate the same values across their common
+// edges, so a pixel on such an edge looks the same whichever triangle it
+// falls to; a seam (vertices duplicated to split a normal or a texture
+// coordinate, the cube's edges) separates two surfaces, as a crease does the
+// house's faces. Numbers start at `first`.
+std::vector<int> surfaceIds(const Primitive& p, int first) {
+    std::vector<std::uint32_t> parent(p.positions.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t i) {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+        const std::uint32_t a = find(p.indices[t]);
+        parent[find(p.indices[t + 1])] = a;
+        parent[find(p.indices[t + 2])] = a;
+    }
+    std::vector<int> ids(p.indices.size() / 3);
+    for (std::size_t t = 0; t < ids.size(); ++t) ids[t] = first + static_cast<int>(find(p.indices[3 * t]));
+    return ids;
+}
+
 }  // namespace
+
+ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int samplesPerAxis) {
+    // The model's textures as GpuModel uploads them: the same float mip chains.
+    std::vector<std::vector<TextureLevel>> chains;
+    chains.reserve(model.textures.size());
+    for (const ModelTexture& t : model.textures) chains.push_back(buildMipChain(t.image));
+    std::vector<std::unique_ptr<TextureSampler>> own;
+    for (const auto& chain : chains) own.push_back(std::make_unique<TextureSampler>(chain));
+
+    Rasterizer rasterizer(frame, std::max(samplesPerAxis, 1));
+    rasterizer.markDepthEdges();
+    int firstSurface = 0;
+    std::vector<ClipVertex> vertices;
+    for (const Primitive& p : model.primitives) {
+        // GpuModel::draw's choices, one by one.
+        const PhongMaterial& pm = model.materials.at(p.material);
+        const Material material = frame.overrideMaterial ? frame.material
+                                                         : Material{pm.ambient, pm.diffuse, pm.specular, pm.shininess};
+        const TextureSampler* sampler = nullptr;  // white: the material colours alone
+        if (!p.texCoords.empty()) {
+            if (!frame.modelTextures) sampler = samplerFor(frame.texture);
+            else if (pm.baseTexture >= 0) sampler = own.at(static_cast<std::size_t>(pm.baseTexture)).get();
+        }
+        rasterizer.use(material, sampler);
+        vertices.clear();
+        vertices.reserve(p.positions.size());
+        for (std::size_t i = 0; i < p.positions.size(); ++i) {
+            const Vertex v{glm::dvec3(p.positions[i]), glm::dvec3(p.normals[i]),
+                           p.texCoords.empty() ? glm::dvec2(0.0) : glm::dvec2(p.texCoords[i])};
+            vertices.push_back(vertexStage(v, frame, material));
+        }
+        const std::vector<int> surfaces = surfaceIds(p, firstSurface);
+        for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3)
+            rasterizer.triangle(vertices[p.indices[t]], vertices[p.indices[t + 1]], vertices[p.indices[t + 2]],
+                                surfaces[t / 3]);
+        firstSurface += static_cast<int>(p.positions.size());
+    }
+    return rasterizer.resolve();
+}
 
 ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis) {
     std::vector<ClipVertex> vertices;
     vertices.reserve(mesh.vertices.size());
-    for (const auto& v : mesh.vertices) vertices.push_back(vertexStage(v, frame));
+    for (const auto& v : mesh.vertices) vertices.push_back(vertexStage(v, frame, frame.material));
     Rasterizer rasterizer(frame, std::max(samplesPerAxis, 1));
     const std::vector<int> faces = faceIds(mesh);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)

@@ -7,6 +7,7 @@
 
 #include "model/frame_spec.h"
 #include "model/mesh.h"
+#include "model/model.h"
 
 namespace glserve {
 
@@ -30,5 +31,16 @@ struct ReferenceFrame {
 // pixel centers, the top-left fill rule, perspective-correct interpolation,
 // depth test, GL's texture sampling, two-sided lighting as the shaders do.
 ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis = 1);
+
+// The same for a loaded Model, drawn as GpuModel draws it: each primitive
+// with its material's coefficients (frame.material on all where
+// frame.overrideMaterial), its own base texture where frame.modelTextures
+// (else frame.texture), white without texture coordinates; textures sampled
+// from the float mip chains GL gets. A z-buffer, linear in triangles.
+// `face` numbers surfaces joined through shared vertices, and pixels at a
+// depth discontinuity (the model folding over itself) count as mixed, so
+// that an interior pixel is away from silhouettes, seams and depth edges.
+// frame.model is not read.
+ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int samplesPerAxis = 1);
 
 }  // namespace glserve

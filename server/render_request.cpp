@@ -4,10 +4,6 @@
 
 namespace glserve {
 
-double framingDistance(const Bounds& bounds, double fovDegrees) {
-    return bounds.radius() / std::sin(fovDegrees * M_PI / 360.0);
-}
-
 View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse) {
     View start = request.view;
     if (!isHouse && !request.distanceGiven) start.distance = framingDistance(bounds, start.fovDegrees);

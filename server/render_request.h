@@ -56,10 +56,6 @@ struct RequestError : std::invalid_argument {
     std::string field;
 };
 
-// The distance at which a sphere of the bounds' radius just fills the vertical
-// field of view: a model's default view.distance (the house keeps the paper's 8).
-double framingDistance(const Bounds& bounds, double fovDegrees);
-
 // The view after the request's deltas, clamped to the model: what X-View
 // returns. `isHouse` false: without a view.distance, the model is framed.
 View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse = true);

@@ -47,6 +47,7 @@ glserve_test(gl_tests
   gl/antialiasing_gl_test.cpp
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
+  gl/model_reference_gl_test.cpp
   gl/model_render_gl_test.cpp
   gl/reference_gl_test.cpp
   gl/render_gl_test.cpp

@@ -6,8 +6,10 @@
 // counter-clockwise (cross(B - A, C - A) = 6 * 6 = 36 > 0), at eye z = -0.5.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
+#include "reference/accuracy_views.h"
 #include "reference/reference_renderer.h"
 
 namespace glserve {
@@ -141,6 +143,78 @@ TEST(ReferenceRenderer, InterpolatesThePositionPerspectiveCorrectly) {
     const ReferenceFrame r = renderReference(m, f);
     ASSERT_EQ(r.coverage[index(3, 4)], 1.0);
     EXPECT_NEAR(r.color[index(3, 4)].r, 0.559857, 1e-6);
+}
+
+// The house as a Model: one primitive, one material equal to the frame's.
+Model houseAsModel() {
+    const Mesh& house = builtinHouse();
+    Model m;
+    Primitive p;
+    for (const Vertex& v : house.vertices) {
+        p.positions.emplace_back(v.position);
+        p.normals.emplace_back(glm::normalize(v.normal));
+        p.texCoords.emplace_back(v.texCoord);
+    }
+    p.indices.assign(house.indices.begin(), house.indices.end());
+    m.primitives.push_back(p);
+    const Material d;
+    m.materials.push_back({"default", d.ambient, d.diffuse, d.specular, d.shininess, -1, true});
+    m.bounds = house.bounds;
+    return m;
+}
+
+TEST(ModelReference, DrawsAModelAsTheMeshPathDrawsTheSameTriangles) {
+    // Texture from the frame (modelTextures false, as a request's `texture: brick`), the
+    // material the frame's: the same colours as the mesh reference, pixel for pixel.
+    const Model house = houseAsModel();
+    FrameSpec f;
+    f.width = f.height = 96;
+    View v;
+    v.orientation = fromYawPitchRoll({30, 20, 0});
+    f.camera = cameraMatrices(v, house.bounds, 1.0);
+    f.filter = TextureFilter::Bilinear;
+    f.model = 0;
+    f.modelTextures = false;
+    const ReferenceFrame a = renderReference(builtinHouse(), f), b = renderReference(house, f);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.color.size(); ++i) {
+        worst = std::max(worst, glm::length(a.color[i] - b.color[i]));
+        ASSERT_EQ(a.coverage[i], b.coverage[i]) << i;
+    }
+    EXPECT_LT(worst, 1e-6);  // the model's normals and positions are floats
+}
+
+TEST(ModelReference, UsesEachMaterialOrTheFramesWhenItOverrides) {
+    Model house = houseAsModel();
+    house.materials[0].diffuse = {1, 0, 0};  // red, no highlight
+    house.materials[0].ambient = {1, 0, 0};
+    house.materials[0].specular = glm::dvec3(0.0);
+    FrameSpec f;
+    f.width = f.height = 32;
+    f.camera = cameraMatrices(View{}, house.bounds, 1.0);
+    f.modelTextures = false;
+    f.texture = TextureName::None;
+    const glm::dvec3 own = renderReference(house, f).at(16, 16);
+    EXPECT_GT(own.r, 0.5);
+    EXPECT_EQ(own.g, 0.0);
+    f.overrideMaterial = true;  // the frame's white material on every one
+    const glm::dvec3 overridden = renderReference(house, f).at(16, 16);
+    EXPECT_GT(overridden.g, 0.5);
+}
+
+TEST(ModelReference, IsLinearInTrianglesNotQuadratic) {
+    // The house's reference numbers coplanar faces pairwise (quadratic, for 14
+    // triangles); a model's surfaces are found by shared vertices. The bunny
+    // (69,666 triangles) at 64x64 takes about 0.1 s: a quadratic step would take minutes.
+    const Model bunny = loadModel("/usr/share/glmark2/models/bunny.obj");
+    const ModelView view = modelAccuracyViews(bunny.bounds, 64, 64).front();
+    const auto start = std::chrono::steady_clock::now();
+    const ReferenceFrame frame = renderReference(bunny, modelAccuracyFrame(bunny, view, 64, 64), 1);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 5.0);  // loose for ASan
+    double covered = 0;
+    for (double c : frame.coverage) covered += c;
+    EXPECT_GT(covered, 64 * 64 / 10);
 }
 
 }  // namespace
