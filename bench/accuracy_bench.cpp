@@ -3,7 +3,8 @@
 // readback and encode times, bytes, and the error against the double-precision
 // reference (1 sample per pixel: GL against the same formula) and against the
 // supersampled ground truth (Phong, bilinear, 8x8 samples: what anti-aliasing
-// aims at). Writes a Markdown table, a CSV and a gnuplot plot.
+// aims at). Then the same for loaded models (the bunny, a textured glTF) over
+// their own views (modelAccuracyViews). Writes Markdown tables, CSVs and a gnuplot plot.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/image_decode.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
 #include "codec/png_codec.h"
@@ -32,6 +34,9 @@ struct Options {
     int views = 0;  // 0: all
     int reps = 3;
     std::string out = "bench/results";
+    std::vector<std::string> models = {"/usr/share/glmark2/models/bunny.obj",
+                                       "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf"};
+    std::vector<int> modelSizes = {512};
 };
 
 struct Setting {
@@ -107,8 +112,15 @@ Options parse(int argc, char** argv) {
         else if (a == "--views") o.views = std::stoi(value());
         else if (a == "--reps") o.reps = std::stoi(value());
         else if (a == "--out") o.out = value();
+        else if (a == "--models") {
+            o.models.clear();
+            std::stringstream in(value());
+            for (std::string item; std::getline(in, item, ',');)
+                if (!item.empty()) o.models.push_back(item);
+        } else if (a == "--model-sizes") o.modelSizes = list(value());
         else if (a == "--help") {
-            std::cout << "glserve-accuracy [--sizes 256,512,1024] [--png-levels 1,6] [--views N] [--reps 3] [--out DIR]\n";
+            std::cout << "glserve-accuracy [--sizes 256,512,1024] [--png-levels 1,6] [--views N] [--reps 3] [--out DIR]\n"
+                         "                 [--models FILE,FILE ('' for none)] [--model-sizes 512]\n";
             std::exit(0);
         } else throw std::invalid_argument("unknown flag " + a);
     }
@@ -138,8 +150,122 @@ std::string closeLightLine(Renderer& renderer) {
     return line;
 }
 
+// One model at one setting, over modelAccuracyViews.
+struct ModelRow {
+    std::string model;
+    std::size_t triangles = 0, views = 0;
+    Setting setting;
+    double drawMs = 0, readbackMs = 0;
+    double interiorMaxOwn = 0, interiorPsnrOwnMin = 1e9;  // worst view, against the same formula's reference
+    double truthInteriorRmse = 0, truthEdgeRmse = 0, truthRmse = 0;  // medians against the 4x4 ground truth
+};
+
+// Each model at each size: the reference (1 sample, per shading and filter) and a 4x4-supersampled
+// Phong + bilinear ground truth per view, computed on both cores; then every shading x MSAA x filter on GL.
+std::vector<ModelRow> measureModels(const Options& o) {
+    std::vector<ModelRow> rows;
+    ModelLoadOptions loadOptions;
+    loadOptions.decodeImage = textureImageDecoder();
+    for (const std::string& file : o.models) {
+        const Model model = loadModel(file, loadOptions);
+        Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&model});
+        for (int size : o.modelSizes) {
+            const std::vector<ModelView> views = modelAccuracyViews(model.bounds, size, size);
+            auto frameAt = [&](std::size_t v, Shading sh, TextureFilter fi) {
+                FrameSpec f = modelAccuracyFrame(model, views[v], size, size);
+                f.shading = sh;
+                f.filter = fi;
+                return f;
+            };
+            // Two references at a time (two cores; a 4x4 frame at 512 holds about 150 MB of samples).
+            auto references = [&](Shading sh, TextureFilter fi, int samples) {
+                std::vector<ReferenceFrame> out;
+                for (std::size_t v = 0; v < views.size(); v += 2) {
+                    std::vector<std::future<ReferenceFrame>> jobs;
+                    for (std::size_t w = v; w < std::min(v + 2, views.size()); ++w)
+                        jobs.push_back(std::async(std::launch::async, [&model, f = frameAt(w, sh, fi), samples] {
+                            return renderReference(model, f, samples);
+                        }));
+                    for (auto& j : jobs) out.push_back(j.get());
+                    std::fprintf(stderr, "\r[%s %d] references %zu/%zu          ", model.name.c_str(), size, out.size(), views.size());
+                }
+                return out;
+            };
+            const std::vector<ReferenceFrame> truth = references(Shading::Phong, TextureFilter::Bilinear, 4);
+            for (Shading sh : {Shading::Phong, Shading::Gouraud})
+                for (TextureFilter fi : {TextureFilter::Bilinear, TextureFilter::Trilinear}) {
+                    const std::vector<ReferenceFrame> own = references(sh, fi, 1);
+                    for (int msaa : {0, 4}) {
+                        ModelRow row;
+                        row.model = model.name;
+                        row.triangles = model.triangleCount();
+                        row.views = views.size();
+                        row.setting = {sh, msaa, fi, size};
+                        std::fprintf(stderr, "\r[%s %s] rendering                    ", model.name.c_str(), label(row.setting).c_str());
+                        std::vector<double> draw, readback, tInterior, tEdge, tAll;
+                        for (std::size_t v = 0; v < views.size(); ++v) {
+                            FrameSpec f = frameAt(v, sh, fi);
+                            f.msaaSamples = msaa;
+                            RenderedFrame frame;
+                            for (int r = 0; r < o.reps; ++r) {
+                                frame = renderer.render(f);
+                                draw.push_back(frame.drawMs);
+                                readback.push_back(frame.resolveMs + frame.readbackMs);
+                            }
+                            // Interior by the ground truth's coverage, as for the house.
+                            const FrameError mine = compareWithReference(frame.image, own[v], truth[v]);
+                            row.interiorMaxOwn = std::max(row.interiorMaxOwn, mine.interior.maxAbs);
+                            row.interiorPsnrOwnMin = std::min(row.interiorPsnrOwnMin, mine.interior.psnrDb);
+                            const FrameError vsTruth = compareWithReference(frame.image, truth[v], truth[v]);
+                            tInterior.push_back(vsTruth.interior.rmse);
+                            tEdge.push_back(vsTruth.edge.rmse);
+                            tAll.push_back(combinedRmse(vsTruth));
+                        }
+                        row.drawMs = median(draw);
+                        row.readbackMs = median(readback);
+                        row.truthInteriorRmse = median(tInterior);
+                        row.truthEdgeRmse = median(tEdge);
+                        row.truthRmse = median(tAll);
+                        rows.push_back(row);
+                    }
+                }
+        }
+    }
+    return rows;
+}
+
+// The models' table (appended to speed_vs_error.md) and speed_vs_error_models.csv.
+void writeModelOutputs(const Options& o, const std::vector<ModelRow>& rows, std::ostream& md) {
+    if (rows.empty()) return;
+    std::ofstream csv(o.out + "/speed_vs_error_models.csv");
+    csv << "model,triangles,shading,msaa,filter,size,draw_ms,readback_ms,interior_max_own_255,interior_psnr_own_min_db,"
+           "truth_interior_rmse_255,truth_edge_rmse_255,truth_rmse_255,total_ms\n";
+    md << "\n## Models\n\n"
+       << "Each row: medians over " << rows.front().views << " views of the model (reference/accuracy_views.cpp, "
+          "`modelAccuracyViews`: framed by the bounding sphere as a request is, turned, close, far, panned, wide; every "
+          "other view with the default specular material in place of the model's own) x "
+       << o.reps << " renders. *own ref*: against the reference of the same formula (1 sample), interior pixels (one "
+          "surface under the 3x3 neighbourhood: away from silhouettes, seams and depth edges), the worst view. *truth*: "
+          "against Phong + bilinear at 4x4 samples per pixel. ms: render, and readback with the MSAA resolve.\n\n"
+       << "| model | triangles | setting | render ms | readback ms | own ref max | own ref PSNR dB | truth interior RMSE | "
+          "truth edge RMSE | truth RMSE |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    char buf[512];
+    for (const ModelRow& r : rows) {
+        const Setting& s = r.setting;
+        csv << r.model << "," << r.triangles << "," << shadingString(s.shading) << "," << s.msaa << "," << filterName(s.filter)
+            << "," << s.size << "," << r.drawMs << "," << r.readbackMs << "," << r.interiorMaxOwn * 255 << ","
+            << r.interiorPsnrOwnMin << "," << r.truthInteriorRmse * 255 << "," << r.truthEdgeRmse * 255 << ","
+            << r.truthRmse * 255 << "," << r.drawMs + r.readbackMs << "\n";
+        std::snprintf(buf, sizeof buf, "| %s | %zu | %s | %.2f | %.2f | %.2f | %.1f | %.2f | %.2f | %.2f |\n", r.model.c_str(),
+                      r.triangles, label(s).c_str(), r.drawMs, r.readbackMs, r.interiorMaxOwn * 255, r.interiorPsnrOwnMin,
+                      r.truthInteriorRmse * 255, r.truthEdgeRmse * 255, r.truthRmse * 255);
+        md << buf;
+    }
+}
+
 void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::string& machine, const std::string& command,
-                  std::size_t viewCount, double seconds, const std::string& closeLight) {
+                  std::size_t viewCount, double seconds, const std::string& closeLight,
+                  const std::vector<ModelRow>& modelRows) {
     std::filesystem::create_directories(o.out);
     const std::string csvPath = o.out + "/speed_vs_error.csv", mdPath = o.out + "/speed_vs_error.md";
     std::ofstream csv(csvPath);
@@ -202,6 +328,7 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
         md << buf;
     }
     md << "\n![time against error](speed_vs_error.png)\n";
+    writeModelOutputs(o, modelRows, md);
 
     // The plot, if gnuplot is installed (bench/accuracy.sh installs it).
     const std::string gp = o.out + "/speed_vs_error.gp";
@@ -220,7 +347,16 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
              << errorColumn << " : 1/0) with points pt 5 ps 1.2 lc " << i + 1 << " title 'Gouraud " << size << "'";
     }
     plot << ", \\\n     '' skip 1 using " << timeColumn << ":($" << timeColumn + 1 << " == 1 ? $" << errorColumn
-         << " : 1/0) with points pt 6 ps 2.6 lw 2 lc rgb 'black' title 'fastest for its error (per size)'\n";
+         << " : 1/0) with points pt 6 ps 2.6 lw 2 lc rgb 'black' title 'fastest for its error (per size)'";
+    // The models (their own CSV): render + readback against the truth RMSE, Phong, one colour each.
+    std::vector<std::string> modelNames;
+    for (const ModelRow& r : modelRows)
+        if (std::find(modelNames.begin(), modelNames.end(), r.model) == modelNames.end()) modelNames.push_back(r.model);
+    for (std::size_t i = 0; i < modelNames.size(); ++i)
+        plot << ", \\\n     '" << o.out << "/speed_vs_error_models.csv' skip 1 using 14:(strcol(1) eq \"" << modelNames[i]
+             << "\" && strcol(3) eq \"phong\" ? $13 : 1/0) with points pt " << 9 + 2 * i << " ps 1.4 lc " << o.sizes.size() + 1 + i
+             << " title '" << modelNames[i] << " (Phong, " << o.modelSizes.front() << ", no encode)'";
+    plot << "\n";
     plot.close();
     csv.close();  // gnuplot reads it next
     md.close();
@@ -324,9 +460,11 @@ int run(int argc, char** argv) {
                     rows.push_back(row);
                 }
     }
+    const std::string closeLight = closeLightLine(renderer);
+    const std::vector<ModelRow> modelRows = measureModels(o);
     std::fprintf(stderr, "\rdone                                                      \n");
     const double seconds = millisecondsSince(started) / 1000.0;
-    writeOutputs(o, rows, machineLine(renderer), command, views.size(), seconds, closeLightLine(renderer));
+    writeOutputs(o, rows, machineLine(renderer), command, views.size(), seconds, closeLight, modelRows);
     return 0;
 }
 
