@@ -26,13 +26,16 @@ def main():
         elif line.startswith("GLSERVE_PEER "):
             f = fields(line)
             peer[(f["model"], f["mode"], int(f["size"]))] = f
-    catalog = {m["name"]: m for m in json.load(open(models_json)).get("models", [])}
+    try:  # GET /models as the server listed them; without it, the in-process figure (the same Model::gpuBytes)
+        catalog = {m["name"]: m for m in json.load(open(models_json)).get("models", [])}
+    except OSError:
+        catalog = {}
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
     cores = sum(1 for l in open("/proc/cpuinfo") if l.startswith("processor"))
 
     names = ["house", "bunny", "2CylinderEngine", "BoxTextured", "spider"]
     out = ["# Speed on models", "",
-           f"Made by `{command}` in one run on {cpu} ({cores} cores, shared with other builds and benchmarks: "
+           f"Made by `{command.strip()}` in one run on {cpu} ({cores} cores, shared with other builds and benchmarks: "
            f"compare within this run), {renderer}.", "",
            "- *render ms*: in process (`build/release/bench/glserve-models`, `LP_NUM_THREADS=0` as the server "
            "runs), draw + readback, Phong, no MSAA, the model's own textures, framed by its bounding sphere; "
@@ -80,7 +83,8 @@ def main():
         a, c = inproc.get((n, 512)), inproc.get((n, 1024))
         ms512 = float(a["render_ms"]) if a else float("nan")
         ms1024 = float(c["render_ms"]) if c else float("nan")
-        out.append(f"| {n} | {t:,} | {ms512:.2f} | {ms1024:.2f} | {ms512 * 1e6 / max(t, 1):.0f} |")
+        per = f"{ms512 * 1e6 / t:.0f}" if t >= 1000 else "(fixed costs)"
+        out.append(f"| {n} | {t:,} | {ms512:.2f} | {ms1024:.2f} | {per} |")
     out += ["", "![render ms against triangles](models.svg)", ""]
     open(md_path, "w").write("\n".join(out))
     write_svg(svg_path, inproc, ladder, f"{cpu}, {cores} cores; {renderer}")
