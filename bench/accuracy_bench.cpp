@@ -187,7 +187,7 @@ std::vector<ModelRow> measureModels(const Options& o) {
                             return renderReference(model, f, samples);
                         }));
                     for (auto& j : jobs) out.push_back(j.get());
-                    std::fprintf(stderr, "\r[%s %d] references %zu/%zu          ", model.name.c_str(), size, out.size(), views.size());
+                    std::fprintf(stderr, "\r[%s %d] references %zu/%zu          ", file.c_str(), size, out.size(), views.size());
                 }
                 return out;
             };
@@ -197,11 +197,11 @@ std::vector<ModelRow> measureModels(const Options& o) {
                     const std::vector<ReferenceFrame> own = references(sh, fi, 1);
                     for (int msaa : {0, 4}) {
                         ModelRow row;
-                        row.model = model.name;
+                        row.model = std::filesystem::path(file).stem().string();  // "bunny", as GET /models names it
                         row.triangles = model.triangleCount();
                         row.views = views.size();
                         row.setting = {sh, msaa, fi, size};
-                        std::fprintf(stderr, "\r[%s %s] rendering                    ", model.name.c_str(), label(row.setting).c_str());
+                        std::fprintf(stderr, "\r[%s %s] rendering                    ", row.model.c_str(), label(row.setting).c_str());
                         std::vector<double> draw, readback, tInterior, tEdge, tAll;
                         for (std::size_t v = 0; v < views.size(); ++v) {
                             FrameSpec f = frameAt(v, sh, fi);
@@ -355,7 +355,7 @@ void writeOutputs(const Options& o, const std::vector<Row>& rows, const std::str
     for (std::size_t i = 0; i < modelNames.size(); ++i)
         plot << ", \\\n     '" << o.out << "/speed_vs_error_models.csv' skip 1 using 14:(strcol(1) eq \"" << modelNames[i]
              << "\" && strcol(3) eq \"phong\" ? $13 : 1/0) with points pt " << 9 + 2 * i << " ps 1.4 lc " << o.sizes.size() + 1 + i
-             << " title '" << modelNames[i] << " (Phong, " << o.modelSizes.front() << ", no encode)'";
+             << " title '" << modelNames[i] << " (Phong, " << o.modelSizes.front() << ", against a 4x4 truth, no encode)'";
     plot << "\n";
     plot.close();
     csv.close();  // gnuplot reads it next

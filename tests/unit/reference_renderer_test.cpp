@@ -1,4 +1,4 @@
-// The reference renderer on a one-triangle scene whose pixels are known by hand.
+// The reference renderer on a one-triangle scene whose pixels are known by hand, and on models (ModelReference.*).
 // Camera: model-view = identity, projection = identity, so clip = (x, y, z, 1), NDC = eye = model
 // coordinates, and on an 8x8 frame window x = (ndc.x + 1) * 0.5 * 8 = 4 (ndc.x + 1) (same for y, y up).
 // The triangle's window corners are chosen on pixel centers so that the fill rule decides:
