@@ -18,6 +18,7 @@ namespace {
 
 const std::string kBunny = "/usr/share/glmark2/models/bunny.obj";
 const std::string kBox = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+const std::string kEngine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
 
 Model load(const std::string& path) {
     ModelLoadOptions options;
@@ -31,12 +32,14 @@ protected:
     static void SetUpTestSuite() {
         bunny_ = std::make_unique<Model>(load(kBunny));
         box_ = std::make_unique<Model>(load(kBox));
+        engine_ = std::make_unique<Model>(load(kEngine));
         display_ = EglDisplay::open(EglPlatform::Auto);
     }
     static void TearDownTestSuite() {
         display_.reset();
         bunny_.reset();
         box_.reset();
+        engine_.reset();
     }
 
     // The accuracy claim at every view: interior max |error| <= 2/255 and PSNR >= 45 dB, no MSAA, bilinear.
@@ -64,7 +67,7 @@ protected:
         }
     }
 
-    static inline std::unique_ptr<Model> bunny_, box_;
+    static inline std::unique_ptr<Model> bunny_, box_, engine_;
     static inline std::shared_ptr<EglDisplay> display_;
 };
 
@@ -76,6 +79,13 @@ TEST_F(ModelReferenceGLTest, BunnyMatchesTheReferenceOverEveryView) {
 TEST_F(ModelReferenceGLTest, TexturedGltfBoxMatchesTheReferenceOverEveryView) {
     // The base color texture through the same float mip chain, glTF's v flipped at load.
     expectAccurate(*box_, 1000);
+}
+
+TEST_F(ModelReferenceGLTest, EngineGlbMatchesTheReferenceOverEveryView) {
+    // 121,496 triangles once 82 nodes instance 29 meshes, 115 primitives, 34 materials with
+    // highlights from their roughness: node transforms and per-primitive materials, as loaded.
+    // Many small parts and seams: the far view keeps about 440 interior pixels.
+    expectAccurate(*engine_, 300);
 }
 
 }  // namespace
