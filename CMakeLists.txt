@@ -21,6 +21,7 @@ pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(meshoptimizer 0.18 REQUIRED)  # Debian libmeshoptimizer-dev: LOD chains (model/lod.cpp)
 find_package(Threads REQUIRED)
 
 include(cmake/EmbedFiles.cmake)

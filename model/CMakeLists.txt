@@ -7,11 +7,14 @@ add_library(model
   camera.cpp
   frame_spec.cpp
   gltf_loader.cpp
+  image_diff.cpp
+  lod.cpp
   mesh.cpp
   mip_chain.cpp
   model.cpp
   model_files.cpp
   obj_loader.cpp
+  shape_gen.cpp
   texture_gen.cpp
   tinygltf_impl.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h")
@@ -20,7 +23,7 @@ target_include_directories(model
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(model
   PUBLIC glm::glm
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 
 # tinygltf from Debian's header only: its .so decodes images with stb_image and
 # reads files itself; compiled here without either (model/tinygltf_impl.cpp).

@@ -97,7 +97,10 @@ std::size_t Model::vertexCount() const {
 
 std::uint64_t Model::gpuBytes() const {
     std::uint64_t bytes = 0;
-    for (const Primitive& p : primitives) bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
+    for (const Primitive& p : primitives) {
+        bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
+        for (const LodLevel& lod : p.lods) bytes += lod.indices.size() * 4ull + lod.normals.size() * 12ull;
+    }
     for (const ModelTexture& t : textures) bytes += detail::textureGpuBytes(t.image.width, t.image.height);
     return bytes;
 }
@@ -228,9 +231,16 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
     if (extension != "gltf" && extension != "glb" && extension != "obj")
         throw ModelError(path + ": not a model file (.gltf, .glb or .obj)");
     const std::vector<std::uint8_t> bytes = readModelFile(path, options.limits.maxFileBytes);
-    if (extension == "obj")
-        return parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options);
-    return parseGltf(bytes, folder, path, options);
+    Model model = extension == "obj"
+                      ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options)
+                      : parseGltf(bytes, folder, path, options);
+    if (options.buildLod) {
+        model.lodBuild = buildLodChains(model, options.lod);
+        if (model.lodBuild.budgetExhausted)
+            model.warnings.push_back("level of detail: the " + std::to_string(static_cast<long long>(options.lod.budgetMs)) +
+                                     " ms build budget ran out; some primitives draw at full detail only");
+    }
+    return model;
 }
 
 }  // namespace glserve

@@ -12,9 +12,21 @@
 #include <glm/glm.hpp>
 
 #include "image.h"
+#include "lod.h"
 #include "mesh.h"  // Bounds
 
 namespace glserve {
+
+// A coarser index list over a primitive's own vertices (meshopt_simplify's),
+// and how far its surface may stray from the full one, in model units.
+struct LodLevel {
+    std::vector<std::uint32_t> indices;
+    double error = 0.0;
+    // Empty: the primitive's normals. Else one per position: the level's own
+    // vertex normals (LodOptions::prefilterNormals), for the vertices its
+    // indices use; the others are the primitive's.
+    std::vector<glm::vec3> normals;
+};
 
 // One draw: a triangle list with one material. Node transforms are already
 // applied (positions in model space), so nothing above the loader walks a graph.
@@ -25,6 +37,7 @@ struct Primitive {
                                          // GL's convention: t = 0 at the bottom of the picture
     std::vector<std::uint32_t> indices;  // triangles, three per face, each < positions.size()
     std::uint32_t material = 0;          // index into Model::materials
+    std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
 };
 
 // The paper's Phong coefficients, as the loader's rule derived them from the
@@ -54,6 +67,7 @@ struct Model {
     std::vector<ModelTexture> textures;
     Bounds bounds;                        // of all positions
     std::vector<std::string> warnings;    // what was repaired or ignored, each said once, for the log
+    LodBuildStats lodBuild;               // what buildLodChains did and how long it took, for the log
     // 64-bit FNV-1a over everything that decides the pixels (geometry,
     // materials, texture texels) in a fixed order: the ETag's model part.
     std::uint64_t contentHash = 0;
@@ -91,10 +105,13 @@ struct ModelLimits {
 struct ModelLoadOptions {
     ModelLimits limits;
     ImageDecoder decodeImage;  // empty: textures are dropped (with a warning), the model draws untextured
+    bool buildLod = true;      // loadModel builds every primitive's level-of-detail chain (model/lod.h)
+    LodOptions lod;
 };
 
 // Loads a .gltf, .glb or .obj file (by its extension) and every file it
-// names, all confined to the file's folder. Throws ModelError.
+// names, all confined to the file's folder, then builds its LOD chains
+// (options.buildLod). Throws ModelError.
 //
 // Materials onto Phong (the one rule, for the renderer and the reference alike):
 // - glTF metallic-roughness, with r = roughnessFactor and m = metallicFactor

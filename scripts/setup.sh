@@ -23,6 +23,7 @@ packages=(
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev libtinyobjloader-dev                  # model loaders (tinygltf's header only; see NOTES.md for tinyobjloader)
+  libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)
   glmark2-data assimp-testmodels                        # sample and hostile models for the tests (never committed)
   curl ca-certificates
 )

@@ -42,7 +42,9 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const M
         for (const auto& w : m.warnings) logWarning("model " + name + ": " + w);
         logInfo("model " + name + ": " + std::to_string(m.triangleCount()) + " triangles, " +
                 std::to_string(m.primitives.size()) + " primitives, " + std::to_string(m.materials.size()) + " materials, " +
-                std::to_string(m.textures.size()) + " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, from " + path);
+                std::to_string(m.textures.size()) + " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, " +
+                std::to_string(m.lodBuild.levels) + " LOD levels in " + std::to_string(m.lodBuild.primitivesWithLevels) +
+                " primitives built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms, from " + path);
         entries_.push_back(std::move(entry));
     } catch (const ModelError& e) {
         refuse(e.what());

@@ -60,7 +60,10 @@ int runRenderCommand(const RenderCommand& command) {
     std::optional<Model> model;
     if (!command.modelPath.empty()) {
         // The same loader, limits and messages as serve's catalog; a refusal is this command's error.
-        model = loadModel(command.modelPath, {command.common.modelLimits, textureImageDecoder()});
+        ModelLoadOptions options;
+        options.limits = command.common.modelLimits;
+        options.decodeImage = textureImageDecoder();
+        model = loadModel(command.modelPath, options);
         for (const auto& w : model->warnings) logWarning(w);
         logInfo("model " + command.modelPath + ": " + std::to_string(model->triangleCount()) + " triangles, " +
                 std::to_string(model->primitives.size()) + " primitives");

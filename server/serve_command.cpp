@@ -53,7 +53,9 @@ int runServeCommand(const ServeCommand& command) {
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
     const Mesh mesh = loadSceneMesh(command.common.meshPath);
     // Loaded and validated before any GL: a refused file costs one log line, never the server.
-    ModelLoadOptions modelOptions{command.common.modelLimits, textureImageDecoder()};
+    ModelLoadOptions modelOptions;
+    modelOptions.limits = command.common.modelLimits;
+    modelOptions.decodeImage = textureImageDecoder();
     const ModelCatalog catalog = ModelCatalog::load(command.modelPaths, modelOptions);
     if (!command.modelPaths.empty())
         logInfo("models: " + std::to_string(catalog.entries().size()) + " loaded, " + std::to_string(catalog.refused().size()) +

@@ -31,6 +31,7 @@ glserve_test(unit_tests
   unit/frame_format_test.cpp
   unit/mesh_test.cpp
   unit/jpeg_codec_test.cpp
+  unit/lod_test.cpp
   unit/mip_chain_test.cpp
   unit/model_catalog_test.cpp
   unit/model_samples_test.cpp

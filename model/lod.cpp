@@ -1,0 +1,205 @@
+#include "lod.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include <meshoptimizer.h>
+
+#include "model.h"
+
+namespace glserve {
+namespace {
+
+static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "meshoptimizer reads packed float3 positions");
+
+// FNV-1a continuing from `hash`, so the chains extend the model's content hash.
+std::uint64_t fold(std::uint64_t hash, const void* data, std::size_t length) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < length; ++i) {
+        hash ^= p[i];
+        hash *= 0x100000001b3ull;
+    }
+    return hash;
+}
+
+// A third of each face's area to each of its corners: how much of the surface a vertex's normal stands for.
+std::vector<float> cornerAreas(const Primitive& p) {
+    std::vector<float> area(p.positions.size(), 0.0f);
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+        const glm::vec3 &a = p.positions[p.indices[t]], &b = p.positions[p.indices[t + 1]], &c = p.positions[p.indices[t + 2]];
+        const float third = glm::length(glm::cross(b - a, c - a)) / 6.0f;
+        for (int k = 0; k < 3; ++k) area[p.indices[t + std::size_t(k)]] += third;
+    }
+    return area;
+}
+
+std::uint64_t cellKey(const glm::vec3& v, float cell, int dx = 0, int dy = 0, int dz = 0) {
+    auto axis = [cell](float x, int d) { return std::uint64_t(std::int64_t(std::floor(x / cell)) + d) & 0x1fffff; };
+    return axis(v.x, dx) << 42 | axis(v.y, dy) << 21 | axis(v.z, dz);
+}
+
+std::uint64_t positionKey(const glm::vec3& v) {
+    std::uint32_t bits[3];
+    std::memcpy(bits, &v, sizeof bits);
+    return (std::uint64_t(bits[0]) * 0x9e3779b97f4a7c15ull) ^ (std::uint64_t(bits[1]) * 0xc2b2ae3d27d4eb4full) ^ bits[2];
+}
+
+// The level's vertex normals: every full-mesh vertex gives its area-weighted
+// normal to the nearest vertex the level kept whose normal is within 60
+// degrees of its own (a crease's other side is not averaged in); each kept
+// vertex takes the normalized sum. Kept copies of one position (a texture
+// seam) with one normal share their sums, so the seam stays invisible.
+std::vector<glm::vec3> prefilteredNormals(const Primitive& p, const std::vector<float>& area,
+                                          const std::vector<std::uint32_t>& level) {
+    const std::size_t n = p.positions.size();
+    std::vector<char> kept(n, 0);
+    for (std::uint32_t i : level) kept[i] = 1;
+    double edges = 0.0;
+    for (std::size_t t = 0; t + 2 < level.size(); t += 3)
+        for (int k = 0; k < 3; ++k)
+            edges += glm::length(p.positions[level[t + std::size_t(k)]] - p.positions[level[t + std::size_t((k + 1) % 3)]]);
+    const float cell = std::max(float(edges / std::max<std::size_t>(level.size(), 1)), 1e-20f);
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
+    for (std::uint32_t i = 0; i < n; ++i)
+        if (kept[i]) grid[cellKey(p.positions[i], cell)].push_back(i);
+    std::vector<glm::vec3> sum(n, glm::vec3(0.0f));
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (area[i] <= 0.0f) continue;
+        const glm::vec3 weighted = p.normals[i] * area[i];
+        if (kept[i]) {
+            sum[i] += weighted;
+            continue;
+        }
+        std::uint32_t best = 0;
+        float bestDistance = INFINITY;
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const auto it = grid.find(cellKey(p.positions[i], cell, dx, dy, dz));
+                    if (it == grid.end()) continue;
+                    for (std::uint32_t j : it->second) {
+                        const glm::vec3 d = p.positions[j] - p.positions[i];
+                        const float distance = glm::dot(d, d);
+                        // Ties go to the lower index, so that the result does not depend on the grid's order.
+                        if (glm::dot(p.normals[j], p.normals[i]) > 0.5f &&
+                            (distance < bestDistance || (distance == bestDistance && j < best))) {
+                            bestDistance = distance;
+                            best = j;
+                        }
+                    }
+                }
+        if (bestDistance < INFINITY) sum[best] += weighted;
+    }
+    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> copies;
+    for (std::uint32_t i = 0; i < n; ++i)
+        if (kept[i]) copies[positionKey(p.positions[i])].push_back(i);
+    std::vector<glm::vec3> out = p.normals;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!kept[i]) continue;
+        glm::vec3 total = sum[i];
+        for (std::uint32_t j : copies[positionKey(p.positions[i])])
+            if (j != i && p.positions[j] == p.positions[i] && glm::dot(p.normals[j], p.normals[i]) > 0.999f) total += sum[j];
+        const float length = glm::length(total);
+        if (length > 1e-30f && std::isfinite(length)) out[i] = total / length;
+    }
+    return out;
+}
+
+// Levels for one primitive. Each is simplified from the full index list, not
+// from the level before: result_error is then the error against the full
+// surface itself, not a sum of steps.
+void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+    p.lods.clear();
+    const std::size_t fullIndices = p.indices.size();
+    if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
+    const float* positions = &p.positions[0].x;
+    const float scale = meshopt_simplifyScale(positions, p.positions.size(), sizeof(glm::vec3));
+    std::vector<std::uint32_t> scratch(fullIndices);
+    std::size_t previous = fullIndices;
+    double previousError = 0.0;
+    const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
+    for (int level = 1; level <= options.maxLevels; ++level) {
+        const std::size_t target = (fullIndices >> level) / 3 * 3;
+        if (target / 3 < options.minTriangles) break;
+        if (std::chrono::steady_clock::now() > deadline) {
+            exhausted = true;
+            break;
+        }
+        float relative = 0.0f;
+        // target_error 1 (the whole extent): the triangle count decides, the error is measured.
+        // LockBorder: primitives of one mesh meet at their borders; moving those would open cracks.
+        const std::size_t count = meshopt_simplify(scratch.data(), p.indices.data(), fullIndices, positions,
+                                                   p.positions.size(), sizeof(glm::vec3), target, 1.0f,
+                                                   meshopt_SimplifyLockBorder, &relative);
+        // Stalled: the simplifier could not take a tenth off the level before (borders, topology).
+        if (count == 0 || count > previous - previous / 10) break;
+        LodLevel lod;
+        lod.indices.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count));
+        if (options.optimizeVertexCache)
+            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), count, p.positions.size());
+        // The simplifier's measure of a coarser target is not always larger
+        // (it stops at different collapses); the selector needs an order.
+        lod.error = std::max(previousError, static_cast<double>(relative) * scale);
+        previousError = lod.error;
+        previous = count;
+        if (options.prefilterNormals) lod.normals = prefilteredNormals(p, area, lod.indices);
+        p.lods.push_back(std::move(lod));
+    }
+}
+
+}  // namespace
+
+LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto deadline = start + std::chrono::microseconds(static_cast<long long>(options.budgetMs * 1000.0));
+    LodBuildStats stats;
+    std::uint64_t hash = model.contentHash;
+    for (Primitive& p : model.primitives) {
+        buildChain(p, options, deadline, stats.budgetExhausted);
+        stats.levels += p.lods.size();
+        if (!p.lods.empty()) ++stats.primitivesWithLevels;
+        const std::uint64_t levels = p.lods.size();
+        hash = fold(hash, &levels, sizeof levels);
+        for (const LodLevel& lod : p.lods) {
+            hash = fold(hash, lod.indices.data(), lod.indices.size() * sizeof(std::uint32_t));
+            hash = fold(hash, &lod.error, sizeof lod.error);
+            hash = fold(hash, lod.normals.data(), lod.normals.size() * sizeof(glm::vec3));
+        }
+    }
+    model.contentHash = hash;
+    stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return stats;
+}
+
+BoundingSphere boundingSphere(std::span<const glm::vec3> positions) {
+    BoundingSphere s;
+    if (positions.empty()) return s;
+    glm::vec3 lo = positions[0], hi = positions[0];
+    for (const glm::vec3& v : positions) {
+        lo = glm::min(lo, v);
+        hi = glm::max(hi, v);
+    }
+    s.center = (lo + hi) * 0.5f;
+    float r2 = 0.0f;
+    for (const glm::vec3& v : positions) r2 = std::max(r2, glm::dot(v - s.center, v - s.center));
+    // A hair over, so that float rounding in the frustum test never cuts a vertex off.
+    s.radius = std::sqrt(r2) * 1.0001f;
+    return s;
+}
+
+double projectedErrorPixels(double error, double distance, double radius, const LodView& view) {
+    const double depth = std::max(distance - radius, view.nearPlane);
+    return error * view.heightPixels / (2.0 * view.tanHalfFov * depth);
+}
+
+std::size_t selectLevel(std::span<const double> errors, double distance, double radius, const LodView& view,
+                        double maxPixelError) {
+    for (std::size_t level = errors.size(); level-- > 1;)
+        if (projectedErrorPixels(errors[level], distance, radius, view) <= maxPixelError) return level;
+    return 0;
+}
+
+}  // namespace glserve

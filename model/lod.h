@@ -1,0 +1,71 @@
+// Level of detail: each primitive's chain of simplified index lists built at load, and the per-frame choice among them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace glserve {
+
+struct Model;
+struct Primitive;
+
+// How far buildLodChains goes. Every level halves the triangles of the one
+// before; the chain stops at minTriangles, when the simplifier stalls, or when
+// the model's build has used its time budget (the rest keep what they have).
+struct LodOptions {
+    std::size_t minTriangles = 300;  // no level below about this ("a few hundred")
+    int maxLevels = 12;              // coarser levels per primitive, level 0 not counted
+    double budgetMs = 20'000.0;      // whole model; a larger one draws some primitives at full detail
+    bool optimizeVertexCache = false;  // reorder every level for the post-transform cache (bench/lod measures it)
+    // Give each level its own vertex normals: each kept vertex takes the
+    // area-weighted mean of the full mesh's normals nearest to it (within 60
+    // degrees of its own, so creases stay sharp), rather than its one point
+    // sample. A coarse level's interpolated normals then follow the full
+    // surface's mean shading, not its noise (bench/lod measures both).
+    bool prefilterNormals = true;
+};
+
+struct LodBuildStats {
+    double milliseconds = 0.0;
+    std::size_t levels = 0;           // coarser levels built, over all primitives
+    std::size_t primitivesWithLevels = 0;
+    bool budgetExhausted = false;     // some primitives got fewer levels than they could have
+};
+
+// Builds every primitive's lods (meshopt_simplify from the full index list,
+// at about 1/2, 1/4, 1/8 ... of its triangles), each with its geometric
+// error in model units (meshopt's relative result_error times
+// meshopt_simplifyScale), made non-decreasing along the chain. Replaces
+// lods already there, then folds the chains into model.contentHash, so
+// that the ETag changes if the simplifier does. Deterministic.
+LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
+
+// The smallest sphere about the bounding box's centre that holds every position.
+struct BoundingSphere {
+    glm::vec3 center{0.0f};
+    float radius = 0.0f;
+};
+BoundingSphere boundingSphere(std::span<const glm::vec3> positions);
+
+// What the projected error needs of the frame.
+struct LodView {
+    double heightPixels = 512.0;
+    double tanHalfFov = 0.41421356;  // tan(fov / 2), fov vertical
+    double nearPlane = 0.1;
+};
+
+// e * H / (2 tan(fov/2) * max(d - r, near)): the screen-space size in pixels
+// of a model-space error e on a sphere of radius r whose centre is d from the eye.
+double projectedErrorPixels(double error, double distance, double radius, const LodView& view);
+
+// The coarsest level whose projected error is at most maxPixelError.
+// errors[0] is level 0 (full detail, 0), non-decreasing after it.
+std::size_t selectLevel(std::span<const double> errors, double distance, double radius, const LodView& view,
+                        double maxPixelError);
+
+}  // namespace glserve
