@@ -54,6 +54,14 @@ std::string_view textureNameString(TextureName name);
 std::optional<Shading> parseShading(std::string_view name);
 std::string_view shadingString(Shading shading);
 
+// Which level of detail a model's primitives draw, and what is culled (issue 11; model/lod.h).
+struct LodSettings {
+    double maxPixelError = 1.0;  // each primitive: the coarsest level whose projected error is within this many pixels
+    int level = -1;              // 0 and up: this level everywhere (a primitive with fewer draws its coarsest); 0 is full detail
+    bool frustumCull = true;     // skip primitives whose bounding sphere lies outside the view frustum
+    bool backFaceCull = true;    // cull back faces of primitives whose material is not double-sided (closed meshes)
+};
+
 struct FrameSpec {
     int width = 512;
     int height = 512;
@@ -73,6 +81,7 @@ struct FrameSpec {
     Antialiasing antialiasing = Antialiasing::Msaa;
     int msaaSamples = 0;                   // 0 or 1: none; 2 or 4 with Msaa and MsaaShader only
     glm::dvec3 background{0.1, 0.1, 0.15};
+    LodSettings lod;                       // models only; the house is 14 triangles
     // Render into RGBA32F (EXT_color_buffer_float) and read floats back, so a
     // test sees a NaN or Inf that an 8-bit target would hide. No MSAA.
     bool floatColor = false;

@@ -1,5 +1,7 @@
 #include "gpu_model.h"
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 
 #include "model/mip_chain.h"
@@ -19,13 +21,23 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
     for (const PhongMaterial& m : model.materials) {
         materials_.push_back({m.ambient, m.diffuse, m.specular, m.shininess});
         baseTextures_.push_back(m.baseTexture);
+        doubleSided_.push_back(m.doubleSided);
     }
     for (const ModelTexture& t : model.textures) textures_.push_back(uploadTexture(buildMipChain(t.image), float32Filterable));
     for (const Primitive& p : model.primitives) {
         GpuPrimitive& gp = primitives_.emplace_back();
-        gp.indexCount = static_cast<GLsizei>(p.indices.size());
         gp.material = p.material;
+        gp.sphere = boundingSphere(p.positions);
         gp.hasTexCoords = !p.texCoords.empty();
+        std::vector<std::uint32_t> indices = p.indices;
+        gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt});
+        gp.errors.push_back(0.0);
+        for (const LodLevel& lod : p.lods) {
+            gp.levels.push_back({indices.size() * sizeof(std::uint32_t), static_cast<GLsizei>(lod.indices.size()),
+                                 std::nullopt, std::nullopt});
+            gp.errors.push_back(lod.error);
+            indices.insert(indices.end(), lod.indices.begin(), lod.indices.end());
+        }
         std::vector<GpuVertex> data(p.positions.size());
         for (std::size_t i = 0; i < data.size(); ++i) {
             const glm::vec2 uv = gp.hasTexCoords ? p.texCoords[i] : glm::vec2(0.0f);
@@ -33,28 +45,102 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
                        {p.normals[i].x, p.normals[i].y, p.normals[i].z},
                        {uv.x, uv.y}};
         }
-        glBindVertexArray(gp.vertexArray.id());
         glBindBuffer(GL_ARRAY_BUFFER, gp.vertices.id());
         glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(GpuVertex)), data.data(), GL_STATIC_DRAW);
-        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(p.indices.size() * sizeof(std::uint32_t)),
-                     p.indices.data(), GL_STATIC_DRAW);
-        auto attribute = [](GLuint location, GLint size, std::size_t offset) {
-            glEnableVertexAttribArray(location);
-            glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, sizeof(GpuVertex), reinterpret_cast<const void*>(offset));
-        };
-        attribute(kPositionAttribute, 3, offsetof(GpuVertex, position));
-        attribute(kNormalAttribute, 3, offsetof(GpuVertex, normal));
-        attribute(kTexCoordAttribute, 2, offsetof(GpuVertex, texCoord));
         glBindVertexArray(0);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                     indices.data(), GL_STATIC_DRAW);
+        // A vertex array over the interleaved vertices; `normals`, if given, replaces their normal.
+        auto describe = [&](GLuint vertexArray, const gl::Buffer* normals) {
+            glBindVertexArray(vertexArray);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
+            glBindBuffer(GL_ARRAY_BUFFER, gp.vertices.id());
+            auto attribute = [](GLuint location, GLint size, GLsizei stride, std::size_t offset) {
+                glEnableVertexAttribArray(location);
+                glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
+            };
+            attribute(kPositionAttribute, 3, sizeof(GpuVertex), offsetof(GpuVertex, position));
+            attribute(kTexCoordAttribute, 2, sizeof(GpuVertex), offsetof(GpuVertex, texCoord));
+            if (normals) {
+                glBindBuffer(GL_ARRAY_BUFFER, normals->id());
+                attribute(kNormalAttribute, 3, sizeof(glm::vec3), 0);
+            } else {
+                attribute(kNormalAttribute, 3, sizeof(GpuVertex), offsetof(GpuVertex, normal));
+            }
+            glBindVertexArray(0);
+        };
+        describe(gp.vertexArray.id(), nullptr);
+        for (std::size_t k = 0; k < p.lods.size(); ++k) {
+            const std::vector<glm::vec3>& normals = p.lods[k].normals;
+            if (normals.size() != p.positions.size()) continue;  // the primitive's own
+            Level& level = gp.levels[k + 1];
+            level.normals.emplace();
+            glBindBuffer(GL_ARRAY_BUFFER, level.normals->id());
+            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(normals.size() * sizeof(glm::vec3)), normals.data(),
+                         GL_STATIC_DRAW);
+            level.vertexArray.emplace();
+            describe(level.vertexArray->id(), &*level.normals);
+        }
         gl::checkError(("GpuModel: uploading " + model.name).c_str());
     }
 }
 
-void GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const {
+namespace {
+
+// The frustum's six planes in model space (Gribb and Hartmann: sums and
+// differences of clip = projection * modelView's rows), normalized, inside >= 0.
+std::array<glm::dvec4, 6> frustumPlanes(const CameraMatrices& camera) {
+    const glm::dmat4 clip = camera.projection * camera.modelView;
+    auto row = [&](int i) { return glm::dvec4(clip[0][i], clip[1][i], clip[2][i], clip[3][i]); };
+    std::array<glm::dvec4, 6> planes = {row(3) + row(0), row(3) - row(0), row(3) + row(1),
+                                        row(3) - row(1), row(3) + row(2), row(3) - row(2)};
+    for (glm::dvec4& p : planes) p /= std::max(glm::length(glm::dvec3(p)), 1e-300);
+    return planes;
+}
+
+bool outside(const std::array<glm::dvec4, 6>& planes, const BoundingSphere& sphere) {
+    const glm::dvec3 c(sphere.center);
+    for (const glm::dvec4& p : planes)
+        if (glm::dot(glm::dvec3(p), c) + p.w < -double(sphere.radius)) return true;
+    return false;
+}
+
+}  // namespace
+
+DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const {
+    DrawStats stats;
+    const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
+    const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, scene.sampler(frame.filter));
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+    bool culling = false;
     for (const GpuPrimitive& p : primitives_) {
+        stats.fullTriangles += static_cast<std::size_t>(p.levels[0].indexCount) / 3;
+        if (frame.lod.frustumCull && outside(planes, p.sphere)) {
+            ++stats.primitivesCulled;
+            continue;
+        }
+        // The model-view is rigid (a rotation and a translation): radii keep their length.
+        const double distance = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
+        const std::size_t level =
+            frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
+                                 : selectLevel(p.errors, distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
+        if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
+        ++stats.levels[level];
+        ++stats.primitivesDrawn;
+        stats.triangles += static_cast<std::size_t>(p.levels[level].indexCount) / 3;
+        stats.maxProjectedError =
+            std::max(stats.maxProjectedError, projectedErrorPixels(p.errors[level], distance, p.sphere.radius, lodView));
+
+        const bool cull = frame.lod.backFaceCull && !doubleSided_[p.material];
+        if (cull != culling) {
+            if (cull) glEnable(GL_CULL_FACE);
+            else glDisable(GL_CULL_FACE);
+            culling = cull;
+        }
         program.setMaterial(frame.overrideMaterial ? frame.material : materials_[p.material]);
         GLuint texture = scene.texture(TextureName::None);  // white: the material colours alone
         if (p.hasTexCoords) {
@@ -63,10 +149,13 @@ void GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const
             else if (own >= 0) texture = textures_[static_cast<std::size_t>(own)].id();
         }
         glBindTexture(GL_TEXTURE_2D, texture);
-        glBindVertexArray(p.vertexArray.id());
-        glDrawElements(GL_TRIANGLES, p.indexCount, GL_UNSIGNED_INT, nullptr);
+        glBindVertexArray(p.levels[level].vertexArray ? p.levels[level].vertexArray->id() : p.vertexArray.id());
+        glDrawElements(GL_TRIANGLES, p.levels[level].indexCount, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(p.levels[level].offsetBytes));
     }
+    glDisable(GL_CULL_FACE);
     glBindVertexArray(0);
+    return stats;
 }
 
 }  // namespace glserve

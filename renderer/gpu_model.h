@@ -1,15 +1,28 @@
 // A loaded Model's GL resources, uploaded once per context: a VAO and buffers per primitive, its textures.
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "gl_objects.h"
 #include "gpu_scene.h"
 #include "model/frame_spec.h"
+#include "model/lod.h"
 #include "model/model.h"
 #include "shading_program.h"
 
 namespace glserve {
+
+// What one frame drew: the levels chosen, the triangles submitted, what was culled.
+struct DrawStats {
+    std::size_t triangles = 0;        // submitted to GL
+    std::size_t fullTriangles = 0;    // level 0 of every primitive, culled ones included
+    int primitivesDrawn = 0;
+    int primitivesCulled = 0;         // outside the frustum
+    std::vector<int> levels;          // levels[k]: primitives drawn at level k
+    double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
+};
 
 class GpuModel {
 public:
@@ -22,20 +35,34 @@ public:
     // frame.overrideMaterial; with its own base texture where
     // frame.modelTextures, else the frame's built-in texture, both from `scene`
     // (which also gives the white texture where a primitive has none or no
-    // texture coordinates, and the samplers).
-    void draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const;
+    // texture coordinates, and the samplers). Per primitive: culled when its
+    // bounding sphere is outside the frustum, else drawn at the level that
+    // frame.lod selects (model/lod.h); back faces culled where its material
+    // is single-sided. Leaves GL_CULL_FACE disabled.
+    DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
 
 private:
+    struct Level {
+        std::size_t offsetBytes = 0;  // into the primitive's one index buffer, which holds every level
+        GLsizei indexCount = 0;
+        // A level with its own normals (LodLevel::normals) draws through its own
+        // vertex array: the primitive's positions and texture coordinates, these normals.
+        std::optional<gl::VertexArray> vertexArray;
+        std::optional<gl::Buffer> normals;
+    };
     struct GpuPrimitive {
         gl::VertexArray vertexArray;
         gl::Buffer vertices, indices;
-        GLsizei indexCount = 0;
+        std::vector<Level> levels;    // level 0 (full) first
+        std::vector<double> errors;   // model units, by level; errors[0] = 0
+        BoundingSphere sphere;        // model space
         std::uint32_t material = 0;
         bool hasTexCoords = false;
     };
     std::vector<GpuPrimitive> primitives_;
+    std::vector<bool> doubleSided_;        // by material
     std::vector<Material> materials_;      // the model's, as the shader takes them
     std::vector<int> baseTextures_;        // by material: index into textures_, -1 none
     std::vector<gl::Texture2D> textures_;

@@ -25,6 +25,7 @@ public:
     // The built-in textures and the samplers, for GpuModel's draws.
     GLuint texture(TextureName name) const { return textures_[static_cast<std::size_t>(name)].id(); }
     GLuint sampler(TextureFilter filter) const { return samplers_[static_cast<std::size_t>(filter)].id(); }
+    std::size_t triangleCount() const { return static_cast<std::size_t>(indexCount_) / 3; }
 
 private:
     gl::VertexArray vertexArray_;

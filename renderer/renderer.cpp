@@ -143,14 +143,18 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     const ShadingProgram& program = frame.shading == Shading::Phong ? phong_ : gouraud_;
     program.use(frame);
-    if (frame.model < 0)
+    RenderedFrame out;
+    if (frame.model < 0) {
         scene_.draw(frame.texture, frame.filter);
-    else
-        models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_);
+        out.draw.triangles = out.draw.fullTriangles = scene_.triangleCount();
+        out.draw.primitivesDrawn = 1;
+        out.draw.levels = {1};
+    } else {
+        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_);
+    }
     glFinish();
     gl::checkError("Renderer::render()");
 
-    RenderedFrame out;
     out.image = std::move(reuse);
     out.drawMs = millisecondsSince(start);
     // Finished on its own, so that readback times glReadPixels alone: on

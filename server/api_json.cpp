@@ -88,6 +88,8 @@ constexpr double kPositionMax = 1e30;       // light position: far but finite in
 constexpr double kDragMax = 1e15;           // pixels; angles are reduced modulo 360
 constexpr double kAngleMax = 1e12;          // degrees
 constexpr double kLengthMax = 1e6;          // distance, offset, zoom, pan
+constexpr double kMaxPixelError = 1e6;      // lod.max_pixel_error: past any frame's size, the coarsest level
+constexpr int kMaxLodLevel = 64;            // lod.level: more than any chain holds (a primitive draws its coarsest)
 
 void readView(const ObjectReader& r, View& view) {
     r.allowOnly({"orientation", "yaw", "pitch", "roll", "distance", "fov", "offset"});
@@ -146,6 +148,15 @@ void readPng(const ObjectReader& r, PngOptions& png) {
         if (!filter) throw RequestError("png.filter must be one of none, sub, up, avg, paeth, all", r.fieldPath("filter"));
         png.filter = *filter;
     }
+}
+
+// `lod`: a bound on the projected error, or one level forced; both at once could disagree.
+void readLod(const ObjectReader& r, LodSettings& lod) {
+    r.allowOnly({"max_pixel_error", "level"});
+    if (r.has("max_pixel_error") && r.has("level"))
+        throw RequestError("give lod.max_pixel_error or lod.level, not both (lod.level 0 is full detail)", r.fieldPath("level"));
+    r.number("max_pixel_error", lod.maxPixelError, 0.0, kMaxPixelError);
+    r.integer("level", lod.level, 0, kMaxLodLevel);
 }
 
 template <typename Enum>
@@ -242,7 +253,7 @@ RenderRequest parseRenderRequest(std::string_view body, const RequestPolicy& pol
 RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& policy) {
     const ObjectReader r(body, "");
     r.allowOnly({"width", "height", "model", "view", "rotate", "pan", "zoom", "light", "material", "texture", "shading",
-                 "sampling", "msaa", "aa", "background", "png", "format", "quality", "subsampling"});
+                 "sampling", "msaa", "aa", "background", "lod", "png", "format", "quality", "subsampling"});
     RenderRequest request;
     request.png = policy.png;
     r.integer("width", request.width, 1, policy.maxSide);
@@ -293,6 +304,7 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
         request.msaa = choice->msaaSamples;
     }
     r.vector<3>("background", request.background, 0.0, 1.0);
+    if (r.has("lod")) readLod(r.child("lod"), request.lod);
     if (r.has("png")) readPng(r.child("png"), request.png);
     readFormat(r, request);
     return request;

@@ -30,7 +30,7 @@ private:
     std::uint64_t hash_ = 0xcbf29ce484222325ull;
 };
 
-constexpr long long kFormatVersion = 1;  // bump when the renderer's output changes for the same inputs
+constexpr long long kFormatVersion = 2;  // 2: models draw levels of detail and cull  // bump when the renderer's output changes for the same inputs
 
 }  // namespace
 
@@ -48,6 +48,8 @@ std::string frameETag(const RenderRequest& r, const View& view, std::string_view
                                 r.material.diffuse, r.material.specular, r.background})
         h.vec(v);
     h.number(r.material.shininess);
+    h.number(r.lod.maxPixelError);
+    h.integer(r.lod.level);
     for (long long e : {static_cast<long long>(r.texture), static_cast<long long>(r.shading), static_cast<long long>(r.filter),
                         static_cast<long long>(r.msaa), static_cast<long long>(r.antialiasing),
                         static_cast<long long>(r.png.level),

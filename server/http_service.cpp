@@ -171,6 +171,27 @@ std::string serverTiming(double queueMs, const RenderedFrame& frame, double enco
     return text;
 }
 
+// X-LOD: what the frame drew, "levels=0:2,3:40; triangles=9120; full=121496; culled=73; error=0.84"
+// (primitives per level of detail, triangles submitted, triangles at full detail, primitives
+// outside the frustum, the largest projected error drawn in pixels). The same request says the same.
+std::string lodHeader(const DrawStats& draw) {
+    std::string out = "levels=";
+    bool first = true;
+    for (std::size_t level = 0; level < draw.levels.size(); ++level) {
+        if (draw.levels[level] == 0) continue;
+        if (!first) out += ',';
+        first = false;
+        out += std::to_string(level);
+        out += ':';
+        out += std::to_string(draw.levels[level]);
+    }
+    char rest[160];
+    std::snprintf(rest, sizeof rest, "; triangles=%zu; full=%zu; culled=%d; error=%.3f", draw.triangles, draw.fullTriangles,
+                  draw.primitivesCulled, draw.maxProjectedError);
+    out += rest;
+    return out;
+}
+
 }  // namespace
 
 HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool)
@@ -236,7 +257,7 @@ bool HttpService::screen(const httplib::Request& request, httplib::Response& res
     if (!options_.corsOrigin.empty()) response.set_header("Vary", "Origin");
     if (allowedOrigin) {
         response.set_header("Access-Control-Allow-Origin", origin);
-        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id");
+        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id, X-LOD");
     }
     if (request.method == "OPTIONS") {
         if (!allowedOrigin) {
@@ -424,8 +445,10 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     metrics_.observe(Metrics::Stage::Encode, encodeMs);
     metrics_.observe(Metrics::Stage::Total, millisecondsSince(start));
     metrics_.countFrame();
+    metrics_.countDraw(outcome.frame.draw.triangles, outcome.frame.draw.primitivesCulled, outcome.frame.draw.levels);
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
+    response.set_header("X-LOD", lodHeader(outcome.frame.draw));
     response.set_header("Cache-Control", cacheControl);
     response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }

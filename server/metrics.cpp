@@ -32,6 +32,15 @@ void Metrics::countFrame() {
     ++frames_;
 }
 
+void Metrics::countDraw(std::size_t triangles, int culled, const std::vector<int>& primitivesByLevel) {
+    const std::lock_guard lock(mutex_);
+    triangles_ += triangles;
+    culled_ += static_cast<std::uint64_t>(culled);
+    if (lodPrimitives_.size() < primitivesByLevel.size()) lodPrimitives_.resize(primitivesByLevel.size(), 0);
+    for (std::size_t level = 0; level < primitivesByLevel.size(); ++level)
+        lodPrimitives_[level] += static_cast<std::uint64_t>(primitivesByLevel[level]);
+}
+
 std::string Metrics::render(std::size_t queueDepth, int queueCapacity, int workers) const {
     const std::lock_guard lock(mutex_);
     std::ostringstream out;
@@ -56,6 +65,17 @@ std::string Metrics::render(std::size_t queueDepth, int queueCapacity, int worke
     out << "# HELP glserve_frames_rendered_total Frames rendered and encoded.\n"
         << "# TYPE glserve_frames_rendered_total counter\n"
         << "glserve_frames_rendered_total " << frames_ << "\n"
+        << "# HELP glserve_triangles_drawn_total Triangles submitted to GL, after level of detail and culling.\n"
+        << "# TYPE glserve_triangles_drawn_total counter\n"
+        << "glserve_triangles_drawn_total " << triangles_ << "\n"
+        << "# HELP glserve_primitives_culled_total Model primitives skipped: bounding sphere outside the frustum.\n"
+        << "# TYPE glserve_primitives_culled_total counter\n"
+        << "glserve_primitives_culled_total " << culled_ << "\n"
+        << "# HELP glserve_lod_primitives_total Model primitives drawn, by level of detail (0: full).\n"
+        << "# TYPE glserve_lod_primitives_total counter\n";
+    for (std::size_t level = 0; level < lodPrimitives_.size(); ++level)
+        out << "glserve_lod_primitives_total{level=\"" << level << "\"} " << lodPrimitives_[level] << "\n";
+    out
         << "# HELP glserve_queue_depth Renders waiting for a GL worker.\n"
         << "# TYPE glserve_queue_depth gauge\n"
         << "glserve_queue_depth " << queueDepth << "\n"

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace glserve {
 
@@ -17,6 +18,9 @@ public:
     void countRequest(const std::string& route, int status);
     void observe(Stage stage, double milliseconds);
     void countFrame();
+    // A model frame's draw (renderer's DrawStats): triangles submitted,
+    // primitives culled, and primitives drawn at each level of detail.
+    void countDraw(std::size_t triangles, int culled, const std::vector<int>& primitivesByLevel);
 
     // The exposition text; `queueDepth` is sampled by the caller at scrape time.
     std::string render(std::size_t queueDepth, int queueCapacity, int workers) const;
@@ -33,6 +37,8 @@ private:
     std::map<std::pair<std::string, int>, std::uint64_t> requests_;
     std::array<Histogram, 6> stages_;
     std::uint64_t frames_ = 0;
+    std::uint64_t triangles_ = 0, culled_ = 0;
+    std::vector<std::uint64_t> lodPrimitives_;  // by level
 };
 
 }  // namespace glserve

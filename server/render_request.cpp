@@ -34,6 +34,8 @@ FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bou
     frame.antialiasing = request.antialiasing;
     frame.msaaSamples = request.msaa;
     frame.background = request.background;
+    frame.lod.maxPixelError = request.lod.maxPixelError;
+    frame.lod.level = request.lod.level;
     return frame;
 }
 

@@ -44,6 +44,7 @@ struct RenderRequest {
     int msaa = 4;                                    // samples; with `aa`, the choice's
     Antialiasing antialiasing = Antialiasing::Msaa;  // `aa`; Msaa with `msaa` samples when only `msaa` is given
     glm::dvec3 background{0.1, 0.1, 0.15};
+    LodSettings lod;                                 // `lod.max_pixel_error`, `lod.level` (-1: chosen by error)
     FrameFormat format = FrameFormat::Png;
     PngOptions png;
     JpegOptions jpeg;

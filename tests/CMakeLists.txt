@@ -48,6 +48,7 @@ glserve_test(gl_tests
   gl/antialiasing_gl_test.cpp
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
+  gl/lod_gl_test.cpp
   gl/model_render_gl_test.cpp
   gl/reference_gl_test.cpp
   gl/render_gl_test.cpp
@@ -91,6 +92,7 @@ glserve_test(http_tests
   integration/hostile_test.cpp
   integration/http_test.cpp
   integration/issue9_test.cpp
+  integration/lod_http_test.cpp
   integration/models_http_test.cpp
   integration/server_process.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)

@@ -29,6 +29,7 @@
   const REST_MS = 150;             // input quiet this long: the exact frame
   const MAX_IN_FLIGHT = PNG_ONLY ? 1 : 2;  // two overlap a round trip with a render
   const DRAG_JPEG_QUALITY = 70;    // about what remote viewers use while moving
+  const DRAG_LOD_PIXELS = 2;       // a model's coarser levels while moving (lod.max_pixel_error; the rest frame: 1)
   const RESIZE_DEBOUNCE_MS = 120;  // a window being resized asks once it stops
   const RETRY_MS = 250;            // after a 503 or a network error
 
@@ -131,6 +132,7 @@
     if (model !== "house") {
       body.model = model;
       if (!$("material-override").checked) delete body.material;
+      if (cheap && !PNG_ONLY) body.lod = { max_pixel_error: DRAG_LOD_PIXELS };
     }
     if (cheap && PNG_ONLY) Object.assign(body, { format: "png", png: { level: 1 } });
     else if (cheap) Object.assign(body, { format: "jpeg", quality: DRAG_JPEG_QUALITY, subsampling: "420" });

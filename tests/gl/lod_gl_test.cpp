@@ -1,0 +1,177 @@
+// Level of detail and culling on the real GL: the level each frame selects, same bytes for the same frame, culling that changes no pixel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "codec/image_decode.h"
+#include "model/camera.h"
+#include "model/image_diff.h"
+#include "model/shape_gen.h"
+#include "renderer/renderer.h"
+
+namespace glserve {
+namespace {
+
+const std::string kBunny = "/usr/share/glmark2/models/bunny.obj";
+const std::string kEngine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+
+// One quad in the z = 0 plane facing +z, with a material that is double-sided or not.
+Model quad(bool doubleSided) {
+    Model m;
+    Primitive p;
+    p.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+    p.normals.assign(4, {0, 0, 1});
+    p.indices = {0, 1, 2, 0, 2, 3};
+    m.primitives.push_back(p);
+    PhongMaterial material;
+    material.doubleSided = doubleSided;
+    m.materials.push_back(material);
+    m.bounds = {{-1, -1, 0}, {1, 1, 0}};
+    return m;
+}
+
+class LodGLTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        if (!std::filesystem::exists(kBunny) || !std::filesystem::exists(kEngine)) return;
+        ModelLoadOptions options;
+        options.decodeImage = textureImageDecoder();
+        models_.push_back(loadModel(kBunny, options));
+        models_.push_back(loadModel(kEngine, options));
+        models_.push_back(quad(false));
+        models_.push_back(quad(true));
+        models_.push_back(sphereModel(5));  // closed, single-sided
+        display_ = EglDisplay::open(EglPlatform::Auto);
+        std::vector<const Model*> pointers;
+        for (const Model& m : models_) pointers.push_back(&m);
+        renderer_ = std::make_unique<Renderer>(display_, builtinHouse(), pointers);
+    }
+    static void TearDownTestSuite() {
+        renderer_.reset();
+        display_.reset();
+        models_.clear();
+    }
+    void SetUp() override {
+        if (!renderer_) GTEST_SKIP() << "sample models missing (glmark2-data, assimp-testmodels)";
+    }
+
+    // Model `index` at `scale` times its framing distance (the server's default view), 512x512, no MSAA.
+    static FrameSpec frame(int index, double scale = 1.0, const View& base = View{}) {
+        const Bounds& b = models_[static_cast<std::size_t>(index)].bounds;
+        View view = base;
+        view.distance = scale * b.radius() / std::sin(glm::radians(view.fovDegrees) / 2);
+        FrameSpec f;
+        f.model = index;
+        f.camera = cameraMatrices(view, b, 1.0);
+        return f;
+    }
+
+    static inline std::vector<Model> models_;
+    static inline std::shared_ptr<EglDisplay> display_;
+    static inline std::unique_ptr<Renderer> renderer_;
+};
+
+TEST_F(LodGLTest, ForcedLevelsDrawTheirTriangles) {
+    const Primitive& bunny = models_[0].primitives[0];
+    FrameSpec f = frame(0);
+    f.lod.level = 0;
+    RenderedFrame full = renderer_->render(f);
+    EXPECT_EQ(full.draw.triangles, bunny.indices.size() / 3);
+    EXPECT_EQ(full.draw.fullTriangles, bunny.indices.size() / 3);
+    ASSERT_EQ(full.draw.levels.size(), 1u);
+    EXPECT_EQ(full.draw.maxProjectedError, 0.0);
+    for (std::size_t k = 1; k <= bunny.lods.size(); ++k) {
+        f.lod.level = static_cast<int>(k);
+        const RenderedFrame r = renderer_->render(f);
+        EXPECT_EQ(r.draw.triangles, bunny.lods[k - 1].indices.size() / 3) << "level " << k;
+        ASSERT_EQ(r.draw.levels.size(), k + 1);
+        EXPECT_EQ(r.draw.levels[k], 1);
+    }
+    f.lod.level = 60;  // past the chain: its coarsest
+    EXPECT_EQ(renderer_->render(f).draw.triangles, bunny.lods.back().indices.size() / 3);
+}
+
+TEST_F(LodGLTest, AutomaticChoiceKeepsTheProjectedErrorAndCoarsensWithDistance) {
+    std::size_t previous = SIZE_MAX;
+    for (double scale : {0.8, 1.0, 2.0, 4.0, 8.0, 16.0}) {
+        const RenderedFrame r = renderer_->render(frame(0, scale));
+        SCOPED_TRACE("distance x" + std::to_string(scale));
+        EXPECT_LE(r.draw.maxProjectedError, 1.0);
+        EXPECT_LE(r.draw.triangles, previous) << "farther away, never more triangles";
+        previous = r.draw.triangles;
+    }
+    const RenderedFrame near = renderer_->render(frame(0, 1.0));
+    EXPECT_LT(near.draw.triangles, models_[0].primitives[0].indices.size() / 2)
+        << "at the default framing, 1 px allows a coarser level than full detail";
+    EXPECT_LT(renderer_->render(frame(0, 4.0)).draw.triangles, near.draw.triangles / 4);
+    // A looser bound never draws more.
+    FrameSpec loose = frame(0);
+    loose.lod.maxPixelError = 4.0;
+    EXPECT_LT(renderer_->render(loose).draw.triangles, near.draw.triangles);
+    FrameSpec exact = frame(0);
+    exact.lod.maxPixelError = 0.0;
+    EXPECT_EQ(renderer_->render(exact).draw.triangles, models_[0].primitives[0].indices.size() / 3);
+}
+
+TEST_F(LodGLTest, TheDefaultChoiceStaysCloseToFullDetail) {
+    FrameSpec f = frame(0);
+    const Image automatic = renderer_->render(f).image;
+    f.lod.level = 0;
+    const Image full = renderer_->render(f).image;
+    const ImageDiff d = diffImages(automatic, full);
+    EXPECT_GT(d.psnrDb, 35.0) << "rmse " << d.rmse * 255 << "/255";
+}
+
+TEST_F(LodGLTest, TheSameFrameGivesTheSameLevelsAndBytes) {
+    for (int model : {0, 1}) {
+        const FrameSpec f = frame(model, 1.3, View{fromYawPitchRoll({25, 10, 0})});
+        const RenderedFrame a = renderer_->render(f);
+        renderer_->render(frame(model, 5.0));  // something else in between
+        const RenderedFrame b = renderer_->render(f);
+        EXPECT_EQ(a.draw.levels, b.draw.levels);
+        EXPECT_EQ(a.draw.triangles, b.draw.triangles);
+        EXPECT_EQ(a.image, b.image) << "model " << model;
+    }
+}
+
+TEST_F(LodGLTest, FrustumCullingSkipsPrimitivesAndChangesNoPixel) {
+    // A close-up of the engine, a quarter of the way off centre.
+    View close;
+    close.offset = {models_[1].bounds.radius() * 0.4, 0.0};
+    FrameSpec f = frame(1, 0.3, close);
+    f.lod.level = 0;
+    const RenderedFrame culled = renderer_->render(f);
+    f.lod.frustumCull = false;
+    const RenderedFrame all = renderer_->render(f);
+    EXPECT_EQ(all.draw.primitivesCulled, 0);
+    EXPECT_GT(culled.draw.primitivesCulled, int(models_[1].primitives.size()) / 4);
+    EXPECT_LT(culled.draw.triangles, all.draw.triangles);
+    EXPECT_EQ(culled.image, all.image) << "a culled primitive had pixels in the frame";
+    // The whole engine in view: nothing culled.
+    EXPECT_EQ(renderer_->render(frame(1)).draw.primitivesCulled, 0);
+}
+
+TEST_F(LodGLTest, BackFacesAreCulledOnlyForSingleSidedMaterials) {
+    // Seen from behind (yaw 180), the single-sided quad vanishes, the double-sided one is lit.
+    const View behind{fromYawPitchRoll({180, 0, 0})};
+    const FrameSpec single = frame(2, 1.5, behind), twoSided = frame(3, 1.5, behind);
+    const std::uint8_t* bg = nullptr;
+    const Image a = renderer_->render(single).image, b = renderer_->render(twoSided).image;
+    bg = a.at(a.width / 2, a.height / 2);
+    EXPECT_EQ(bg[0], std::lround(single.background.r * 255)) << "a single-sided face seen from behind is culled";
+    EXPECT_GT(b.at(b.width / 2, b.height / 2)[0], bg[0] + 20) << "a double-sided face seen from behind is drawn, lit";
+    FrameSpec noCull = single;
+    noCull.lod.backFaceCull = false;
+    EXPECT_EQ(renderer_->render(noCull).image, b) << "without culling the single-sided quad draws as the double-sided";
+    // A closed mesh: culling its back faces changes no pixel (the engine's parts are not all closed: it would).
+    FrameSpec box = frame(4, 1.0, View{fromYawPitchRoll({30, 20, 0})});
+    box.lod.level = 0;
+    const Image culled = renderer_->render(box).image;
+    box.lod.backFaceCull = false;
+    EXPECT_EQ(renderer_->render(box).image, culled);
+}
+
+}  // namespace
+}  // namespace glserve
