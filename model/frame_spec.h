@@ -59,7 +59,7 @@ struct LodSettings {
     double maxPixelError = 1.0;  // each primitive: the coarsest level whose projected error is within this many pixels
     int level = -1;              // 0 and up: this level everywhere (a primitive with fewer draws its coarsest); 0 is full detail
     bool frustumCull = true;     // skip primitives whose bounding sphere lies outside the view frustum
-    bool backFaceCull = true;    // cull back faces of primitives whose material is not double-sided (closed meshes)
+    bool backFaceCull = true;    // cull back faces where the material is single-sided or the primitive is closed
 };
 
 struct FrameSpec {

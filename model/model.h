@@ -38,6 +38,9 @@ struct Primitive {
     std::vector<std::uint32_t> indices;  // triangles, three per face, each < positions.size()
     std::uint32_t material = 0;          // index into Model::materials
     std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
+    // Watertight and consistently wound (isClosedSurface, set by loadModel): from
+    // outside no back face can show, so culling them changes no pixel.
+    bool closed = false;
 };
 
 // The paper's Phong coefficients, as the loader's rule derived them from the

@@ -29,6 +29,7 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.material = p.material;
         gp.sphere = boundingSphere(p.positions);
         gp.hasTexCoords = !p.texCoords.empty();
+        gp.closed = p.closed;
         std::vector<std::uint32_t> indices = p.indices;
         gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt});
         gp.errors.push_back(0.0);
@@ -135,7 +136,9 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         stats.maxProjectedError =
             std::max(stats.maxProjectedError, projectedErrorPixels(p.errors[level], distance, p.sphere.radius, lodView));
 
-        const bool cull = frame.lod.backFaceCull && !doubleSided_[p.material];
+        // A double-sided material shows its back faces (the house's inside);
+        // a closed surface has none in view from outside (the eye never enters a model).
+        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || p.closed);
         if (cull != culling) {
             if (cull) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);

@@ -38,7 +38,7 @@ public:
     // texture coordinates, and the samplers). Per primitive: culled when its
     // bounding sphere is outside the frustum, else drawn at the level that
     // frame.lod selects (model/lod.h); back faces culled where its material
-    // is single-sided. Leaves GL_CULL_FACE disabled.
+    // is single-sided or the primitive is a closed surface. Leaves GL_CULL_FACE disabled.
     DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
@@ -60,6 +60,7 @@ private:
         BoundingSphere sphere;        // model space
         std::uint32_t material = 0;
         bool hasTexCoords = false;
+        bool closed = false;          // Primitive::closed: back faces never show
     };
     std::vector<GpuPrimitive> primitives_;
     std::vector<bool> doubleSided_;        // by material

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -171,6 +172,22 @@ TEST_F(LodGLTest, BackFacesAreCulledOnlyForSingleSidedMaterials) {
     const Image culled = renderer_->render(box).image;
     box.lod.backFaceCull = false;
     EXPECT_EQ(renderer_->render(box).image, culled);
+    // The bunny: an OBJ (double-sided by default) but watertight, so its back faces are culled, all but invisibly.
+    ASSERT_TRUE(models_[0].primitives[0].closed);
+    for (int level : {0, -1}) {
+        FrameSpec bunny = frame(0, 1.0, View{fromYawPitchRoll({-40, 25, 0})});
+        bunny.lod.level = level;
+        const Image withCulling = renderer_->render(bunny).image;
+        bunny.lod.backFaceCull = false;
+        const Image without = renderer_->render(bunny).image;
+        const ImageDiff d = diffImages(withCulling, without);
+        std::size_t differ = 0;
+        for (int y = 0; y < without.height; ++y)
+            for (int x = 0; x < without.width; ++x)
+                differ += std::memcmp(without.at(x, y), withCulling.at(x, y), 3) != 0;
+        // Only a depth tie on the silhouette, where a back face meets a front one edge-on, may go either way.
+        EXPECT_LE(differ, 8u) << "level " << level << ": max " << d.maxAbs * 255 << "/255, " << d.over2 * 100 << "% over 2/255";
+    }
 }
 
 }  // namespace
