@@ -13,3 +13,6 @@ target_link_libraries(glserve-formats PRIVATE codec renderer)
 
 add_executable(glserve-antialiasing antialiasing_bench.cpp)
 target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Threads::Threads)
+
+add_executable(glserve-lod lod_bench.cpp)
+target_link_libraries(glserve-lod PRIVATE renderer codec)
