@@ -16,3 +16,6 @@ target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Thre
 
 add_executable(glserve-models models_bench.cpp)
 target_link_libraries(glserve-models PRIVATE renderer codec)
+
+add_executable(glserve-lod lod_bench.cpp)
+target_link_libraries(glserve-lod PRIVATE renderer codec)

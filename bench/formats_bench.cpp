@@ -86,7 +86,11 @@ FrameSpec bunnyFrame(const Model& bunny, int size) {
 int main(int argc, char** argv) {
     const std::string out = argc > 1 ? argv[1] : "bench/results";
     std::vector<Model> models;
-    if (std::filesystem::exists(kBunny)) models.push_back(loadModel(kBunny, {{}, textureImageDecoder()}));
+    if (std::filesystem::exists(kBunny)) {
+        ModelLoadOptions options;
+        options.decodeImage = textureImageDecoder();
+        models.push_back(loadModel(kBunny, options));
+    }
     std::vector<const Model*> modelPointers;
     for (const Model& m : models) modelPointers.push_back(&m);
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), modelPointers);

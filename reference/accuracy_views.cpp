@@ -83,6 +83,7 @@ FrameSpec modelAccuracyFrame(const Model& model, const ModelView& view, int widt
     f.model = 0;
     f.modelTextures = true;
     f.overrideMaterial = view.overrideMaterial;
+    f.lod.level = 0;  // the reference draws every triangle: compare like with like (bench/lod measures the levels)
     return f;
 }
 
