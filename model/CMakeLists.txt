@@ -5,6 +5,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve:
 
 add_library(model
   camera.cpp
+  draw_order.cpp
   frame_spec.cpp
   gltf_loader.cpp
   image_diff.cpp

@@ -1,8 +1,10 @@
 #include "gpu_scene.h"
 
 #include <cstddef>
+#include <numeric>
 #include <vector>
 
+#include "model/draw_order.h"
 #include "shading_program.h"
 #include "model/texture_gen.h"
 
@@ -42,7 +44,7 @@ gl::Texture2D uploadTexture(const std::vector<TextureLevel>& levels, bool float3
 }
 
 GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
-    : indexCount_(static_cast<GLsizei>(mesh.indices.size())),
+    : meshIndices_(mesh.indices), indexCount_(static_cast<GLsizei>(mesh.indices.size())),
       textures_{uploadTexture(builtinTextureLevels(TextureName::Brick), float32Filterable),
                 uploadTexture(builtinTextureLevels(TextureName::Wood), float32Filterable),
                 uploadTexture(builtinTextureLevels(TextureName::None), float32Filterable)},
@@ -70,13 +72,28 @@ GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
     attribute(kTexCoordAttribute, 2, offsetof(GpuVertex, texCoord));
     glBindVertexArray(0);
     gl::checkError("GpuScene: uploading the mesh");
+    centroids_ = triangleCentroids(mesh);
+    order_.resize(centroids_.size());
+    std::iota(order_.begin(), order_.end(), 0u);
 }
 
-void GpuScene::draw(TextureName texture, TextureFilter filter) const {
+void GpuScene::orderFor(const glm::dmat4& modelView) {
+    std::vector<std::uint32_t> order = nearestFirst(centroids_, modelView);
+    if (order == order_) return;
+    order_ = std::move(order);
+    sorted_.clear();
+    for (const std::uint32_t t : order_)
+        for (int k = 0; k < 3; ++k) sorted_.push_back(meshIndices_[3 * t + static_cast<std::size_t>(k)]);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_.id());
+    glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(sorted_.size() * sizeof(std::uint16_t)), sorted_.data());
+}
+
+void GpuScene::draw(TextureName texture, TextureFilter filter, const glm::dmat4& modelView) {
+    glBindVertexArray(vertexArray_.id());
+    orderFor(modelView);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, textures_[static_cast<std::size_t>(texture)].id());
     glBindSampler(0, samplers_[static_cast<std::size_t>(filter)].id());
-    glBindVertexArray(vertexArray_.id());
     glDrawElements(GL_TRIANGLES, indexCount_, GL_UNSIGNED_SHORT, nullptr);
     glBindVertexArray(0);
 }

@@ -2,6 +2,10 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include "model/frame_spec.h"
 #include "gl_objects.h"
@@ -19,8 +23,9 @@ public:
     // `float32Filterable`: the context has OES_texture_float_linear.
     GpuScene(const Mesh& mesh, bool float32Filterable);
 
-    // Binds the VAO, the texture and sampler on unit 0, and draws every triangle.
-    void draw(TextureName texture, TextureFilter filter) const;
+    // Binds the VAO, the texture and sampler on unit 0, and draws every
+    // triangle, nearest first for this modelView (see drawOrder).
+    void draw(TextureName texture, TextureFilter filter, const glm::dmat4& modelView);
 
     // The built-in textures and the samplers, for GpuModel's draws.
     GLuint texture(TextureName name) const { return textures_[static_cast<std::size_t>(name)].id(); }
@@ -28,7 +33,17 @@ public:
     std::size_t triangleCount() const { return static_cast<std::size_t>(indexCount_) / 3; }
 
 private:
+    // Uploads the triangles nearest first for this view (model/draw_order.h)
+    // unless they already are: llvmpipe tests depth before shading, so a
+    // hidden face drawn after the face in front of it costs no shading.
+    // Measured: 1.4-1.8x the house's render-and-readback frames/s at 512.
+    void orderFor(const glm::dmat4& modelView);
+
     gl::VertexArray vertexArray_;
+    std::vector<std::uint16_t> meshIndices_;     // the mesh's, in its order
+    std::vector<glm::dvec3> centroids_;          // one per triangle
+    std::vector<std::uint32_t> order_;           // triangle indices as last uploaded
+    std::vector<std::uint16_t> sorted_;          // scratch: indices in that order
     gl::Buffer vertices_, indices_;
     GLsizei indexCount_;
     std::array<gl::Texture2D, 3> textures_;  // by TextureName

@@ -145,7 +145,7 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     program.use(frame);
     RenderedFrame out;
     if (frame.model < 0) {
-        scene_.draw(frame.texture, frame.filter);
+        scene_.draw(frame.texture, frame.filter, frame.camera.modelView);
         out.draw.triangles = out.draw.fullTriangles = scene_.triangleCount();
         out.draw.primitivesDrawn = 1;
         out.draw.levels = {1};
