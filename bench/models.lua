@@ -1,6 +1,7 @@
 -- wrk script for bench/models.sh: POST /render of one model with a different view on every request.
 -- GLSERVE_MODEL names it (a name of GET /models), GLSERVE_SIZE the frame side (default 512);
--- Phong, no MSAA, the model's own textures, framed by its bounding sphere (no view.distance).
+-- Phong, no MSAA, the model's own textures, framed by its bounding sphere (no view.distance),
+-- full detail ("lod": {"level": 0}; bench/lod_load.sh measures the automatic levels).
 local size = tonumber(os.getenv("GLSERVE_SIZE") or "512")
 local model = os.getenv("GLSERVE_MODEL") or "house"
 local threads = {}
@@ -18,7 +19,7 @@ end
 function request()
   counter = counter + 1
   local body = string.format(
-    '{"model":"%s","width":%d,"height":%d,"view":{"yaw":%.1f,"pitch":%.1f},"msaa":0,"shading":"phong"}',
+    '{"model":"%s","width":%d,"height":%d,"view":{"yaw":%.1f,"pitch":%.1f},"msaa":0,"shading":"phong","lod":{"level":0}}',
     model, size, size, (counter * 7.3) % 360, ((counter * 13.1) % 120) - 60)
   return wrk.format("POST", "/render", {["Content-Type"] = "application/json"}, body)
 end

@@ -91,6 +91,7 @@ int run(int argc, char** argv) {
                 f.camera = cameraMatrices(viewAt(std::max(i, 0), entry.bounds, !entry.model), entry.bounds, 1.0);
                 f.model = index;
                 f.msaaSamples = 0;  // bench/models.lua's setting
+                f.lod.level = 0;    // full detail: this bench is about the cost of triangles (bench/lod: the levels)
                 RenderedFrame frame = renderer.render(f, std::move(reuse));
                 if (i >= 0) ms.push_back(frame.drawMs + frame.resolveMs + frame.readbackMs);
                 reuse = std::move(frame.image);

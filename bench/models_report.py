@@ -38,10 +38,12 @@ def main():
            f"Made by `{command.strip()}` in one run on {cpu} ({cores} cores, shared with other builds and benchmarks: "
            f"compare within this run), {renderer}.", "",
            "- *render ms*: in process (`build/release/bench/glserve-models`, `LP_NUM_THREADS=0` as the server "
-           "runs), draw + readback, Phong, no MSAA, the model's own textures, framed by its bounding sphere; "
+           "runs), draw + readback, Phong, no MSAA, full detail (`lod.level` 0: every triangle; back faces of closed "
+           "surfaces culled), the model's own textures, framed by its bounding sphere; "
            "median of 15 warm renders over the views wrk asks for.",
            "- *glserve frames/s*: `glserve serve --models FILE...` with its defaults, wrk with 8 connections "
-           "posting `bench/models.lua` (a different view each request, `msaa: 0`, PNG).",
+           "posting `bench/models.lua` (a different view each request, `msaa: 0`, full detail, PNG); the automatic "
+           "level of detail: bench/results/lod_load.md.",
            "- *peer*: headless Chromium (SwiftShader WebGL) with three.js 0.170.0 (`bench/peer/model_page.html`: "
            "GLTFLoader, OBJLoader + MTLLoader, MeshPhongMaterial by glserve's material rule, the same framing, "
            "light and background, no anti-aliasing), one frame at a time through playwright-core: "
