@@ -78,6 +78,10 @@ GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
 }
 
 void GpuScene::orderFor(const glm::dmat4& modelView) {
+    // Sorting is per frame on the CPU: worth it for the house's 14 triangles,
+    // not for a --mesh of a hundred thousand (its own order is kept).
+    constexpr std::size_t kMostTrianglesSorted = 4096;
+    if (centroids_.size() > kMostTrianglesSorted) return;
     std::vector<std::uint32_t> order = nearestFirst(centroids_, modelView);
     if (order == order_) return;
     order_ = std::move(order);
