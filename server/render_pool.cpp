@@ -119,14 +119,19 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
 // unless its renderer is not worker 0's: every worker must give the same bytes.
 std::unique_ptr<Renderer> RenderPool::makeRenderer(int index) {
     if (index % 2 == 1 && sibling_ && siblingMatches_) {
-        auto renderer = std::make_unique<Renderer>(sibling_, mesh_, models_);
-        if (renderer->context().glRenderer() == glRenderer_) {
-            logInfo("worker " + std::to_string(index) + ": " + sibling_->description() +
-                    ", a rasterizer of its own beside " + display_->description());
-            return renderer;
+        try {
+            auto renderer = std::make_unique<Renderer>(sibling_, mesh_, models_);
+            if (renderer->context().glRenderer() == glRenderer_) {
+                logInfo("worker " + std::to_string(index) + ": " + sibling_->description() +
+                        ", a rasterizer of its own beside " + display_->description());
+                return renderer;
+            }
+            logWarning("worker " + std::to_string(index) + ": " + sibling_->description() + " is " +
+                       renderer->context().glRenderer() + ", not " + glRenderer_ + "; it shares " + display_->description());
+        } catch (const std::exception& e) {
+            logWarning("worker " + std::to_string(index) + ": " + sibling_->description() + " failed (" + e.what() +
+                       "); it shares " + display_->description());
         }
-        logWarning("worker " + std::to_string(index) + ": " + sibling_->description() + " is " +
-                   renderer->context().glRenderer() + ", not " + glRenderer_ + "; it shares " + display_->description());
         siblingMatches_ = false;
     }
     return std::make_unique<Renderer>(display_, mesh_, models_);
