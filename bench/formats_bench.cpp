@@ -72,7 +72,7 @@ constexpr const char* kBunny = "/usr/share/glmark2/models/bunny.obj";  // Debian
 FrameSpec bunnyFrame(const Model& bunny, int size) {
     View view;
     view.orientation = fromYawPitchRoll({20, 10, 0});
-    view.distance = bunny.bounds.radius() / std::sin(view.fovDegrees * M_PI / 360.0);
+    view.distance = framingDistance(bunny.bounds, view.fovDegrees);
     FrameSpec f;
     f.width = f.height = size;
     f.msaaSamples = 4;
