@@ -84,7 +84,10 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    throw std::runtime_error("glserve did not answer /healthz within 30 s:\n" + log());
+    // The destructor does not run for a constructor that throws: stop the server here, or it outlives the test.
+    const std::string startLog = log();
+    terminate();
+    throw std::runtime_error("glserve did not answer /healthz within 30 s:\n" + startLog);
 }
 
 ServerProcess::~ServerProcess() {
