@@ -80,6 +80,9 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
         if (port_ != 0) {
             httplib::Client probe = client();
             probe.set_connection_timeout(0, 200000);
+            // A probe that gets no answer tries again on a new connection
+            // (NOTES.md, "Service": a first request can stall; open defect).
+            probe.set_read_timeout(2, 0);
             if (auto res = probe.Get("/healthz"); res && res->status == 200) return;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
