@@ -66,6 +66,10 @@ int portFromLog(const std::string& log) {
 ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::string> environment) {
     // Port 0: the server binds a free port itself, so no other process can take it in between.
     logPath_ = nextLogPath();
+    // Emptied here, before the child opens it: a log of the same name left by
+    // an earlier run (test pids are reused) would otherwise be read first, and
+    // its dead server's port probed for 30 s.
+    std::ofstream(logPath_, std::ios::trunc);
     std::vector<std::string> args = {"serve", "--port", "0"};
     args.insert(args.end(), flags.begin(), flags.end());
     pid_ = spawnGlserve(args, environment, logPath_);
