@@ -85,7 +85,7 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
             httplib::Client probe = client();
             probe.set_connection_timeout(0, 200000);
             // A probe that gets no answer tries again on a new connection
-            // (NOTES.md, "Service": a first request can stall; open defect).
+            // rather than spending the whole start-up deadline on one.
             probe.set_read_timeout(2, 0);
             if (auto res = probe.Get("/healthz"); res && res->status == 200) return;
         }
