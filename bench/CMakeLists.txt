@@ -19,3 +19,6 @@ target_link_libraries(glserve-models PRIVATE renderer codec)
 
 add_executable(glserve-lod lod_bench.cpp)
 target_link_libraries(glserve-lod PRIVATE renderer codec)
+
+add_executable(glserve-collision collision_bench.cpp)
+target_link_libraries(glserve-collision PRIVATE server codec)

@@ -1,5 +1,6 @@
 # model: CPU scene data, no GL and no image codecs: Image, the mesh and its loader,
-# the glTF and OBJ models and their loaders, textures and their mip chains, the camera, FrameSpec.
+# the glTF and OBJ models and their loaders, textures and their mip chains, the camera and its
+# collision with a model's surface, FrameSpec.
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve::assets
   assets/house.json)
 
@@ -16,8 +17,10 @@ add_library(model
   model_files.cpp
   obj_loader.cpp
   shape_gen.cpp
+  surface_bvh.cpp
   texture_gen.cpp
   tinygltf_impl.cpp
+  view_collision.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h")
 target_include_directories(model
   PUBLIC "${PROJECT_SOURCE_DIR}"

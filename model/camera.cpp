@@ -109,9 +109,9 @@ View applyPan(View view, double dxPixels, double dyPixels, int heightPixels) {
     return view;
 }
 
-View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixels) {
-    const DistanceRange range = distanceRange(bounds);
-    view.distance = std::clamp(view.distance, range.min, range.max);
+View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixels, const std::optional<DistanceRange>& range) {
+    const DistanceRange distances = range.value_or(distanceRange(bounds));
+    view.distance = std::clamp(view.distance, distances.min, distances.max);
     const double limit = maxOffset(view, widthPixels, heightPixels, bounds.radius());
     view.offset = glm::clamp(view.offset, glm::dvec2(-limit), glm::dvec2(limit));
     view.orientation = normalized(view.orientation);
@@ -122,7 +122,11 @@ double framingDistance(const Bounds& bounds, double fovDegrees) {
     return bounds.radius() / std::sin(fovDegrees * std::numbers::pi / 360.0);  // the expression the server had: same bits
 }
 
-CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double aspect) {
+glm::dvec3 eyePosition(const View& view, const Bounds& bounds) {
+    return bounds.center() - glm::transpose(rotationMatrix(view.orientation)) * glm::dvec3(view.offset, -view.distance);
+}
+
+CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double aspect, std::optional<double> surfaceDistance) {
     CameraMatrices out;
     const glm::dmat3 r = rotationMatrix(view.orientation);
     const glm::dvec3 t = glm::dvec3(view.offset, -view.distance) - r * bounds.center();
@@ -133,7 +137,17 @@ CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double asp
     // The model lies within [distance - radius, distance + radius] along -Z;
     // fit the depth range to that so 24-bit depth keeps its precision at any zoom.
     const double radius = std::max(bounds.radius(), 1e-9);
-    out.nearPlane = std::max(view.distance - radius * 1.01, view.distance * 1e-3);
+    const double sphereNear = view.distance - radius * 1.01;
+    if (surfaceDistance) {
+        // Every point of the surface is at least surfaceDistance from the eye,
+        // so a point in the frustum is at least that times the cosine of the
+        // frustum's corner ray deep.
+        const double tanHalf = std::tan(view.fovDegrees * kDegToRad * 0.5);
+        const double cosCorner = 1.0 / std::sqrt(1.0 + tanHalf * tanHalf * (1.0 + aspect * aspect));
+        out.nearPlane = std::max({sphereNear, *surfaceDistance * cosCorner * 0.99, radius * 1e-7});
+    } else {
+        out.nearPlane = std::max(sphereNear, view.distance * 1e-3);
+    }
     out.farPlane = view.distance + radius * 1.01;
     const double f = 1.0 / std::tan(view.fovDegrees * kDegToRad * 0.5);
     const double n = out.nearPlane, fa = out.farPlane;

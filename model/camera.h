@@ -1,6 +1,8 @@
 // The camera: a unit quaternion in double, the paper's drag/zoom mapping, pan, and the matrices.
 #pragma once
 
+#include <optional>
+
 #include <glm/glm.hpp>
 
 #include "mesh.h"
@@ -51,8 +53,13 @@ View applyZoom(View view, double step, const DistanceRange& range);
 // A drag in pixels that moves the model with the pointer at its distance;
 // the offset is clamped so the model center stays within reach of the frame.
 View applyPan(View view, double dxPixels, double dyPixels, int heightPixels);
-// Clamps distance and offset into their ranges (used for any view a client sends).
-View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixels);
+// Clamps distance and offset into their ranges (used for any view a client
+// sends); the distance into `range` when given, else distanceRange(bounds).
+View clampView(View view, const Bounds& bounds, int widthPixels, int heightPixels,
+               const std::optional<DistanceRange>& range = std::nullopt);
+
+// Where the eye is in model space: center - R^T * (offset, -distance).
+glm::dvec3 eyePosition(const View& view, const Bounds& bounds);
 
 // The distance at which a sphere of the bounds' radius just fills the vertical
 // field of view: a model's default view.distance (the house keeps the paper's 8).
@@ -69,7 +76,11 @@ struct CameraMatrices {
 };
 
 // p_eye = translate(offset, -distance) * rotate(orientation) * (p - center);
-// near and far are fitted to the bounding sphere at this distance.
-CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double aspect);
+// near and far are fitted to the bounding sphere at this distance. Given the
+// eye's distance to the model's surface (SurfaceBvh::distance), the near plane
+// also follows the surface, as close as nothing in the frustum is cut, so
+// depth keeps its precision with the eye next to a face.
+CameraMatrices cameraMatrices(const View& view, const Bounds& bounds, double aspect,
+                              std::optional<double> surfaceDistance = std::nullopt);
 
 }  // namespace glserve

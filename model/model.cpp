@@ -235,6 +235,7 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
                       ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options)
                       : parseGltf(bytes, folder, path, options);
     for (Primitive& p : model.primitives) p.closed = isClosedSurface(p.positions, p.indices);
+    model.surface = SurfaceBvh::build(model);
     if (options.buildLod) {
         model.lodBuild = buildLodChains(model, options.lod);
         if (model.lodBuild.budgetExhausted)

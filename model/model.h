@@ -14,6 +14,7 @@
 #include "image.h"
 #include "lod.h"
 #include "mesh.h"  // Bounds
+#include "surface_bvh.h"
 
 namespace glserve {
 
@@ -71,6 +72,7 @@ struct Model {
     Bounds bounds;                        // of all positions
     std::vector<std::string> warnings;    // what was repaired or ignored, each said once, for the log
     LodBuildStats lodBuild;               // what buildLodChains did and how long it took, for the log
+    SurfaceBvh surface;                   // level 0's triangles, for the camera's collision (empty: the bounding sphere stops the eye)
     // 64-bit FNV-1a over everything that decides the pixels (geometry,
     // materials, texture texels) in a fixed order: the ETag's model part.
     std::uint64_t contentHash = 0;
@@ -113,8 +115,8 @@ struct ModelLoadOptions {
 };
 
 // Loads a .gltf, .glb or .obj file (by its extension) and every file it
-// names, all confined to the file's folder, then builds its LOD chains
-// (options.buildLod). Throws ModelError.
+// names, all confined to the file's folder, then builds its surface BVH
+// (Model::surface) and its LOD chains (options.buildLod). Throws ModelError.
 //
 // Materials onto Phong (the one rule, for the renderer and the reference alike):
 // - glTF metallic-roughness, with r = roughnessFactor and m = metallicFactor

@@ -386,6 +386,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     int model = -1;  // the house
     const Bounds* bounds = &mesh_.bounds;
     std::uint64_t modelHash = mesh_.contentHash;
+    const SurfaceBvh* surface = nullptr;  // the house's bounding sphere stops the eye
     if (parsed.model != "house") {
         const auto found = catalog_.find(parsed.model);
         if (!found)
@@ -394,8 +395,9 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
         const Model& m = catalog_.entries()[static_cast<std::size_t>(model)]->model;
         bounds = &m.bounds;
         modelHash = m.contentHash;
+        surface = &m.surface;
     }
-    const View view = resultingView(parsed, *bounds, model < 0);
+    const View view = resultingView(parsed, *bounds, model < 0, surface);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
     const std::string etag = frameETag(parsed, view, rendererIdentity_, modelHash);
@@ -416,7 +418,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
                              " allowed; this one is estimated at " + std::to_string(int(estimatedEncodeMs(parsed))) +
                              " ms: a lower png level, no \"all\" filter or fewer pixels is cheaper); retry shortly");
     }
-    auto future = pool_.submit(frameSpecFor(parsed, view, *bounds, model), start + std::chrono::milliseconds(options_.deadlineMs));
+    auto future = pool_.submit(frameSpecFor(parsed, view, *bounds, model, surface), start + std::chrono::milliseconds(options_.deadlineMs));
     if (!future) {
         response.set_header("Retry-After", "1");
         return sendError(response, 503, "render queue full (" + std::to_string(pool_.capacity()) + " waiting); retry shortly");

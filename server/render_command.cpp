@@ -74,8 +74,9 @@ int runRenderCommand(const RenderCommand& command) {
     logInfo("GL_RENDERER " + renderer.context().glRenderer() + ", GL_VERSION " + renderer.context().glVersion());
 
     const Bounds& bounds = model ? model->bounds : mesh.bounds;
-    const View view = resultingView(request, bounds, !model);
-    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, bounds, model ? 0 : -1));
+    const SurfaceBvh* surface = model ? &model->surface : nullptr;
+    const View view = resultingView(request, bounds, !model, surface);
+    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, bounds, model ? 0 : -1, surface));
     const EncodedFrame encoded = encodeFrame(frame.image, request);
     writeAll(command.outPath, encoded.bytes);
     std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << encoded.contentType

@@ -2,23 +2,39 @@
 
 #include <cmath>
 
+#include "model/view_collision.h"
+
 namespace glserve {
 
-View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse) {
+View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse, const SurfaceBvh* surface) {
     View start = request.view;
     if (!isHouse && !request.distanceGiven) start.distance = framingDistance(bounds, start.fovDegrees);
-    View view = clampView(start, bounds, request.width, request.height);
-    view = applyDrag(view, request.change.rotateDx, request.change.rotateDy);
-    view = applyPan(view, request.change.panDx, request.change.panDy, request.height);
-    view = applyZoom(view, request.change.zoom, distanceRange(bounds));
-    return clampView(view, bounds, request.width, request.height);
+    if (!surface || surface->empty()) {
+        View view = clampView(start, bounds, request.width, request.height);
+        view = applyDrag(view, request.change.rotateDx, request.change.rotateDy);
+        view = applyPan(view, request.change.panDx, request.change.panDy, request.height);
+        view = applyZoom(view, request.change.zoom, distanceRange(bounds));
+        return clampView(view, bounds, request.width, request.height);
+    }
+    // Settled after every step, so each one starts from a view the eye can
+    // reach from outside; the turn may swing the eye behind a surface, the
+    // settle then pulls it back along its axis.
+    const DistanceRange range = collidingDistanceRange(bounds);
+    View view = settleView(clampView(start, bounds, request.width, request.height, range), bounds, *surface);
+    view = settleView(applyDrag(view, request.change.rotateDx, request.change.rotateDy), bounds, *surface);
+    view = panWithCollision(view, request.change.panDx, request.change.panDy, request.height, bounds, *surface);
+    view = applyZoom(view, request.change.zoom, range);
+    return settleView(clampView(view, bounds, request.width, request.height, range), bounds, *surface);
 }
 
-FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model) {
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model,
+                       const SurfaceBvh* surface) {
     FrameSpec frame;
     frame.width = request.width;
     frame.height = request.height;
-    frame.camera = cameraMatrices(view, bounds, static_cast<double>(request.width) / request.height);
+    std::optional<double> surfaceDistance;
+    if (surface && !surface->empty()) surfaceDistance = surface->distance(eyePosition(view, bounds));
+    frame.camera = cameraMatrices(view, bounds, static_cast<double>(request.width) / request.height, surfaceDistance);
     frame.light = request.light;
     frame.material = request.material;
     frame.texture = request.textureFromModel ? TextureName::Brick : request.texture;  // the house's own is brick

@@ -8,6 +8,7 @@
 #include "model/camera.h"
 #include "model/frame_spec.h"
 #include "model/mesh.h"
+#include "model/surface_bvh.h"
 #include "codec/jpeg_codec.h"
 #include "codec/png_codec.h"
 
@@ -59,10 +60,16 @@ struct RequestError : std::invalid_argument {
 
 // The view after the request's deltas, clamped to the model: what X-View
 // returns. `isHouse` false: without a view.distance, the model is framed.
-View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse = true);
+// With a `surface` (a model's), the eye may come inside the bounding sphere
+// but stops at the surface's near distance (model/view_collision.h); the
+// house, without one, keeps the bounding sphere.
+View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse = true,
+                   const SurfaceBvh* surface = nullptr);
 
 // The frame to draw for `request` once its view has been resolved; `model`
-// is the catalog index (FrameSpec::model), -1 the house.
-FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model = -1);
+// is the catalog index (FrameSpec::model), -1 the house. With a `surface`,
+// the near plane follows the eye's distance to it.
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model = -1,
+                       const SurfaceBvh* surface = nullptr);
 
 }  // namespace glserve

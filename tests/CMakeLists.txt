@@ -25,6 +25,7 @@ glserve_test(unit_tests
   unit/antialiasing_test.cpp
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/collision_test.cpp
   unit/draw_order_test.cpp
   unit/encode_gate_test.cpp
   unit/fast_png_test.cpp
@@ -47,6 +48,7 @@ target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
   gl/antialiasing_gl_test.cpp
+  gl/collision_gl_test.cpp
   gl/context_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/lod_gl_test.cpp

@@ -389,11 +389,18 @@
 
   frame.addEventListener("wheel", (e) => {
     e.preventDefault();
-    input("zoom", Math.sign(e.deltaY) * 0.1);
+    input("zoom", zoomStep(Math.sign(e.deltaY)));
   }, { passive: false });
 
+  // The paper's 0.1 on the house (seen from 8); a model steps by the same share
+  // of its distance, so that one step means as much on the bunny as on an
+  // engine 800 units across. The server stops the eye at the model's surface.
+  function zoomStep(direction) {
+    return direction * ($("model").value === "house" ? 0.1 : currentDistance() * 0.1 / 8);
+  }
+
   // PgUp/PgDn zoom by the paper's 0.1 steps; arrows pan by 10 pixels; Home resets.
-  const KEYS = { PageUp: ["zoom", -0.1, 0], PageDown: ["zoom", 0.1, 0], ArrowLeft: ["pan", -10, 0],
+  const KEYS = { PageUp: ["zoom", -1, 0], PageDown: ["zoom", 1, 0], ArrowLeft: ["pan", -10, 0],
                  ArrowRight: ["pan", 10, 0], ArrowUp: ["pan", 0, -10], ArrowDown: ["pan", 0, 10] };
   document.addEventListener("keydown", (e) => {
     const t = e.target;
@@ -402,7 +409,8 @@
     const step = KEYS[e.key];
     if (!step) return;
     e.preventDefault();  // no page scroll
-    input(...step);
+    if (step[0] === "zoom") input("zoom", zoomStep(step[1]));
+    else input(...step);
   });
 
   controls.addEventListener("input", (e) => {

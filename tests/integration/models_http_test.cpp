@@ -83,6 +83,29 @@ TEST_F(HttpModelsTest, RendersAModelFramedAndReproducesItFromXView) {
     EXPECT_GT(image.at(64, 64)[0], 60) << "the bunny's lit middle";
 }
 
+// Collision over HTTP: a zoom far past the model stops the eye at the bunny's
+// surface (inside its bounding sphere, radius about 1.64), the frame there is
+// the bunny close up, not its inside, and asking for more stays put.
+TEST_F(HttpModelsTest, AZoomStopsAtTheModelsSurface) {
+    auto r = post({{"model", "bunny"}, {"width", 128}, {"height", 128}, {"zoom", -1e6}});
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json view = json::parse(r->get_header_value("X-View"));
+    const double distance = view.at("distance").get<double>();
+    EXPECT_GT(distance, 0.1);
+    EXPECT_LT(distance, 1.5);
+    const Image image = decodePng(r->body);
+    EXPECT_GT(image.at(64, 64)[0], 60) << "the bunny's surface fills the middle";
+    auto more = post({{"model", "bunny"}, {"width", 128}, {"height", 128}, {"view", view}, {"zoom", -0.1}});
+    ASSERT_TRUE(more);
+    ASSERT_EQ(more->status, 200) << more->body;
+    EXPECT_NEAR(json::parse(more->get_header_value("X-View")).at("distance").get<double>(), distance, 1e-3 * 1.64);
+    // The house keeps its bounding sphere: it stops further out than its own radius.
+    auto house = post({{"width", 64}, {"height", 64}, {"zoom", -1e6}});
+    ASSERT_TRUE(house);
+    EXPECT_GT(json::parse(house->get_header_value("X-View")).at("distance").get<double>(), 2.0);
+}
+
 TEST_F(HttpModelsTest, TheModelAndItsChoicesAreInTheETag) {
     auto tag = [](const json& body) {
         auto r = post(body);

@@ -1,0 +1,61 @@
+// A model's surface as a bounding volume hierarchy over its full-detail triangles: how far a point is from it, and how far a point may move before it comes too close.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace glserve {
+
+struct Model;
+
+// The closest point of triangle (a, b, c) to p, in double. A degenerate
+// triangle (a segment or a point) gives the closest point of its edges.
+glm::dvec3 closestPointOnTriangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+
+class SurfaceBvh {
+public:
+    using Triangle = std::array<glm::vec3, 3>;
+
+    SurfaceBvh() = default;  // no surface: every distance is +infinity, every sweep completes
+
+    // Over every primitive's level-0 triangles (model space), a median split
+    // on the longest axis down to a few triangles a leaf. Deterministic.
+    static SurfaceBvh build(const Model& model);
+    static SurfaceBvh build(std::vector<Triangle> triangles);
+
+    bool empty() const { return triangles_.empty(); }
+    std::size_t triangleCount() const { return triangles_.size(); }
+    std::size_t nodeCount() const { return nodes_.size(); }
+    double buildMilliseconds() const { return buildMs_; }
+
+    // The distance from p to the nearest triangle (exact, in double), +infinity when empty.
+    double distance(const glm::dvec3& p) const;
+
+    // How far along the segment from `from` to `to` a point can go while it
+    // keeps at least `clearance` from every triangle: the largest t in [0, 1]
+    // found by conservative advancement (each step no longer than the free
+    // distance around the point, so no step can pass through a triangle). 1 when
+    // the whole segment is clear; 0 when `from` itself is too close.
+    double sweep(const glm::dvec3& from, const glm::dvec3& to, double clearance) const;
+
+private:
+    struct Node {
+        glm::vec3 min{0.0f}, max{0.0f};
+        std::uint32_t first = 0;  // leaf: its first triangle; inner: its right child (the left one is the next node)
+        std::uint32_t count = 0;  // triangles in a leaf, 0 for an inner node
+    };
+
+    std::uint32_t buildNode(const std::vector<glm::vec3>& centroids, std::vector<std::uint32_t>& order, std::uint32_t first,
+                            std::uint32_t count);
+
+    std::vector<Triangle> triangles_;  // reordered so that each leaf's are contiguous
+    std::vector<Node> nodes_;          // nodes_[0] is the root
+    double buildMs_ = 0.0;
+};
+
+}  // namespace glserve
