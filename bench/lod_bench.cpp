@@ -201,6 +201,12 @@ int run(int argc, char** argv) {
         sphereBuildMs.push_back(buildLodChains(models.back()).milliseconds);
         names.push_back("sphere " + std::to_string(models.back().triangleCount()));
     }
+    // The engine with clusters (LodOptions::clusters, off by default), for the culling section.
+    ModelLoadOptions withClusters = load;
+    withClusters.lod.clusters = true;
+    models.push_back(loadModel(kEngine, withClusters));
+    names.push_back("engine-clusters");
+    const int engineWithClusters = int(models.size()) - 1;
     std::vector<const Model*> pointers;
     for (const Model& m : models) pointers.push_back(&m);
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), pointers);
@@ -327,33 +333,45 @@ int run(int argc, char** argv) {
         off.lod.backFaceCull = false;
         FrameSpec frustumOnly = f;
         frustumOnly.lod.backFaceCull = false;
+        FrameSpec clustered = f;  // the same engine loaded with clusters
+        clustered.model = engineWithClusters;
         FrameSpec autoLod = f;
         autoLod.lod.level = -1;
-        std::vector<double> a, b, c, d;
-        RenderedFrame fa = renderer.render(f), fb = renderer.render(off), fc = renderer.render(frustumOnly),
-                      fd = renderer.render(autoLod);
-        for (int round = 0; round < 3; ++round) {
-            a.push_back(timed(renderer, f, o.reps).ms);
-            b.push_back(timed(renderer, off, o.reps).ms);
-            c.push_back(timed(renderer, frustumOnly, o.reps).ms);
-            d.push_back(timed(renderer, autoLod, o.reps).ms);
-        }
+        struct Variant {
+            const char* name;
+            const FrameSpec* frame;
+            RenderedFrame first;
+            std::vector<double> ms;
+        };
+        std::vector<Variant> variants = {{"none", &off, {}, {}},
+                                         {"frustum", &frustumOnly, {}, {}},
+                                         {"frustum + back faces (the default)", &f, {}, {}},
+                                         {"frustum + back faces, and clusters by sphere and cone", &clustered, {}, {}},
+                                         {"the default + automatic LOD", &autoLod, {}, {}}};
+        for (Variant& v : variants) v.first = renderer.render(*v.frame);
+        for (int round = 0; round < 3; ++round)
+            for (Variant& v : variants) v.ms.push_back(timed(renderer, *v.frame, o.reps).ms);
+        const RenderedFrame& fa = variants[2].first;
         const double inView = fa.draw.primitivesDrawn, all = double(models[1].primitives.size());
         md << "## Culling: a close-up of the engine\n\n"
            << "A fifth of the framing distance, offset by (0.6, 0.25) radius: " << fa.draw.primitivesDrawn << " of " << all
-           << " primitives in view (" << fmt("%.0f%%", 100 * inView / all) << "), full detail; medians of 3 alternated rounds.\n\n"
-           << "| culling | primitives drawn | triangles | ms |\n|---|---|---|---|\n"
-           << "| none | " << fb.draw.primitivesDrawn << " | " << fb.draw.triangles << " | " << fmt("%.2f", median(b)) << " |\n"
-           << "| frustum | " << fc.draw.primitivesDrawn << " | " << fc.draw.triangles << " | " << fmt("%.2f", median(c)) << " |\n"
-           << "| frustum + back faces | " << fa.draw.primitivesDrawn << " | " << fa.draw.triangles << " | "
-           << fmt("%.2f", median(a)) << " |\n"
-           << "| frustum + back faces + automatic LOD | " << fd.draw.primitivesDrawn << " | " << fd.draw.triangles << " | "
-           << fmt("%.2f", median(d)) << " |\n\n"
-           << "Culling against none: **" << fmt("%.1f", median(b) / median(a)) << "x faster**. Frames equal: frustum "
-           << (fc.image == fb.image ? "yes" : "no") << ", frustum + back faces " << (fa.image == fb.image ? "yes" : "no");
-        if (fa.image != fb.image) {
-            const ImageDiff e = diffImages(fa.image, fb.image);
-            md << " (" << fmt("%.2f%%", e.over2 * 100) << " of pixels over 2/255: faces of parts that are not closed)";
+           << " primitives in view (" << fmt("%.0f%%", 100 * inView / all) << "), full detail; "
+           << "with clusters (LodOptions::clusters, off by default), primitives of 2,048 triangles or more are split into "
+              "clusters of up to 512 (model/clusters.h), each culled by its bounding sphere and, where back faces are culled, "
+              "its normal cone; medians of 3 alternated rounds.\n\n"
+           << "| culling | primitives drawn | clusters culled | triangles | ms |\n|---|---|---|---|---|\n";
+        for (const Variant& v : variants)
+            md << "| " << v.name << " | " << v.first.draw.primitivesDrawn << " | " << v.first.draw.clustersCulled << " | "
+               << v.first.draw.triangles << " | " << fmt("%.2f", median(v.ms)) << " |\n";
+        const double none = median(variants[0].ms);
+        md << "\nCulling against none: **" << fmt("%.1f", none / median(variants[2].ms)) << "x faster** (with clusters "
+           << fmt("%.1f", none / median(variants[3].ms)) << "x). Frames equal to none: frustum "
+           << (variants[1].first.image == variants[0].first.image ? "yes" : "no") << ", the default "
+           << (fa.image == variants[0].first.image ? "yes" : "no") << ", with and without clusters "
+           << (fa.image == variants[3].first.image ? "yes" : "no");
+        if (fa.image != variants[0].first.image) {
+            const ImageDiff e = diffImages(fa.image, variants[0].first.image);
+            md << " (against none: " << fmt("%.2f%%", e.over2 * 100) << " of pixels over 2/255: faces of parts that are not closed)";
         }
         md << ".\n\n";
     }

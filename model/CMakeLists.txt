@@ -6,6 +6,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve:
 
 add_library(model
   camera.cpp
+  clusters.cpp
   draw_order.cpp
   frame_spec.cpp
   gltf_loader.cpp

@@ -159,6 +159,11 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
     std::uint64_t hash = model.contentHash;
     for (Primitive& p : model.primitives) {
         buildChain(p, options, deadline, stats.budgetExhausted);
+        // After the chain, which is simplified from the file's order: the
+        // clusters reorder level 0 alone.
+        if (options.clusters) buildClusters(p);
+        stats.clusters += p.clusters.size();
+        hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
         stats.levels += p.lods.size();
         if (!p.lods.empty()) ++stats.primitivesWithLevels;
         const std::uint64_t levels = p.lods.size();

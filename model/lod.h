@@ -28,12 +28,19 @@ struct LodOptions {
     // sample. A coarse level's interpolated normals then follow the full
     // surface's mean shading, not its noise (bench/lod measures both).
     bool prefilterNormals = true;
+    // Split each large primitive's level 0 into clusters the renderer culls
+    // one by one against the frustum and by their normal cones (model/clusters.h).
+    // Off: on llvmpipe the cluster order made the engine's close-up slower
+    // (6.3 against 5.8 ms with the same triangles) and culling a quarter of
+    // the triangles won nothing back (bench/results/lod.md, "Culling").
+    bool clusters = false;
 };
 
 struct LodBuildStats {
     double milliseconds = 0.0;
     std::size_t levels = 0;           // coarser levels built, over all primitives
     std::size_t primitivesWithLevels = 0;
+    std::size_t clusters = 0;         // over all primitives (LodOptions::clusters)
     bool budgetExhausted = false;     // some primitives got fewer levels than they could have
 };
 
@@ -42,7 +49,9 @@ struct LodBuildStats {
 // error in model units (meshopt's relative result_error times
 // meshopt_simplifyScale), made non-decreasing along the chain. Replaces
 // lods already there, then folds the chains into model.contentHash, so
-// that the ETag changes if the simplifier does. Deterministic.
+// that the ETag changes if the simplifier does. Then, with options.clusters,
+// splits each large primitive's level 0 into clusters (buildClusters), its
+// reordered indices folded into the hash too. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 
 // Whether the triangles form closed surfaces, consistently wound: every

@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "clusters.h"
 #include "image.h"
 #include "lod.h"
 #include "mesh.h"  // Bounds
@@ -39,6 +40,7 @@ struct Primitive {
     std::vector<std::uint32_t> indices;  // triangles, three per face, each < positions.size()
     std::uint32_t material = 0;          // index into Model::materials
     std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
+    std::vector<Cluster> clusters;       // runs of `indices` (level 0) in cluster order (buildClusters, by buildLodChains); empty: none
     // Watertight and consistently wound (isClosedSurface, set by loadModel): from
     // outside no back face can show, so culling them changes no pixel.
     bool closed = false;

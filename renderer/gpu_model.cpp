@@ -30,6 +30,7 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.sphere = boundingSphere(p.positions);
         gp.hasTexCoords = !p.texCoords.empty();
         gp.closed = p.closed;
+        gp.clusters = p.clusters;
         std::vector<std::uint32_t> indices = p.indices;
         gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt});
         gp.errors.push_back(0.0);
@@ -100,27 +101,47 @@ std::array<glm::dvec4, 6> frustumPlanes(const CameraMatrices& camera) {
     return planes;
 }
 
-bool outside(const std::array<glm::dvec4, 6>& planes, const BoundingSphere& sphere) {
-    const glm::dvec3 c(sphere.center);
+bool outside(const std::array<glm::dvec4, 6>& planes, const glm::vec3& center, float radius) {
+    const glm::dvec3 c(center);
     for (const glm::dvec4& p : planes)
-        if (glm::dot(glm::dvec3(p), c) + p.w < -double(sphere.radius)) return true;
+        if (glm::dot(glm::dvec3(p), c) + p.w < -double(radius)) return true;
     return false;
 }
 
+void drawRange(std::size_t offsetBytes, std::size_t firstIndex, std::size_t count) {
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(offsetBytes + firstIndex * sizeof(std::uint32_t)));
+}
+
 }  // namespace
+
+std::vector<const GpuModel::GpuPrimitive*> GpuModel::nearestFirst(const glm::dvec3& eye) const {
+    std::vector<std::pair<double, const GpuPrimitive*>> keyed;
+    keyed.reserve(primitives_.size());
+    for (const GpuPrimitive& p : primitives_)
+        keyed.push_back({glm::length(glm::dvec3(p.sphere.center) - eye) - double(p.sphere.radius), &p});
+    // Stable: equal keys keep the file's order, so a frame's bytes never depend on the sort.
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<const GpuPrimitive*> order;
+    order.reserve(keyed.size());
+    for (const auto& [key, p] : keyed) order.push_back(p);
+    return order;
+}
 
 DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
+    const glm::dvec3 eye(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0));  // model space
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, scene.sampler(frame.filter));
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     bool culling = false;
-    for (const GpuPrimitive& p : primitives_) {
+    for (const GpuPrimitive* primitive : nearestFirst(eye)) {
+        const GpuPrimitive& p = *primitive;
         stats.fullTriangles += static_cast<std::size_t>(p.levels[0].indexCount) / 3;
-        if (frame.lod.frustumCull && outside(planes, p.sphere)) {
+        if (frame.lod.frustumCull && outside(planes, p.sphere.center, p.sphere.radius)) {
             ++stats.primitivesCulled;
             continue;
         }
@@ -132,7 +153,6 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;
-        stats.triangles += static_cast<std::size_t>(p.levels[level].indexCount) / 3;
         stats.maxProjectedError =
             std::max(stats.maxProjectedError, projectedErrorPixels(p.errors[level], distance, p.sphere.radius, lodView));
 
@@ -153,8 +173,32 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         }
         glBindTexture(GL_TEXTURE_2D, texture);
         glBindVertexArray(p.levels[level].vertexArray ? p.levels[level].vertexArray->id() : p.vertexArray.id());
-        glDrawElements(GL_TRIANGLES, p.levels[level].indexCount, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(p.levels[level].offsetBytes));
+        if (level != 0 || p.clusters.empty() || (!frame.lod.frustumCull && !cull)) {
+            drawRange(p.levels[level].offsetBytes, 0, static_cast<std::size_t>(p.levels[level].indexCount));
+            stats.triangles += static_cast<std::size_t>(p.levels[level].indexCount) / 3;
+            continue;
+        }
+        // Runs of clusters in view drawn as one range each: the clusters are
+        // contiguous in the index buffer, in order.
+        std::size_t runStart = 0, runCount = 0;
+        for (const Cluster& c : p.clusters) {
+            const bool hidden = (frame.lod.frustumCull && outside(planes, c.center, c.radius)) || (cull && facesAway(c, eye));
+            if (hidden) {
+                ++stats.clustersCulled;
+                continue;
+            }
+            if (runCount > 0 && runStart + runCount != c.firstIndex) {
+                drawRange(0, runStart, runCount);
+                stats.triangles += runCount / 3;
+                runCount = 0;
+            }
+            if (runCount == 0) runStart = c.firstIndex;
+            runCount += c.indexCount;
+        }
+        if (runCount > 0) {
+            drawRange(0, runStart, runCount);
+            stats.triangles += runCount / 3;
+        }
     }
     glDisable(GL_CULL_FACE);
     glBindVertexArray(0);

@@ -20,6 +20,7 @@ struct DrawStats {
     std::size_t fullTriangles = 0;    // level 0 of every primitive, culled ones included
     int primitivesDrawn = 0;
     int primitivesCulled = 0;         // outside the frustum
+    int clustersCulled = 0;           // of primitives drawn at level 0: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
 };
@@ -38,7 +39,10 @@ public:
     // texture coordinates, and the samplers). Per primitive: culled when its
     // bounding sphere is outside the frustum, else drawn at the level that
     // frame.lod selects (model/lod.h); back faces culled where its material
-    // is single-sided or the primitive is a closed surface. Leaves GL_CULL_FACE disabled.
+    // is single-sided or the primitive is a closed surface. At level 0 a
+    // primitive with clusters (Primitive::clusters) draws only those in the
+    // frustum and, where its back faces are culled, not facing away, as few
+    // draws as runs of them. Primitives go nearest first. Leaves GL_CULL_FACE disabled.
     DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
@@ -61,7 +65,13 @@ private:
         std::uint32_t material = 0;
         bool hasTexCoords = false;
         bool closed = false;          // Primitive::closed: back faces never show
+        std::vector<Cluster> clusters;  // of level 0, offsets in indices
     };
+    // By the nearest point of each bounding sphere to the eye (model space):
+    // drawn in this order, nearer parts fill depth first and the rasterizer's
+    // early depth test skips the shading of what they hide.
+    std::vector<const GpuPrimitive*> nearestFirst(const glm::dvec3& eye) const;
+
     std::vector<GpuPrimitive> primitives_;
     std::vector<bool> doubleSided_;        // by material
     std::vector<Material> materials_;      // the model's, as the shader takes them

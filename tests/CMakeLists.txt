@@ -25,6 +25,7 @@ glserve_test(unit_tests
   unit/antialiasing_test.cpp
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/clusters_test.cpp
   unit/collision_test.cpp
   unit/draw_order_test.cpp
   unit/encode_gate_test.cpp

@@ -29,16 +29,18 @@ PhongMaterial matte(glm::dvec3 diffuse) {
     return m;
 }
 
-// The white face at z = 0 and a blue one 1e-5 behind it, drawn first (so
-// that a depth test that cannot tell them apart keeps the blue); a small
+// The white face at z = 0 and a larger blue one 1e-5 behind it, whose
+// bounding sphere reaches nearer the eye so that the renderer's nearest-first
+// order draws it first (a depth test that cannot tell them apart then keeps
+// the blue); a small
 // quad at z = -2 moves the model's centre a unit behind the faces, so that a
 // near plane fitted to the centre's distance would cut the white face.
 Model faceBeforeFace() {
     Model m;
     m.name = "face before face";
     m.materials = {matte({0.9, 0.9, 0.9}), matte({0.1, 0.1, 0.9})};
-    m.primitives = {quad(-1e-5, 1.0, 1), quad(0.0, 1.0, 0), quad(-2.0, 0.1, 0)};
-    m.bounds = {{-1, -1, -2}, {1, 1, 0}};
+    m.primitives = {quad(-1e-5, 1.2, 1), quad(0.0, 1.0, 0), quad(-2.0, 0.1, 0)};
+    m.bounds = {{-1.2, -1.2, -2}, {1.2, 1.2, 0}};
     m.surface = SurfaceBvh::build(m);
     return m;
 }

@@ -1,0 +1,73 @@
+// Clusters of a large primitive (model/clusters.h): the same triangles, each wound as before, in
+// contiguous runs with bounds that hold them; the normal cone's test by hand.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+
+#include "model/clusters.h"
+#include "model/model.h"
+#include "model/shape_gen.h"
+
+namespace glserve {
+namespace {
+
+// Each triangle rotated so that its smallest index leads: the same triangle, the same winding.
+std::vector<std::array<std::uint32_t, 3>> canonicalTriangles(const std::vector<std::uint32_t>& indices) {
+    std::vector<std::array<std::uint32_t, 3>> out;
+    for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
+        std::array<std::uint32_t, 3> t{indices[i], indices[i + 1], indices[i + 2]};
+        std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+        out.push_back(t);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+TEST(Clusters, KeepEveryTriangleAndItsWindingInContiguousBoundedRuns) {
+    Primitive p = subdividedSphere(5);  // 20,480 triangles
+    const auto before = canonicalTriangles(p.indices);
+    buildClusters(p);
+    ASSERT_GT(p.clusters.size(), 40u);
+    EXPECT_EQ(canonicalTriangles(p.indices), before);
+    std::uint32_t next = 0;
+    for (const Cluster& c : p.clusters) {
+        EXPECT_EQ(c.firstIndex, next);
+        EXPECT_LE(c.indexCount, 512u * 3);
+        next += c.indexCount;
+        for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
+            EXPECT_LE(glm::length(p.positions[p.indices[i]] - c.center), c.radius * 1.0001f + 1e-6f);
+    }
+    EXPECT_EQ(next, p.indices.size());
+}
+
+TEST(Clusters, SmallPrimitivesKeepTheirOrder) {
+    Primitive p = subdividedSphere(2);  // 320 triangles
+    const std::vector<std::uint32_t> before = p.indices;
+    buildClusters(p);
+    EXPECT_TRUE(p.clusters.empty());
+    EXPECT_EQ(p.indices, before);
+}
+
+TEST(Clusters, TheConeCullsOnlyWhatFacesAway) {
+    Cluster c;  // a patch facing +Z at the origin, normals within 10 degrees of the axis
+    c.coneApex = {0, 0, 0};
+    c.coneAxis = {0, 0, 1};  // the faces' mean normal
+    c.coneCutoff = 0.17f;    // sin(10 degrees): meshopt_computeClusterBounds' cutoff for that spread
+    EXPECT_TRUE(facesAway(c, {0, 0, -5}));   // seen from behind
+    EXPECT_FALSE(facesAway(c, {0, 0, 5}));   // from the front
+    EXPECT_FALSE(facesAway(c, {5, 0, -0.1})); // almost edge-on: some face may show
+    Primitive sphere = subdividedSphere(5);
+    buildClusters(sphere);
+    // From far down +Z the far side of the sphere faces away, the near side does not.
+    int away = 0, toward = 0;
+    for (const Cluster& k : sphere.clusters) {
+        if (!facesAway(k, {0, 0, 100})) continue;
+        (k.center.z < 0 ? away : toward) += 1;
+    }
+    EXPECT_GT(away, 0);
+    EXPECT_EQ(toward, 0);
+}
+
+}  // namespace
+}  // namespace glserve
