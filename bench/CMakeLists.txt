@@ -18,7 +18,7 @@ add_executable(glserve-models models_bench.cpp)
 target_link_libraries(glserve-models PRIVATE renderer codec)
 
 add_executable(glserve-lod lod_bench.cpp)
-target_link_libraries(glserve-lod PRIVATE renderer codec)
+target_link_libraries(glserve-lod PRIVATE renderer reference codec)
 
 add_executable(glserve-collision collision_bench.cpp)
 target_link_libraries(glserve-collision PRIVATE server codec)

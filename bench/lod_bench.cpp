@@ -22,6 +22,7 @@
 #include "model/camera.h"
 #include "model/image_diff.h"
 #include "model/shape_gen.h"
+#include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
 
 namespace glserve {
@@ -64,7 +65,8 @@ struct Row {
     std::string level;        // "0".."n", or "auto"
     std::size_t triangles = 0;
     double ms = 0.0;
-    ImageDiff diff;
+    ImageDiff diff;           // against the full-detail frame
+    ImageDiff reference;      // against the double-precision reference (full detail, model/ -> reference/)
     double projected = 0.0;   // px, the largest over primitives drawn
     std::string picked;       // auto: the level(s) chosen, "3" or "0:2,3:40"
 };
@@ -224,6 +226,7 @@ int run(int argc, char** argv) {
             FrameSpec f = frameAt(model, m, scale, o.side);
             f.lod.level = 0;
             const Timed full = timed(renderer, f, o.reps);
+            const Image truth = quantized(renderReference(m, f, 1));
             for (int level = -1; level <= int(chain); ++level) {
                 f.lod.level = level;
                 const Timed t = level == 0 ? full : timed(renderer, f, o.reps);
@@ -234,6 +237,7 @@ int run(int argc, char** argv) {
                 r.triangles = t.frame.draw.triangles;
                 r.ms = t.ms;
                 r.diff = diffImages(t.frame.image, full.frame.image);
+                r.reference = diffImages(t.frame.image, truth);
                 r.projected = t.frame.draw.maxProjectedError;
                 r.picked = levelsText(t.frame.draw);
                 rows.push_back(r);
@@ -254,11 +258,13 @@ int run(int argc, char** argv) {
     }
 
     std::ofstream csv(o.out + "/lod.csv");
-    csv << "model,distance_x_framing,level,triangles,render_ms,rmse_255,max_255,psnr_db,over2_share,projected_px,picked\n";
+    csv << "model,distance_x_framing,level,triangles,render_ms,rmse_255,max_255,psnr_db,over2_share,"
+           "ref_rmse_255,ref_max_255,ref_psnr_db,ref_over2_share,projected_px,picked\n";
     for (const Row& r : rows)
         csv << r.model << "," << r.scale << "," << r.level << "," << r.triangles << "," << r.ms << "," << r.diff.rmse * 255
-            << "," << r.diff.maxAbs * 255 << "," << r.diff.psnrDb << "," << r.diff.over2 << "," << r.projected << ",\""
-            << r.picked << "\"\n";
+            << "," << r.diff.maxAbs * 255 << "," << r.diff.psnrDb << "," << r.diff.over2 << "," << r.reference.rmse * 255
+            << "," << r.reference.maxAbs * 255 << "," << r.reference.psnrDb << "," << r.reference.over2 << ","
+            << r.projected << ",\"" << r.picked << "\"\n";
 
     std::ostringstream md;
     md << "# Level of detail: cost against error\n\n";
@@ -272,7 +278,9 @@ int run(int argc, char** argv) {
           "in 1/255. **projected**: the largest projected error (px) among the primitives drawn, as the selector "
           "computes it. **picked**: the level the automatic choice drew (for several primitives: level x count). "
           "Render + readback + encode are the same for every level and left out. A shared 2-core machine: compare "
-          "ms within one run.\n\n";
+          "ms within one run. **ref**: the same frame against the double-precision CPU reference of the full model "
+          "(reference/, one sample a pixel as GL without MSAA, quantized to 8 bits), edges included: level 0's ref "
+          "error is the renderer's own, a coarser level's adds the simplification's.\n\n";
     // The goals.
     auto find = [&](const std::string& model, double scale, const std::string& level) -> const Row* {
         for (const Row& r : rows)
@@ -308,15 +316,17 @@ int run(int argc, char** argv) {
            << "Built at load: " << models[std::size_t(model)].lodBuild.levels << " levels over "
            << models[std::size_t(model)].lodBuild.primitivesWithLevels << " of " << models[std::size_t(model)].primitives.size()
            << " primitives in " << fmt("%.0f", models[std::size_t(model)].lodBuild.milliseconds) << " ms.\n\n"
-           << "| distance | level | triangles | ms | RMSE | max | PSNR dB | > 2/255 | projected px | picked |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|\n";
+           << "| distance | level | triangles | ms | RMSE | max | PSNR dB | > 2/255 | ref RMSE | ref max | ref PSNR dB | ref > 2/255 | projected px | picked |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows) {
             if (r.model != names[std::size_t(model)]) continue;
             const bool automatic = r.level == "auto";
             md << "| " << r.scale << "x | " << (automatic ? "**auto**" : r.level) << " | " << r.triangles << " | "
                << fmt("%.2f", r.ms) << " | " << fmt("%.2f", r.diff.rmse * 255) << " | " << fmt("%.0f", r.diff.maxAbs * 255)
                << " | " << (std::isinf(r.diff.psnrDb) ? std::string("equal") : fmt("%.1f", r.diff.psnrDb)) << " | "
-               << fmt("%.1f%%", r.diff.over2 * 100) << " | " << fmt("%.2f", r.projected) << " | " << (automatic ? r.picked : "")
+               << fmt("%.1f%%", r.diff.over2 * 100) << " | " << fmt("%.2f", r.reference.rmse * 255) << " | "
+               << fmt("%.0f", r.reference.maxAbs * 255) << " | " << fmt("%.1f", r.reference.psnrDb) << " | "
+               << fmt("%.1f%%", r.reference.over2 * 100) << " | " << fmt("%.2f", r.projected) << " | " << (automatic ? r.picked : "")
                << " |\n";
         }
         md << "\n";

@@ -384,4 +384,16 @@ ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int sam
     return rasterizer.resolve();
 }
 
+Image quantized(const ReferenceFrame& frame) {
+    Image image(frame.width, frame.height, 4);
+    for (int y = 0; y < frame.height; ++y)
+        for (int x = 0; x < frame.width; ++x) {
+            const glm::dvec3 c = glm::clamp(frame.at(x, y), 0.0, 1.0);
+            std::uint8_t* p = image.at(x, y);
+            for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(std::lround(c[k] * 255.0));
+            p[3] = 255;
+        }
+    return image;
+}
+
 }  // namespace glserve

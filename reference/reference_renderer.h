@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include "model/frame_spec.h"
+#include "model/image.h"
 #include "model/mesh.h"
 #include "model/model.h"
 
@@ -42,5 +43,9 @@ ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int sam
 // that an interior pixel is away from silhouettes, seams and depth edges.
 // frame.model is not read.
 ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int samplesPerAxis = 1);
+
+// The reference's colors as an 8-bit RGBA frame (clamped, rounded), row 0 at
+// the top, to compare with a rendered frame by diffImages.
+Image quantized(const ReferenceFrame& frame);
 
 }  // namespace glserve
