@@ -32,6 +32,7 @@
   const DRAG_LOD_PIXELS = 2;       // a model's coarser levels while moving (lod.max_pixel_error; the rest frame: 1)
   const RESIZE_DEBOUNCE_MS = 120;  // a window being resized asks once it stops
   const RETRY_MS = 250;            // after a 503 or a network error
+  const TIMING_EVERY_MS = 250;     // the timing line while frames stream
 
   const $ = (id) => document.getElementById(id);
   const frame = $("frame");
@@ -68,6 +69,8 @@
     objectUrl: null,
     frames: 0,
     dropped: 0,
+    timingShownAt: -Infinity,
+    toolsStale: false,        // the curl command and the download wait for the frame at rest
     frameTimes: [],
     // bench/page sets this to an empty array: each input and each frame shown
     // is logged there (time, the rotation total it holds) to time input to frame.
@@ -222,8 +225,18 @@
     }
     state.frames += 1;
     showMessage("");
-    showScriptTools(url);
-    showTiming(response.headers.get("Server-Timing"), roundTripMs);
+    // While the model moves, the page's own work per frame is what limits the
+    // frame rate (the round trip is mostly waiting for its main thread): the
+    // script tools and the timing line are brought up to date at rest, and
+    // the timing line at most every TIMING_EVERY_MS in between.
+    const cheap = want.body.format === "jpeg" || want.body.msaa === 0;
+    if (!cheap || !interacting()) showScriptTools(url);
+    else hideScriptTools();
+    const now = performance.now();
+    if (!cheap || now - state.timingShownAt >= TIMING_EVERY_MS) {
+      state.timingShownAt = now;
+      showTiming(response.headers.get("Server-Timing"), roundTripMs);
+    }
   }
 
   async function refused(seq, response, body) {
@@ -291,7 +304,17 @@
 
   const fileName = (body) => `glserve-${body.width}x${body.height}.${body.format === "jpeg" ? "jpg" : "png"}`;
 
+  // The frame shown is about to change again: no download of an object URL
+  // that the next frame revokes; once at rest the tools show that frame.
+  function hideScriptTools() {
+    if (state.toolsStale) return;
+    state.toolsStale = true;
+    download.removeAttribute("href");
+    download.textContent = "Download: once the view rests";
+  }
+
   function showScriptTools(url) {
+    state.toolsStale = false;
     const body = state.shown.body;
     curlText.value = curlCommand(body);
     download.href = url;
