@@ -60,6 +60,7 @@
     nextSeq: 1,
     shownSeq: 0,
     inFlight: 0,
+    decoding: 0,              // frames set on the image and not yet decoded
     lastSentKey: null,        // what the newest request asked for (null: ask again)
     lastSentSeq: 0,
     retryAt: 0,
@@ -78,7 +79,7 @@
   };
   window.glserveState = state;  // read by the browser test
   // Settled: nothing in flight, input at rest, and the frame shown is the one wanted now.
-  state.settled = () => state.inFlight === 0 && !interacting() && !resizeTimer &&
+  state.settled = () => state.inFlight === 0 && state.decoding === 0 && !interacting() && !resizeTimer &&
     state.shownSeq === state.lastSentSeq && wantedFrame().key === state.lastSentKey;
 
   // A server started with --auth-token: open the page as /#token=SECRET.
@@ -163,7 +164,7 @@
   let retryTimer = 0;
   // Sends what is wanted if a slot is free and it was not asked for already.
   function pump() {
-    if (state.inFlight >= MAX_IN_FLIGHT) return;
+    if (state.inFlight + state.decoding >= MAX_IN_FLIGHT) return;
     const wait = state.retryAt - performance.now();
     if (wait > 0) {  // backing off after a 503: one timer, not one per input event
       if (!retryTimer) retryTimer = setTimeout(() => { retryTimer = 0; pump(); }, wait + 1);
@@ -219,10 +220,16 @@
     state.objectUrl = url;
     frame.src = url;  // the old image stays painted until this one is decoded
     if (previous) URL.revokeObjectURL(previous);
-    if (state.trace) {
-      const held = want.totals.moves;
-      frame.decode().then(() => state.trace.push({ kind: "shown", t: performance.now(), moves: held }), () => {});
-    }
+    // A frame being decoded holds its slot: an answer that lands meanwhile
+    // would replace it unseen, its decode wasted on a busy main thread.
+    state.decoding += 1;
+    const held = want.totals.moves;
+    frame.decode().then(() => {
+      if (state.trace) state.trace.push({ kind: "shown", t: performance.now(), moves: held });
+    }, () => {}).finally(() => {
+      state.decoding -= 1;
+      pump();
+    });
     state.frames += 1;
     showMessage("");
     // While the model moves, the page's own work per frame is what limits the
