@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
@@ -471,11 +472,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace glserve
 
-int main(int argc, char** argv) {
-    try {
-        return glserve::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "glserve-accuracy: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return glserve::benchMain("glserve-accuracy", glserve::run, argc, argv); }

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
 #include "codec/png_codec.h"
@@ -356,11 +357,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace glserve
 
-int main(int argc, char** argv) {
-    try {
-        return glserve::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "glserve-antialiasing: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return glserve::benchMain("glserve-antialiasing", glserve::run, argc, argv); }

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "model/model.h"
 #include "model/shape_gen.h"
@@ -142,11 +143,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace glserve
 
-int main(int argc, char** argv) {
-    try {
-        return glserve::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "glserve-collision: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return glserve::benchMain("glserve-collision", glserve::run, argc, argv); }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "codec/png_codec.h"
 #include "model/camera.h"
@@ -461,11 +462,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace glserve
 
-int main(int argc, char** argv) {
-    try {
-        return glserve::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "glserve-lod: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return glserve::benchMain("glserve-lod", glserve::run, argc, argv); }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "model/camera.h"
 #include "renderer/renderer.h"
@@ -108,11 +109,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace glserve
 
-int main(int argc, char** argv) {
-    try {
-        return glserve::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::cerr << "glserve-models: " << e.what() << "\n";
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return glserve::benchMain("glserve-models", glserve::run, argc, argv); }
