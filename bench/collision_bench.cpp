@@ -105,8 +105,8 @@ int run(int argc, char** argv) {
     md << "# Collision: what the eye's stop at the surface costs\n\n"
        << "Made by `" << command << "` on " << std::thread::hardware_concurrency() << " hardware threads. "
        << "The surface BVH (model/surface_bvh.h) is built once at load over level 0's triangles; each request with a "
-          "model runs resultingView (the deltas, each followed by the settle along the eye's axis) and one distance "
-          "query for the near plane (frameSpecFor). Microseconds per call, "
+          "model runs resultingView (the deltas; a settle along the eye's axis after a turn and last; each move an exact "
+          "swept-sphere query) and one distance bound for the near plane (frameSpecFor). Microseconds per call, "
        << reps << " calls each.\n\n"
        << "| model | triangles | BVH nodes | build ms | distance query p50 us | p99 us |\n|---|---|---|---|---|---|\n";
     std::ostringstream views;
@@ -125,7 +125,7 @@ int run(int argc, char** argv) {
             View v;
             const std::vector<double> us = timeEach(reps, [&](int) {
                 v = resultingView(c.request, m.bounds, false, &m.surface);
-                sink += m.surface.distance(eyePosition(v, m.bounds));
+                sink += m.surface.distanceLowerBound(eyePosition(v, m.bounds));
             });
             views << "| " << m.name << " | " << c.name << " | " << fmt("%.4f", v.distance / m.bounds.radius()) << " | "
                   << fmt("%.2f", percentile(us, 0.5)) << " | " << fmt("%.2f", percentile(us, 0.99)) << " |\n";
@@ -133,6 +133,23 @@ int run(int argc, char** argv) {
         if (sink == 42.0) std::cerr << "";  // keeps the queries from being optimised away
     }
     md << "\n## resultingView with collision, per request\n\n" << views.str() << "\n";
+    // The worst place for a nearest-point query: the centre of a sphere, every
+    // triangle about equally far. The near plane asks only for a bound within 1%.
+    {
+        const Model& sphere = models.back();
+        const glm::dvec3 centre = sphere.bounds.center();
+        double sink = 0.0;
+        const std::vector<double> exact = timeEach(std::max(reps / 100, 5), [&](int) { sink += sphere.surface.distance(centre); });
+        const std::vector<double> bound = timeEach(reps, [&](int) { sink += sphere.surface.distanceLowerBound(centre); });
+        md << "## The worst case: the distance from the centre of the " << sphere.triangleCount() << "-triangle sphere\n\n"
+           << "| query | value | p50 us | p99 us |\n|---|---|---|---|\n"
+           << "| exact (`distance`) | " << fmt("%.6f", sphere.surface.distance(centre)) << " | "
+           << fmt("%.1f", percentile(exact, 0.5)) << " | " << fmt("%.1f", percentile(exact, 0.99)) << " |\n"
+           << "| a lower bound (`distanceLowerBound`: within 1%, or the best after 4,096 nodes; the near plane's) | "
+           << fmt("%.6f", sphere.surface.distanceLowerBound(centre)) << " | " << fmt("%.1f", percentile(bound, 0.5)) << " | "
+           << fmt("%.1f", percentile(bound, 0.99)) << " |\n\n";
+        if (sink == 42.0) std::cerr << "";
+    }
     const std::string text = md.str();
     std::cout << text;
     std::ofstream(out + "/collision.md") << text;

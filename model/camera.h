@@ -36,10 +36,13 @@ struct View {
     double distance = 8.0;        // eye to model center, along -Z
     double fovDegrees = 45.0;     // vertical field of view
     glm::dvec2 offset{0.0, 0.0};  // eye-space shift of the model, x right, y up
+    friend bool operator==(const View&, const View&) = default;
 };
 
 // How far the eye may be from the model center: never inside the bounding
 // sphere (the eye would enter the model), never so far the model is a speck.
+// A model with a surface to stop the eye uses collidingDistanceRange instead
+// (model/view_collision.h).
 struct DistanceRange {
     double min, max;
 };

@@ -11,7 +11,7 @@ namespace glserve {
 namespace {
 
 constexpr std::uint32_t kLeafTriangles = 4;
-constexpr int kMaxSweepSteps = 512;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 glm::dvec3 closestPointOnSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
     const glm::dvec3 ab = b - a;
@@ -30,6 +30,97 @@ double squaredDistanceToBox(const glm::dvec3& p, const glm::vec3& lo, const glm:
 double squaredDistanceToTriangle(const glm::dvec3& p, const SurfaceBvh::Triangle& t) {
     const glm::dvec3 q = closestPointOnTriangle(p, t[0], t[1], t[2]);
     return glm::dot(p - q, p - q);
+}
+
+
+// f(t) = A t^2 + 2 B t + C, negative inside a ball or a cylinder about a
+// feature of the surface: the first t >= 0 at which the moving point enters.
+// A start on or inside the boundary (C <= 0) counts only if it moves inward
+// by more than `inward` (B < -inward): from a contact the point may slide
+// along the surface or leave it. A path that only grazes the boundary
+// (discriminant within rounding of zero) does not enter.
+double entryTime(double A, double B, double C, double inward) {
+    if (C <= 0.0) return B < -inward ? 0.0 : kInfinity;
+    if (A <= 0.0 || B >= 0.0) return kInfinity;
+    const double disc = B * B - A * C;
+    if (disc <= 1e-12 * B * B) return kInfinity;
+    return (-B - std::sqrt(disc)) / A;
+}
+
+double sphereEntry(const glm::dvec3& a, const glm::dvec3& d, const glm::dvec3& centre, double r) {
+    const glm::dvec3 m = a - centre;
+    const double mm = glm::dot(m, m), dd = glm::dot(d, d);
+    return entryTime(dd, glm::dot(m, d), mm - r * r, 1e-9 * std::sqrt(dd * mm));
+}
+
+// The cylinder of radius r about the segment e0 -> e1, between its ends
+// (the spheres at the ends are the vertices').
+double cylinderEntry(const glm::dvec3& a, const glm::dvec3& d, const glm::dvec3& e0, const glm::dvec3& e1, double r) {
+    const glm::dvec3 n = e1 - e0, m = a - e0;
+    const double nn = glm::dot(n, n);
+    if (nn <= 0.0) return kInfinity;
+    const double dd = glm::dot(d, d), nd = glm::dot(n, d), mn = glm::dot(m, n), md = glm::dot(m, d), mm = glm::dot(m, m);
+    const double A = nn * dd - nd * nd, B = nn * md - mn * nd, C = nn * mm - mn * mn - r * r * nn;
+    const double t = entryTime(A, B, C, 1e-9 * nn * std::sqrt(dd * mm));
+    if (!(t <= 1.0)) return kInfinity;
+    const double along = (mn + t * nd) / nn;
+    return along >= 0.0 && along <= 1.0 ? t : kInfinity;
+}
+
+bool insideTriangle(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& n) {
+    return glm::dot(glm::cross(b - a, q - a), n) >= 0.0 && glm::dot(glm::cross(c - b, q - b), n) >= 0.0 &&
+           glm::dot(glm::cross(a - c, q - c), n) >= 0.0;
+}
+
+// The slab of half-width r over the face itself (its prism).
+double faceEntry(const glm::dvec3& p, const glm::dvec3& d, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
+                 double r) {
+    const glm::dvec3 cross = glm::cross(b - a, c - a);
+    const double length = glm::length(cross);
+    if (!(length > 0.0)) return kInfinity;  // a degenerate triangle: its edges and vertices stand for it
+    const glm::dvec3 n = cross / length;
+    const double height = glm::dot(p - a, n), speed = glm::dot(d, n);
+    const double side = height >= 0.0 ? 1.0 : -1.0;
+    const double toward = -side * speed;  // > 0: moving toward the plane
+    const double inward = 1e-9 * glm::length(d);
+    if (std::abs(height) <= r) {
+        const bool over = insideTriangle(p - n * height, a, b, c, n);
+        return over && toward > inward ? 0.0 : kInfinity;
+    }
+    if (toward <= inward) return kInfinity;
+    const double t = (std::abs(height) - r) / toward;
+    if (!(t <= 1.0)) return kInfinity;
+    const glm::dvec3 q = p + d * t - n * (side * r);
+    return insideTriangle(q, a, b, c, n) ? t : kInfinity;
+}
+
+// When the point p + t d first comes within r of the triangle: the union of
+// the face's slab, the edges' cylinders and the vertices' balls is the
+// triangle grown by r, and its first entry is the first of theirs.
+double triangleEntry(const glm::dvec3& p, const glm::dvec3& d, const SurfaceBvh::Triangle& t, double r) {
+    const glm::dvec3 a(t[0]), b(t[1]), c(t[2]);
+    double first = faceEntry(p, d, a, b, c, r);
+    first = std::min({first, cylinderEntry(p, d, a, b, r), cylinderEntry(p, d, b, c, r), cylinderEntry(p, d, c, a, r)});
+    return std::min({first, sphereEntry(p, d, a, r), sphereEntry(p, d, b, r), sphereEntry(p, d, c, r)});
+}
+
+// The segment p + t d, t in [0, limit], against the box grown by r: whether it meets it before `limit`.
+bool segmentMeetsBox(const glm::dvec3& p, const glm::dvec3& d, double limit, const glm::vec3& lo, const glm::vec3& hi,
+                     double r) {
+    double enter = 0.0, leave = limit;
+    for (int axis = 0; axis < 3; ++axis) {
+        const double low = double(lo[axis]) - r, high = double(hi[axis]) + r;
+        if (d[axis] == 0.0) {
+            if (p[axis] < low || p[axis] > high) return false;
+            continue;
+        }
+        double t0 = (low - p[axis]) / d[axis], t1 = (high - p[axis]) / d[axis];
+        if (t0 > t1) std::swap(t0, t1);
+        enter = std::max(enter, t0);
+        leave = std::min(leave, t1);
+        if (enter > leave) return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -71,8 +162,12 @@ SurfaceBvh SurfaceBvh::build(const Model& model) {
     std::vector<Triangle> triangles;
     triangles.reserve(model.triangleCount());
     for (const Primitive& p : model.primitives)
-        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
-            triangles.push_back({p.positions[p.indices[i]], p.positions[p.indices[i + 1]], p.positions[p.indices[i + 2]]});
+        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) {
+            const Triangle t{p.positions[p.indices[i]], p.positions[p.indices[i + 1]], p.positions[p.indices[i + 2]]};
+            // A triangle of no area draws nothing; it must not stop the eye either.
+            if (glm::cross(glm::dvec3(t[1]) - glm::dvec3(t[0]), glm::dvec3(t[2]) - glm::dvec3(t[0])) != glm::dvec3(0.0))
+                triangles.push_back(t);
+        }
     return build(std::move(triangles));
 }
 
@@ -85,7 +180,7 @@ SurfaceBvh SurfaceBvh::build(std::vector<Triangle> triangles) {
         centroids[i] = (triangles[i][0] + triangles[i][1] + triangles[i][2]) / 3.0f;
     std::vector<std::uint32_t> order(triangles.size());
     for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-    bvh.nodes_.reserve(2 * triangles.size() / kLeafTriangles + 1);
+    bvh.nodes_.reserve(triangles.size() + 1);  // about 0.6 a triangle with leaves of 4
     bvh.triangles_ = std::move(triangles);
     bvh.buildNode(centroids, order, 0, static_cast<std::uint32_t>(order.size()));
     std::vector<Triangle> sorted(order.size());
@@ -112,7 +207,7 @@ std::uint32_t SurfaceBvh::buildNode(const std::vector<glm::vec3>& centroids, std
         centroidMax = glm::max(centroidMax, centroids[order[i]]);
     }
     const glm::vec3 extent = centroidMax - centroidMin;
-    if (count <= kLeafTriangles || std::max({extent.x, extent.y, extent.z}) <= 0.0f) {
+    if (count <= kLeafTriangles) {
         node.first = first;
         node.count = count;
         nodes_[index] = node;
@@ -134,7 +229,18 @@ std::uint32_t SurfaceBvh::buildNode(const std::vector<glm::vec3>& centroids, std
 }
 
 double SurfaceBvh::distance(const glm::dvec3& p) const {
+    return nearest(p, 0.0, std::numeric_limits<std::size_t>::max());
+}
+
+double SurfaceBvh::distanceLowerBound(const glm::dvec3& p, double slack, std::size_t maxNodes) const {
+    return nearest(p, slack, maxNodes) * (1.0 - slack);
+}
+
+double SurfaceBvh::nearest(const glm::dvec3& p, double slack, std::size_t maxNodes) const {
     if (nodes_.empty()) return std::numeric_limits<double>::infinity();
+    // A box is skipped once it cannot beat the best by more than `slack`:
+    // what it holds is then at least (1 - slack) times the best away.
+    const double keep = (1.0 - slack) * (1.0 - slack);
     double best2 = std::numeric_limits<double>::infinity();
     struct Pending {
         std::uint32_t node;
@@ -143,9 +249,15 @@ double SurfaceBvh::distance(const glm::dvec3& p) const {
     Pending stack[128];
     int top = 0;
     stack[top++] = {0, squaredDistanceToBox(p, nodes_[0].min, nodes_[0].max)};
+    std::size_t visited = 0;
     while (top > 0) {
+        if (++visited > maxNodes) {
+            // Out of budget: nothing left unvisited is nearer than its box.
+            for (int i = 0; i < top; ++i) best2 = std::min(best2, stack[i].distance2);
+            break;
+        }
         const Pending pending = stack[--top];
-        if (pending.distance2 >= best2) continue;
+        if (pending.distance2 >= best2 * keep) continue;
         const Node& node = nodes_[pending.node];
         if (node.count > 0) {
             for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
@@ -157,30 +269,32 @@ double SurfaceBvh::distance(const glm::dvec3& p) const {
         Pending far{rightIndex, squaredDistanceToBox(p, nodes_[rightIndex].min, nodes_[rightIndex].max)};
         if (far.distance2 < near.distance2) std::swap(near, far);
         // The nearer one on top: it is searched first and shrinks best2 for the other.
-        if (far.distance2 < best2) stack[top++] = far;
-        if (near.distance2 < best2) stack[top++] = near;
+        if (far.distance2 < best2 * keep) stack[top++] = far;
+        if (near.distance2 < best2 * keep) stack[top++] = near;
     }
     return std::sqrt(best2);
 }
 
 double SurfaceBvh::sweep(const glm::dvec3& from, const glm::dvec3& to, double clearance) const {
     if (nodes_.empty()) return 1.0;
-    const double length = glm::length(to - from);
-    // Within this of the clearance the point counts as touching: the steps
-    // shrink geometrically toward a contact and would never quite reach it.
-    const double tolerance = std::max(clearance * 1e-3, 1e-12 * (glm::length(from) + length));
-    double t = 0.0;
-    for (int step = 0; step < kMaxSweepSteps; ++step) {
-        const double gap = distance(from + (to - from) * t) - clearance;
-        if (gap < 0.0) return step == 0 ? 0.0 : t;
-        if (length <= 0.0) return 1.0;
-        // Nothing lies within `gap` of the point's clearance sphere: the next
-        // `gap` of the segment keeps the clearance.
-        if (t + gap / length >= 1.0) return 1.0;
-        if (gap <= tolerance) return t;
-        t += gap / length;
+    const glm::dvec3 d = to - from;
+    double first = 1.0;  // the earliest contact found so far: boxes beyond it are skipped
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (!segmentMeetsBox(from, d, first, node.min, node.max, clearance)) continue;
+        if (node.count > 0) {
+            for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+                first = std::min(first, triangleEntry(from, d, triangles_[i], clearance));
+            continue;
+        }
+        const std::uint32_t self = static_cast<std::uint32_t>(&node - nodes_.data());
+        stack[top++] = node.first;  // right
+        stack[top++] = self + 1;    // left
     }
-    return t;  // a long graze past a surface: stop short, which is safe
+    return first;
 }
 
 }  // namespace glserve

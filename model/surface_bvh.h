@@ -23,8 +23,8 @@ public:
 
     SurfaceBvh() = default;  // no surface: every distance is +infinity, every sweep completes
 
-    // Over every primitive's level-0 triangles (model space), a median split
-    // on the longest axis down to a few triangles a leaf. Deterministic.
+    // Over every primitive's level-0 triangles of non-zero area (model space),
+    // a median split on the longest axis down to a few triangles a leaf. Deterministic.
     static SurfaceBvh build(const Model& model);
     static SurfaceBvh build(std::vector<Triangle> triangles);
 
@@ -35,12 +35,18 @@ public:
 
     // The distance from p to the nearest triangle (exact, in double), +infinity when empty.
     double distance(const glm::dvec3& p) const;
+    // A lower bound of distance(p) for what needs no more (the near plane):
+    // at least (1 - slack)^2 of it, unless the search has visited maxNodes
+    // nodes first (the centre of a dome, where every triangle is about as
+    // far), when it is the nearest of what it found and of the boxes left.
+    double distanceLowerBound(const glm::dvec3& p, double slack = 0.01, std::size_t maxNodes = 4096) const;
 
-    // How far along the segment from `from` to `to` a point can go while it
-    // keeps at least `clearance` from every triangle: the largest t in [0, 1]
-    // found by conservative advancement (each step no longer than the free
-    // distance around the point, so no step can pass through a triangle). 1 when
-    // the whole segment is clear; 0 when `from` itself is too close.
+    // How far along the segment from `from` to `to` a point can go before it
+    // first comes within `clearance` of a triangle: the first t in [0, 1] at
+    // which it enters the surface grown by `clearance` (each triangle's face
+    // slab, edge cylinders and vertex balls, exactly), 1 when it never does.
+    // A point that starts on that boundary may slide along it or leave it;
+    // only a move inward stops it at 0.
     double sweep(const glm::dvec3& from, const glm::dvec3& to, double clearance) const;
 
 private:
@@ -50,6 +56,7 @@ private:
         std::uint32_t count = 0;  // triangles in a leaf, 0 for an inner node
     };
 
+    double nearest(const glm::dvec3& p, double slack, std::size_t maxNodes) const;
     std::uint32_t buildNode(const std::vector<glm::vec3>& centroids, std::vector<std::uint32_t>& order, std::uint32_t first,
                             std::uint32_t count);
 

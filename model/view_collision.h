@@ -18,11 +18,13 @@ DistanceRange collidingDistanceRange(const Bounds& bounds);
 // of the surface: a view it can reach is returned as it is, one behind or
 // inside a surface comes back with the distance where it stopped. Every view
 // so settled is reachable from outside without touching the surface, so the
-// eye is never inside the model.
+// eye is never inside the model; settling a settled view changes nothing.
+// (A pan that slides the eye under an overhang is brought out in front of it.)
 View settleView(View view, const Bounds& bounds, const SurfaceBvh& surface);
 
 // applyPan from a settled view, stopped where the eye would come within
-// nearDistance of the surface.
+// (1 + 1e-4) times nearDistance of the surface; it slides along a surface
+// it touches, or leaves it, freely.
 View panWithCollision(const View& view, double dxPixels, double dyPixels, int heightPixels, const Bounds& bounds,
                       const SurfaceBvh& surface);
 

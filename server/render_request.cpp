@@ -1,5 +1,6 @@
 #include "render_request.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/view_collision.h"
@@ -21,9 +22,14 @@ View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHo
     // settle then pulls it back along its axis.
     const DistanceRange range = collidingDistanceRange(bounds);
     View view = settleView(clampView(start, bounds, request.width, request.height, range), bounds, *surface);
+    // Applied even when zero, as for the house: its renormalization is part
+    // of what makes a view sent back come back bit for bit.
     view = settleView(applyDrag(view, request.change.rotateDx, request.change.rotateDy), bounds, *surface);
     view = panWithCollision(view, request.change.panDx, request.change.panDy, request.height, bounds, *surface);
     view = applyZoom(view, request.change.zoom, range);
+    // Settled last whatever came before, so that every view returned has a
+    // clear line in from outside along its axis: sent back as `view`, it
+    // settles to itself (the same bytes), and it cannot be inside the model.
     return settleView(clampView(view, bounds, request.width, request.height, range), bounds, *surface);
 }
 
@@ -33,7 +39,10 @@ FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bou
     frame.width = request.width;
     frame.height = request.height;
     std::optional<double> surfaceDistance;
-    if (surface && !surface->empty()) surfaceDistance = surface->distance(eyePosition(view, bounds));
+    // A resolved view keeps the near distance from the surface, which is all a
+    // lower bound cut short by its budget may know (the centre of a dome).
+    if (surface && !surface->empty())
+        surfaceDistance = std::max(surface->distanceLowerBound(eyePosition(view, bounds)), nearDistance(bounds) * (1.0 - 1e-6));
     frame.camera = cameraMatrices(view, bounds, static_cast<double>(request.width) / request.height, surfaceDistance);
     frame.light = request.light;
     frame.material = request.material;

@@ -118,5 +118,56 @@ TEST_F(CollisionGLTest, ANearPlaneFittedToTheCentreCutsTheFace) {
     EXPECT_LT(gl.at(64, 64)[0], 100);  // the blue face shows through
 }
 
+
+// The near plane's cosine: a small triangle facing the eye 1e-2 from it,
+// near the frustum's corner, is 0.88 of that distance deep. The near plane
+// from the surface distance (0.99 x cos(corner) x 1e-2, cos = 0.86 at 45
+// degrees) keeps it; one at 0.99 x 1e-2, without the cosine, cuts it away.
+TEST(CollisionCornerGLTest, AFaceNearTheFrustumsCornerIsNotCutByTheNearPlane) {
+    const double s = 1e-2, t = std::tan(M_PI / 8);
+    const glm::dvec3 u = glm::normalize(glm::dvec3(0.9 * t, 0.9 * t, -1.0));
+    const glm::dvec3 e1 = glm::normalize(glm::cross(u, glm::dvec3(0, 1, 0))), e2 = glm::cross(u, e1);
+    Model m;
+    m.name = "corner";
+    m.materials = {matte({0.9, 0.9, 0.9}), matte({0.1, 0.1, 0.9})};
+    Primitive tri;
+    for (const glm::dvec3& q : {s * u + 0.1 * s * e1, s * u - 0.05 * s * e1 + 0.087 * s * e2, s * u - 0.05 * s * e1 - 0.087 * s * e2})
+        tri.positions.push_back(glm::vec3(q));
+    tri.normals.assign(3, glm::vec3(-u));
+    tri.indices = {0, 2, 1};  // counter-clockwise as the eye sees it: a front face
+    m.primitives = {tri, quad(-2.0, 1.0, 1)};  // white before a blue wall
+    m.bounds = {{-1, -1, -2}, {1, 1, 0}};
+    for (const glm::vec3& q : tri.positions) {
+        m.bounds.min = glm::min(m.bounds.min, glm::dvec3(q));
+        m.bounds.max = glm::max(m.bounds.max, glm::dvec3(q));
+    }
+    m.surface = SurfaceBvh::build(m);
+    // The eye at the model-space origin, looking down -Z.
+    const glm::dvec3 c = m.bounds.center();
+    View v;
+    v.offset = {c.x, c.y};
+    v.distance = -c.z;
+    ASSERT_NEAR(glm::length(eyePosition(v, m.bounds)), 0.0, 1e-12);
+    const double surface = m.surface.distance(eyePosition(v, m.bounds));
+    ASSERT_GT(surface, 0.99 * s);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&m});
+    FrameSpec f;
+    f.width = f.height = 128;
+    f.model = 0;
+    f.lod.level = 0;
+    f.light.position = {0.0, 0.0, 0.0};
+    f.camera = cameraMatrices(v, m.bounds, 1.0, surface);
+    const Image kept = renderer.render(f).image;
+    EXPECT_GT(kept.at(121, 6)[0], 150) << "the white corner triangle is missing: the near plane cut it";
+    const ReferenceFrame reference = renderReference(m, f, 1);
+    EXPECT_NEAR(reference.at(121, 6).r, kept.at(121, 6)[0] / 255.0, 2.0 / 255);
+    // Without the cosine: a near plane at 0.99 of the distance.
+    const double n = 0.99 * surface, far = f.camera.farPlane;
+    f.camera.nearPlane = n;
+    f.camera.projection[2][2] = (far + n) / (n - far);
+    f.camera.projection[3][2] = 2.0 * far * n / (n - far);
+    EXPECT_LT(renderer.render(f).image.at(121, 6)[0], 100) << "a near plane without the cosine should cut it: the blue wall shows";
+}
+
 }  // namespace
 }  // namespace glserve

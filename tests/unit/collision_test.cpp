@@ -78,11 +78,12 @@ TEST(SurfaceBvh, ASweepStopsAtTheClearanceBeforeTheSurface) {
     const double clearance = 0.01;
     const double t = bvh.sweep(from, to, clearance);
     const glm::dvec3 stop = from + (to - from) * t;
-    EXPECT_GE(bvh.distance(stop), clearance);
-    EXPECT_LE(bvh.distance(stop), clearance * 1.002);
+    EXPECT_NEAR(bvh.distance(stop), clearance, clearance * 1e-9);  // the first contact, exactly
     EXPECT_GT(stop.z, 0.9);  // at the near side, not through it
-    EXPECT_EQ(bvh.sweep(from, {3, 3, 3}, clearance), 1.0);      // misses the sphere
-    EXPECT_EQ(bvh.sweep({0, 0, 1.001}, from, clearance), 0.0);  // starts too close
+    EXPECT_EQ(bvh.sweep(from, {3, 3, 3}, clearance), 1.0);  // misses the sphere
+    // From a contact the point may leave or slide; only a move inward stops at once.
+    EXPECT_EQ(bvh.sweep(stop, from, clearance), 1.0);
+    EXPECT_EQ(bvh.sweep(stop, stop + glm::dvec3(0, 0, -0.5), clearance), 0.0);
 }
 
 TEST(ViewCollision, ZoomStopsAtTheNearDistanceOfAClosedSphere) {
@@ -92,8 +93,7 @@ TEST(ViewCollision, ZoomStopsAtTheNearDistanceOfAClosedSphere) {
     r.change.zoom = -1e6;  // as far in as the client can ask
     const View v = resultingView(r, sphere.bounds, false, &sphere.surface);
     const double clearance = sphere.surface.distance(eyePosition(v, sphere.bounds));
-    EXPECT_GE(clearance, nearDistance(sphere.bounds));
-    EXPECT_LE(clearance, nearDistance(sphere.bounds) * 1.002);
+    EXPECT_NEAR(clearance, nearDistance(sphere.bounds), nearDistance(sphere.bounds) * 1e-9);
     EXPECT_GT(v.distance, 0.99);  // outside the unit sphere, inside its bounding sphere (radius sqrt 3)
     EXPECT_LT(v.distance, 1.01);
     // A view a client sends with the eye at the centre is pulled out the same way.
@@ -114,9 +114,92 @@ TEST(ViewCollision, ThePlaneFollowsTheSurfaceSoNothingInTheFrustumIsCut) {
     const double cosCorner = 1.0 / std::sqrt(1.0 + 2.0 * std::pow(std::tan(M_PI / 8), 2));
     EXPECT_LE(m.nearPlane, 1e-3 * cosCorner);
     EXPECT_GE(m.nearPlane, 0.98e-3 * cosCorner);
+    // A wider frame has a wider corner: aspect 2, cos = 1 / sqrt(1 + tan^2(22.5) (1 + 4)).
+    const double wide = 1.0 / std::sqrt(1.0 + 5.0 * std::pow(std::tan(M_PI / 8), 2));
+    const double wideNear = cameraMatrices(v, b, 2.0, 1e-3).nearPlane;
+    EXPECT_LE(wideNear, 1e-3 * wide);
+    EXPECT_GE(wideNear, 0.98e-3 * wide);
     // Far from the model the bounding sphere's plane is the nearer bound, as before.
     v.distance = 8.0;
     EXPECT_DOUBLE_EQ(cameraMatrices(v, b, 1.0, 6.0).nearPlane, 8.0 - std::sqrt(3.0) * 1.01);
+}
+
+// A wall along the view axis: the plate x = 0 (y, z in [-1, 1]) and a speck
+// at x = 1 that stretches the bounds (centre (0.5, 0, 0), radius 1.5).
+Model wallModel() {
+    Model m;
+    Primitive p;
+    p.positions = {{0, -1, -1}, {0, 1, -1}, {0, 1, 1}, {0, -1, 1}, {1, 0, 0}, {1, 0.001f, 0}, {1, 0, 0.001f}};
+    p.normals.assign(p.positions.size(), {1, 0, 0});
+    p.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
+    m.primitives.push_back(p);
+    m.materials.emplace_back();
+    m.bounds = {{0, -1, -1}, {1, 1, 1}};
+    m.surface = SurfaceBvh::build(m);
+    return m;
+}
+
+RenderRequest from(const View& v) {
+    RenderRequest r;
+    r.view = v;
+    r.distanceGiven = true;
+    return r;
+}
+
+// The review's cases: a pan into a wall parallel to the axis stops at it
+// and keeps its distance (the settle after it must not throw the eye back
+// along the wall); from there it slides along the wall and leaves it freely.
+TEST(ViewCollision, APanIntoAWallAlongTheAxisStopsThereThenSlidesAndLeaves) {
+    const Model wall = wallModel();
+    const double near = nearDistance(wall.bounds);
+    View start;
+    start.distance = 0.5;
+    start.offset = {0.3, 0.0};  // the eye at (0.2, 0, 0.5)
+    ASSERT_NEAR(eyePosition(start, wall.bounds).x, 0.2, 1e-12);
+    RenderRequest r = from(start);
+    r.change.panDx = 400;  // 0.32 to the left: through the wall unless stopped
+    const View stopped = resultingView(r, wall.bounds, false, &wall.surface);
+    EXPECT_EQ(stopped.distance, 0.5);
+    EXPECT_NEAR(eyePosition(stopped, wall.bounds).x, near * (1 + 1e-4), near * 1e-9);
+    EXPECT_EQ(resultingView(from(stopped), wall.bounds, false, &wall.surface), stopped);  // X-View settles to itself
+    RenderRequest along = from(stopped);
+    along.change.panDy = 100;
+    const View slid = resultingView(along, wall.bounds, false, &wall.surface);
+    EXPECT_NEAR(eyePosition(slid, wall.bounds).y, eyePosition(stopped, wall.bounds).y + 100 * 2 * 0.5 * std::tan(M_PI / 8) / 512, 1e-12);
+    EXPECT_NEAR(eyePosition(slid, wall.bounds).x, eyePosition(stopped, wall.bounds).x, 1e-12);
+    RenderRequest away = from(stopped);
+    away.change.panDx = -200;
+    EXPECT_GT(eyePosition(resultingView(away, wall.bounds, false, &wall.surface), wall.bounds).x, 0.15);
+}
+
+// A zoom that runs along a surface just outside the near distance reaches
+// the distance asked (conservative advancement used to stop short here).
+TEST(ViewCollision, AZoomAlongAWallJustOutsideTheNearDistanceReachesItsDistance) {
+    const Model wall = wallModel();
+    const double near = nearDistance(wall.bounds);
+    for (double gap : {1.02, 1.3, 2.0, 4.0}) {
+        View v;
+        v.distance = 0.2;
+        v.offset = {0.5 - gap * near, 0.0};  // the eye gap * near from the wall
+        EXPECT_EQ(resultingView(from(v), wall.bounds, false, &wall.surface).distance, 0.2) << "gap " << gap;
+    }
+}
+
+// Settled at the surface, a view sent back gives the same view (the same
+// bytes), and the frame's near plane comes from the surface, not the centre.
+TEST(ViewCollision, AViewAtTheSurfaceIsAFixedPointAndItsNearPlaneFollowsTheSurface) {
+    Model sphere = sphereModel(5);
+    sphere.surface = SurfaceBvh::build(sphere);
+    RenderRequest r;
+    r.change.zoom = -1e6;
+    const View v = resultingView(r, sphere.bounds, false, &sphere.surface);
+    EXPECT_EQ(resultingView(from(v), sphere.bounds, false, &sphere.surface), v);
+    const double s = sphere.surface.distance(eyePosition(v, sphere.bounds));
+    const double cosCorner = 1.0 / std::sqrt(1.0 + 2.0 * std::pow(std::tan(M_PI / 8), 2));
+    const double withSurface = frameSpecFor(r, v, sphere.bounds, 0, &sphere.surface).camera.nearPlane;
+    EXPECT_LT(withSurface, s * cosCorner);
+    EXPECT_GT(withSurface, 0.95 * s * cosCorner);
+    EXPECT_LT(frameSpecFor(r, v, sphere.bounds, 0).camera.nearPlane, 0.7 * withSurface);  // the centre's rule: 1e-3 of it
 }
 
 // Whether the segment from o to o + d (0 < s <= 1) crosses triangle (a, b, c):
@@ -186,7 +269,7 @@ TEST(ViewCollision, NoSweepOfZoomPanAndTurnsPutsTheEyeInsideTheEngine) {
             }
             view = resultingView(r, engine.bounds, false, &engine.surface);
             const double d = bruteDistance(eyePosition(view, engine.bounds));
-            ASSERT_GE(d, near * (1.0 - 1e-9)) << "path " << path << " step " << step << ": the eye is " << d
+            ASSERT_GE(d, near * (1.0 - 1e-6)) << "path " << path << " step " << step << ": the eye is " << d
                                               << " from the surface; near distance " << near;
             ASSERT_TRUE(wayOutIsClear(view)) << "path " << path << " step " << step << ": the eye is inside the engine";
             closest = std::min(closest, d);
