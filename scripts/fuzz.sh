@@ -2,20 +2,21 @@
 # Runs each libFuzzer target for SECONDS (default 60) from the committed seed
 # corpora (tests/fuzz/corpus/*), and for the model loaders also seeds copied
 # from Debian's sample packages at run time (the repository ships no
-# third-party model files), new inputs kept under build/fuzz/. A crash
+# third-party model files), new inputs kept under build/fuzz/. The targets are
+# built in the asan tree (build/asan/tests/fuzz/, the `fuzz` build preset). A crash
 # fails the run and leaves its input in build/fuzz/artifacts/: turn it into a
 # regression test (tests/fuzz/regressions/) before fixing it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-scripts/setup.sh --preset fuzz --with-fuzzers
+scripts/setup.sh --preset asan --build-preset fuzz
 rm -rf build/fuzz/artifacts && mkdir -p build/fuzz/artifacts
 run() {  # target, seed folders...
   local target="$1"; shift
   local corpus="build/fuzz/corpus/$target"
   mkdir -p "$corpus"
   echo "fuzz: $target for ${seconds}s"
-  "build/fuzz/tests/fuzz/$target" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+  "build/asan/tests/fuzz/$target" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     -artifact_prefix=build/fuzz/artifacts/"$target"- "$corpus" "$@" 2>&1 | grep -E "^(#[0-9]+ +DONE|Done|stat::number_of_executed_units|==[0-9]+==ERROR|SUMMARY|artifact_prefix)" || true
   # libFuzzer exits non-zero on a crash; grep above hides its status, so ask again:
   ! ls build/fuzz/artifacts/"$target"-* >/dev/null 2>&1 || { echo "fuzz: $target crashed; see build/fuzz/artifacts" >&2; return 1; }
@@ -63,6 +64,6 @@ finish
 # Every committed regression input must still pass.
 for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
   dir="tests/fuzz/regressions/$target"
-  [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/fuzz/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
+  [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/asan/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done
 exit "$status"

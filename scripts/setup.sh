@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Installs what glserve needs from Debian (apt-get when root, else prints the
 # one line to run), then configures and builds a CMake preset.
-# Usage: scripts/setup.sh [--preset NAME] [--with-browser] [--with-fuzzers]
+# Usage: scripts/setup.sh [--preset NAME] [--build-preset NAME] [--with-browser] [--with-fuzzers]
+# (--build-preset: what to build of the configured tree, the `fuzz` build preset
+# builds only the fuzz targets of build/asan; default the configure preset's name)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 preset=release
+build_preset=
 browser=0
 fuzzers=0
 while (($#)); do
   case "$1" in
     --preset) preset="$2"; shift 2 ;;
+    --build-preset) build_preset="$2"; shift 2 ;;
     --with-browser) browser=1; shift ;;
     --with-fuzzers) fuzzers=1; shift ;;
     *) echo "setup.sh: unknown argument $1" >&2; exit 2 ;;
@@ -33,6 +37,8 @@ if ((browser)); then
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
 
+# The asan preset builds with clang 14 (its tree holds the fuzz targets too).
+[ "$preset" = asan ] && fuzzers=1
 ((fuzzers)) && packages+=(clang-14 libclang-rt-14-dev)
 
 missing=()
@@ -77,4 +83,4 @@ if ((browser)); then
 fi
 
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset"
+cmake --build --preset "${build_preset:-$preset}"
