@@ -12,6 +12,15 @@ option(GLSERVE_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz prese
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# ccache where installed (scripts/setup.sh installs it): a second tree of the
+# same flags (the shader mutants' build/mutants) and a rebuild after a branch
+# switch reuse what the release tree compiled. Paths under the source root are
+# hashed relative to it, so the trees' different folders still match.
+find_program(GLSERVE_CCACHE ccache)
+if(GLSERVE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_COMMAND}" -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}" "${GLSERVE_CCACHE}")
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLESV2 REQUIRED IMPORTED_TARGET glesv2)

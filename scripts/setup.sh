@@ -22,7 +22,7 @@ while (($#)); do
 done
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache   # ccache: build/mutants reuses the release objects
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev

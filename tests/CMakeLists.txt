@@ -14,6 +14,9 @@ function(glserve_test name)
   endif()
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest GTest::gtest_main)
+  # The suites' own code (assertions, fixtures) needs no -O3: -O1 compiles it
+  # in about two thirds of the time; what they exercise is built as configured.
+  target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
   target_compile_definitions(${name} PRIVATE
     GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
     GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"
