@@ -171,7 +171,7 @@ TEST_F(HostileTest, InvalidUtf8Is400) {
         const auto res = server_->client().Post("/render", body, "application/json");
         ASSERT_TRUE(res) << describe(res);
         EXPECT_EQ(res->status, 400) << describe(res);
-        EXPECT_NO_THROW(static_cast<void>(json::parse(res->body))) << "the error body must itself be valid JSON";
+        EXPECT_TRUE(json::accept(res->body)) << "the error body must itself be valid JSON";
     }
     expectNormalServed();
 }
