@@ -163,7 +163,8 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
         // clusters reorder level 0 alone.
         if (options.clusters) buildClusters(p);
         stats.clusters += p.clusters.size();
-        hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
+        // Level 0 is in the hash already; only a reordering adds to it.
+        if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
         stats.levels += p.lods.size();
         if (!p.lods.empty()) ++stats.primitivesWithLevels;
         const std::uint64_t levels = p.lods.size();
