@@ -3,7 +3,7 @@
 # rebuilds the GL tests against the mutated copy and runs them; fails if any
 # mutant survives (every GL test still passes), or if a mutant's pattern is
 # not found (the script would otherwise test nothing).
-#   scripts/shader-mutants.sh            prints each mutant, the tests that killed it, and
+#   scripts/shader-mutants.sh            prints each mutant, the first test that killed it, and
 #                                        "mutants: K killed, S survived"
 # Builds in build/mutants (GLSERVE_MUTANT_BUILD), whose GLSERVE_SHADER_DIR points
 # at a copy of shaders/: per mutant only embedded_shaders.h, shading_program.cpp
@@ -54,13 +54,15 @@ mutate() {
   printf '%s' "${text/"$pattern"/"$replacement"}" >"$path"
 }
 
-# Builds gl_tests on the copy and runs it; prints the failed tests (or the exit status).
+# Builds gl_tests on the copy and runs it; sets `failed` to the failed tests (or
+# the exit status). Extra arguments go to gl_tests: a mutant's run passes
+# --gtest_fail_fast, as the first test that kills it is all it needs.
 run_gl_tests() {
   nice cmake --build "$build" --target gl_tests >"$build/mutant-build.log" 2>&1 ||
     { echo "shader-mutants.sh: build failed, see $build/mutant-build.log" >&2; exit 1; }
   local out=$build/mutant-run.log status=0
   # GLSERVE_MUTANT_FILTER (a --gtest_filter) shows which tests a mutant needs.
-  timeout 300 "$build/tests/gl_tests" --gtest_filter="${GLSERVE_MUTANT_FILTER:-*}" >"$out" 2>&1 || status=$?
+  timeout 300 "$build/tests/gl_tests" --gtest_filter="${GLSERVE_MUTANT_FILTER:-*}" "$@" >"$out" 2>&1 || status=$?
   failed=$(grep -E '^\[  FAILED  \] [A-Za-z]' "$out" | sed -E 's/^\[  FAILED  \] ([^ ]+).*/\1/' | sort -u | paste -sd' ' || true)
   if ((status != 0)) && [ -z "$failed" ]; then failed="(gl_tests exited with status $status)"; fi
   return 0
@@ -83,7 +85,7 @@ for i in "${!names[@]}"; do
   name=${names[i]} file=${files[i]}
   fresh_copy
   mutate "$file" "${patterns[i]}" "${replacements[i]}"
-  run_gl_tests
+  run_gl_tests --gtest_fail_fast
   if [ -n "$failed" ]; then
     killed=$((killed + 1))
     echo "mutant '$name' ($file): killed by $failed"

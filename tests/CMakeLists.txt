@@ -3,6 +3,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# -O1 compiles the suites in about two thirds of -O3's time; under ASan (clang)
+# -O0 halves it again, and the suites run as fast (the work is in the libraries).
+set(GLSERVE_TEST_CODE_OPT "-O1" CACHE STRING "Optimisation of the test suites' own code")
+# These suites' own loops are their cost (brute-force distances, pixel
+# comparisons, big frames built in the test): always -O1.
+set_source_files_properties(
+  unit/collision_test.cpp unit/fast_png_test.cpp unit/model_test.cpp unit/reference_renderer_test.cpp
+  gl/model_reference_gl_test.cpp gl/independent_raycast_gl_test.cpp support/image_expect.cpp
+  PROPERTIES COMPILE_OPTIONS $<$<NOT:$<CONFIG:Debug>>:-O1>)
 set(GLSERVE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(GLSERVE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 
@@ -14,9 +23,9 @@ function(glserve_test name)
   endif()
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest GTest::gtest_main)
-  # The suites' own code (assertions, fixtures) needs no -O3: -O1 compiles it
-  # in about two thirds of the time; what they exercise is built as configured.
-  target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  # The suites' own code (assertions, fixtures) needs no -O3: what they exercise
+  # is built as configured, their own code at GLSERVE_TEST_CODE_OPT.
+  target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:${GLSERVE_TEST_CODE_OPT}>)
   target_compile_definitions(${name} PRIVATE
     GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
     GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"
