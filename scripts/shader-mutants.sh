@@ -3,7 +3,8 @@
 # rebuilds the GL tests against the mutated copy and runs them; fails if any
 # mutant survives (every GL test still passes), or if a mutant's pattern is
 # not found (the script would otherwise test nothing).
-#   scripts/shader-mutants.sh            prints each mutant, the first test that killed it, and
+#   scripts/shader-mutants.sh            prints each mutant, the first test that killed it
+#                                        (GLSERVE_MUTANT_FIRST's suites run first: HardCasesGLTest), and
 #                                        "mutants: K killed, S survived"
 # Builds in build/mutants (GLSERVE_MUTANT_BUILD), whose GLSERVE_SHADER_DIR points
 # at a copy of shaders/: per mutant only embedded_shaders.h, shading_program.cpp
@@ -85,7 +86,9 @@ for i in "${!names[@]}"; do
   name=${names[i]} file=${files[i]}
   fresh_copy
   mutate "$file" "${patterns[i]}" "${replacements[i]}"
-  run_gl_tests --gtest_fail_fast
+  # The hard cases first (they kill every mutant today), the rest only if they did not.
+  GLSERVE_MUTANT_FILTER="${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
+  [ -n "$failed" ] || GLSERVE_MUTANT_FILTER="-${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
   if [ -n "$failed" ]; then
     killed=$((killed + 1))
     echo "mutant '$name' ($file): killed by $failed"

@@ -1,7 +1,6 @@
 # Unit tests run without a GL context; *GLTest suites need one (llvmpipe is enough);
 # integration tests start the real glserve on loopback; the browser test drives Chromium.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 # -O1 compiles the suites in about two thirds of -O3's time; under ASan (clang)
 # -O0 halves it again, and the suites run as fast (the work is in the libraries).
@@ -30,7 +29,19 @@ function(glserve_test name)
     GLSERVE_TEST_DATA_DIR="${GLSERVE_TEST_DATA_DIR}"
     GLSERVE_TEST_OUTPUT_DIR="${GLSERVE_TEST_OUTPUT_DIR}"
     GLSERVE_BINARY="$<TARGET_FILE:glserve>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # One ctest test per suite (`ctest -R HttpModelsTest`; one test: the binary's --gtest_filter),
+  # listed after each build as gtest_discover_tests does per test.
+  set(suites "${CMAKE_CURRENT_BINARY_DIR}/${name}_suites.cmake")
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND "${CMAKE_COMMAND}" -D "EXE=$<TARGET_FILE:${name}>" -D "PREFIX=${name}" -D "OUT=${suites}" -D TIMEOUT=600
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/suites_as_tests.cmake"
+    BYPRODUCTS "${suites}"
+    VERBATIM)
+  set(include "${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake")
+  file(WRITE "${include}"
+    "if(EXISTS [==[${suites}]==])\n  include([==[${suites}]==])\nelse()\n"
+    "  add_test(${name}_NOT_BUILT ${name}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${include}")
 endfunction()
 
 glserve_test(unit_tests
