@@ -3,16 +3,19 @@
 // and for its PNG-only, one-request-at-a-time mode (/#mode=png-only), all in
 // one run. Measures the frames shown per second while dragging and the time
 // from a pointer move to the first frame on screen that includes it.
-// Usage: node page_bench.mjs URL OUT.json [DRAG_SECONDS]
+// Usage: node page_bench.mjs URL OUT.json [DRAG_SECONDS] [ROUNDS]
+// ROUNDS (default 3) repeats every condition in turn: OUT.json has each run,
+// and the report takes the median (the machine is shared and noisy).
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
 
-const [url, outPath, dragSecondsArg] = process.argv.slice(2);
+const [url, outPath, dragSecondsArg, roundsArg] = process.argv.slice(2);
 if (!url || !outPath) {
-  console.error("usage: node page_bench.mjs URL OUT.json [DRAG_SECONDS]");
+  console.error("usage: node page_bench.mjs URL OUT.json [DRAG_SECONDS] [ROUNDS]");
   process.exit(2);
 }
 const dragSeconds = Number(dragSecondsArg || 4);
+const rounds = Number(roundsArg || 3);
 const MOVE_EVERY_MS = 16;  // a 60 Hz pointer
 const MOVE_PX = 3;
 
@@ -47,11 +50,15 @@ async function measure(browser, network, mode) {
   const context = await browser.newContext({ viewport: { width: 1100, height: 700 } });
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
-  await cdp.send("Network.enable");
-  await cdp.send("Network.emulateNetworkConditions", {
-    offline: false, latency: network.latency,
-    downloadThroughput: network.bits ? network.bits / 8 : -1, uploadThroughput: network.bits ? network.bits / 8 : -1,
-  });
+  // Loopback needs no emulation, and DevTools' Network domain, once enabled,
+  // sends an event per request to this script: CPU a user's browser does not spend.
+  if (network.latency || network.bits) {
+    await cdp.send("Network.enable");
+    await cdp.send("Network.emulateNetworkConditions", {
+      offline: false, latency: network.latency,
+      downloadThroughput: network.bits ? network.bits / 8 : -1, uploadThroughput: network.bits ? network.bits / 8 : -1,
+    });
+  }
   await page.goto(url + mode.hash);
   await page.waitForFunction(() => window.glserveState && window.glserveState.frames >= 1 && window.glserveState.settled(),
                              null, { timeout: 30000 });
@@ -97,12 +104,15 @@ const browser = await chromium.launch({
 });
 const results = [];
 try {
-  for (const network of networks) {
-    for (const mode of modes) {
-      const r = await measure(browser, network, mode);
-      console.error(`${r.network} | ${r.mode}: ${r.framesPerSecond.toFixed(1)} frames/s, input to frame p50 ` +
-                    `${r.p50.toFixed(0)} ms, p95 ${r.p95.toFixed(0)} ms (${r.inputs} inputs, ${r.missed} never shown)`);
-      results.push(r);
+  for (let round = 1; round <= rounds; ++round) {
+    for (const network of networks) {
+      for (const mode of modes) {
+        const r = { round, ...(await measure(browser, network, mode)) };
+        console.error(`round ${round}: ${r.network} | ${r.mode}: ${r.framesPerSecond.toFixed(1)} frames/s, ` +
+                      `input to frame p50 ${r.p50.toFixed(0)} ms, p95 ${r.p95.toFixed(0)} ms ` +
+                      `(${r.inputs} inputs, ${r.missed} never shown)`);
+        results.push(r);
+      }
     }
   }
 } finally {
