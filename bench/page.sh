@@ -61,7 +61,7 @@ print("\n".join(out))
 # The plot: frames/s (bars, left) and p95 input to frame (dots, right) for each network, both pages.
 networks = list(dict.fromkeys(r["network"] for r in rows))
 modes = list(dict.fromkeys(r["mode"] for r in rows))
-W, H, left, right, top, bottom = 720, 360, 60, 70, 40, 60
+W, H, left, right, top, bottom = 740, 360, 60, 95, 40, 60
 fmax = max(60.0, max(med(r, "framesPerSecond") for r in rows) * 1.1)
 lmax = max(400.0, max(med(r, "p95") for r in rows) * 1.1)
 colors = ["#3b6ea8", "#c8873a"]
@@ -77,7 +77,7 @@ for k in range(0, int(fmax) + 1, 10):
 for k in range(0, int(lmax) + 1, 100):
     svg.append(f'<text x="{W-right+6}" y="{y(k, lmax)+4:.1f}">{k} ms</text>')
 svg.append(f'<text x="16" y="{H/2}" transform="rotate(-90 16 {H/2})" text-anchor="middle">frames/s (bars)</text>')
-svg.append(f'<text x="{W-16}" y="{H/2}" transform="rotate(90 {W-16} {H/2})" text-anchor="middle">p95 input to frame (dots)</text>')
+svg.append(f'<text x="{W-14}" y="{H/2}" transform="rotate(90 {W-14} {H/2})" text-anchor="middle">p95 input to frame (dots)</text>')
 for g, net in enumerate(networks):
     x0 = left + g * group + bar / 2
     svg.append(f'<text x="{left + g*group + group/2:.1f}" y="{H-bottom+18}" text-anchor="middle">{net}</text>')
