@@ -45,14 +45,14 @@ out = ["# The page while dragging", "",
        f" drags for {seconds} s, a pointer move of 3 px every 16 ms. *frames/s*: frames decoded on screen"
        " during the drag; *input to frame*: from a pointer move to the first frame on screen whose request"
        " included it. Network by Chrome DevTools emulation (`Network.emulateNetworkConditions`; loopback has none, and"
-       f" no DevTools Network domain). Each condition ran {rounds} times, in turn; the table holds the medians,"
-       " *frames/s, each run* the spread.", "",
-       "| network | page | frames/s | input to frame p50 ms | p95 ms | inputs | never shown | frames/s, each run |",
+       f" no DevTools Network domain). Each condition ran {rounds} times, in turn; the table holds each column's"
+       " median over the runs (p95 also its worst run), *frames/s, each run* the spread.", "",
+       "| network | page | frames/s | input to frame p50 ms | p95 ms (worst run) | inputs | never shown, all runs | frames/s, each run |",
        "|---|---|---|---|---|---|---|---|"]
 for row in rows:
     each = ", ".join(f"{r['framesPerSecond']:.1f}" for r in row["runs"])
     out.append(f"| {row['network']} | {row['mode']} | {med(row, 'framesPerSecond'):.1f} | {med(row, 'p50'):.0f} |"
-               f" {med(row, 'p95'):.0f} | {med(row, 'inputs'):.0f} | {sum(r['missed'] for r in row['runs'])} | {each} |")
+               f" {med(row, 'p95'):.0f} ({max(r['p95'] for r in row['runs']):.0f}) | {med(row, 'inputs'):.0f} | {sum(r['missed'] for r in row['runs'])} | {each} |")
 out += ["", "Goals (issue 12): 10 Mbit/s with 40 ms at least 20 frames/s and p95 at most 200 ms; 50 Mbit/s with"
         " 20 ms at least 30 frames/s; loopback at least 40.", "", "![frames/s and p95 input to frame](page.svg)", ""]
 open("bench/results/page.md", "w").write("\n".join(out))

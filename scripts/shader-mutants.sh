@@ -86,9 +86,13 @@ for i in "${!names[@]}"; do
   name=${names[i]} file=${files[i]}
   fresh_copy
   mutate "$file" "${patterns[i]}" "${replacements[i]}"
-  # The hard cases first (they kill every mutant today), the rest only if they did not.
-  GLSERVE_MUTANT_FILTER="${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
-  [ -n "$failed" ] || GLSERVE_MUTANT_FILTER="-${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
+  if [ -n "${GLSERVE_MUTANT_FILTER:-}" ]; then
+    run_gl_tests --gtest_fail_fast  # only the tests asked for: does this subset kill every mutant?
+  else
+    # The hard cases first (they kill every mutant today), the rest only if they did not.
+    GLSERVE_MUTANT_FILTER="${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
+    [ -n "$failed" ] || GLSERVE_MUTANT_FILTER="-${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
+  fi
   if [ -n "$failed" ]; then
     killed=$((killed + 1))
     echo "mutant '$name' ($file): killed by $failed"

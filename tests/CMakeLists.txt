@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 
 # -O1 compiles the suites in about two thirds of -O3's time; under ASan (clang)
 # -O0 halves it again, and the suites run as fast (the work is in the libraries).
-set(GLSERVE_TEST_CODE_OPT "-O1" CACHE STRING "Optimisation of the test suites' own code")
+set(GLSERVE_TEST_CODE_OPT "-O1" CACHE STRING "Optimisation of the test suites' own code (one flag)")
 # These suites' own loops are their cost (brute-force distances, pixel
 # comparisons, big frames built in the test): always -O1.
 set_source_files_properties(
