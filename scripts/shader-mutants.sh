@@ -98,7 +98,7 @@ for i in "${!names[@]}"; do
     echo "mutant '$name' ($file): killed by $failed"
   else
     survived=$((survived + 1))
-    echo "mutant '$name' ($file): SURVIVED, every GL test passed"
+    echo "mutant '$name' ($file): SURVIVED, every GL test run passed"
   fi
 done
 fresh_copy  # leave the build on the real shaders
