@@ -37,6 +37,8 @@ function(glserve_test name)
             -P "${CMAKE_CURRENT_SOURCE_DIR}/suites_as_tests.cmake"
     BYPRODUCTS "${suites}"
     VERBATIM)
+  # A change to the script relinks, so the suite lists are written again.
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/suites_as_tests.cmake")
   set(include "${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake")
   file(WRITE "${include}"
     "if(EXISTS [==[${suites}]==])\n  include([==[${suites}]==])\nelse()\n"
