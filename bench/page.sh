@@ -38,7 +38,10 @@ for r in runs:
     if not rows or all((x["network"], x["mode"]) != key for x in rows):
         rows.append({"network": r["network"], "mode": r["mode"], "frameCss": r["frameCss"], "runs": []})
     next(x for x in rows if (x["network"], x["mode"]) == key)["runs"].append(r)
-med = lambda row, field: statistics.median(r[field] for r in row["runs"])
+# A run with no input answered has no latencies (NaN in the JSON): its medians leave it out.
+def med(row, field):
+    values = [r[field] for r in row["runs"] if r[field] is not None and r[field] == r[field]]
+    return statistics.median(values) if values else float("nan")
 out = ["# The page while dragging", "",
        f"Made by `bench/page.sh {seconds} {rounds}`: Debian's Chromium, WebGL disabled, viewport 1100x700 (the frame"
        f" {rows[0]['frameCss']} CSS pixels, devicePixelRatio 1), glserve with its defaults on the same 2-core machine. A script"
@@ -52,7 +55,7 @@ out = ["# The page while dragging", "",
 for row in rows:
     each = ", ".join(f"{r['framesPerSecond']:.1f}" for r in row["runs"])
     out.append(f"| {row['network']} | {row['mode']} | {med(row, 'framesPerSecond'):.1f} | {med(row, 'p50'):.0f} |"
-               f" {med(row, 'p95'):.0f} ({max(r['p95'] for r in row['runs']):.0f}) | {med(row, 'inputs'):.0f} | {sum(r['missed'] for r in row['runs'])} | {each} |")
+               f" {med(row, 'p95'):.0f} ({max((r['p95'] for r in row['runs'] if r['p95'] is not None), default=float('nan')):.0f}) | {med(row, 'inputs'):.0f} | {sum(r['missed'] for r in row['runs'])} | {each} |")
 out += ["", "Goals (issue 12): 10 Mbit/s with 40 ms at least 20 frames/s and p95 at most 200 ms; 50 Mbit/s with"
         " 20 ms at least 30 frames/s; loopback at least 40.", "", "![frames/s and p95 input to frame](page.svg)", ""]
 open("bench/results/page.md", "w").write("\n".join(out))

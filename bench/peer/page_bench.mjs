@@ -16,6 +16,10 @@ if (!url || !outPath) {
 }
 const dragSeconds = Number(dragSecondsArg || 4);
 const rounds = Number(roundsArg || 3);
+if (!Number.isInteger(rounds) || rounds < 1 || !(dragSeconds > 0)) {
+  console.error(`page_bench: DRAG_SECONDS must be positive and ROUNDS a whole number from 1 (got ${dragSecondsArg}, ${roundsArg})`);
+  process.exit(2);
+}
 const MOVE_EVERY_MS = 16;  // a 60 Hz pointer
 const MOVE_PX = 3;
 
