@@ -82,6 +82,7 @@ if [ -n "$failed" ]; then
 fi
 
 killed=0 survived=0
+first=${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}
 for i in "${!names[@]}"; do
   name=${names[i]} file=${files[i]}
   fresh_copy
@@ -90,8 +91,8 @@ for i in "${!names[@]}"; do
     run_gl_tests --gtest_fail_fast  # only the tests asked for: does this subset kill every mutant?
   else
     # The hard cases first (they kill every mutant today), the rest only if they did not.
-    GLSERVE_MUTANT_FILTER="${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
-    [ -n "$failed" ] || GLSERVE_MUTANT_FILTER="-${GLSERVE_MUTANT_FIRST:-HardCasesGLTest.*}" run_gl_tests --gtest_fail_fast
+    GLSERVE_MUTANT_FILTER="$first" run_gl_tests --gtest_fail_fast
+    [ -n "$failed" ] || GLSERVE_MUTANT_FILTER="-$first" run_gl_tests --gtest_fail_fast
   fi
   if [ -n "$failed" ]; then
     killed=$((killed + 1))
