@@ -37,7 +37,7 @@ struct Options {
     std::string dump;  // non-empty: write each method's frame of the first view, and the truth, as PNGs here
 };
 
-const char* const kMethods[] = {"none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2"};
+const char* const kMethods[] = {"none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2", "gpaa"};
 
 struct Row {
     std::string method;

@@ -8,6 +8,7 @@ add_library(model
   camera.cpp
   clusters.cpp
   draw_order.cpp
+  feature_edges.cpp
   frame_spec.cpp
   gltf_loader.cpp
   image_diff.cpp

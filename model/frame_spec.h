@@ -35,6 +35,8 @@ enum class Antialiasing {
     MsaaShader,  // msaaSamples (2 or 4) per pixel in a multisampled texture, averaged by a shader (GLES 3.1)
     Fxaa,        // one sample per pixel, then an edge filter over the frame (shaders/fxaa.frag)
     Ssaa2,       // 2x2 samples per pixel: drawn at twice the width and height, averaged down
+    Gpaa,        // one sample per pixel, then the mesh's feature edges drawn as lines that blend each pixel they
+                 // cross with its neighbour by the share the edge cuts off (shaders/edge_aa.frag)
 };
 
 // A request's `aa` name: the method and its sample count.
@@ -44,10 +46,10 @@ struct AntialiasingChoice {
     bool operator==(const AntialiasingChoice&) const = default;
 };
 
-// "none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2".
+// "none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2", "gpaa".
 std::optional<AntialiasingChoice> parseAntialiasing(std::string_view name);
 std::string_view antialiasingName(const AntialiasingChoice& choice);  // "" for a choice without a name
-inline constexpr std::string_view kAntialiasingNames = "none, msaa2, msaa4, msaa2-shader, msaa4-shader, fxaa, ssaa2";
+inline constexpr std::string_view kAntialiasingNames = "none, msaa2, msaa4, msaa2-shader, msaa4-shader, fxaa, ssaa2, gpaa";
 
 std::optional<TextureName> parseTextureName(std::string_view name);
 std::string_view textureNameString(TextureName name);

@@ -83,6 +83,12 @@ glm::vec3 unitOr(const glm::dvec3& v, const glm::vec3& fallback) {
 
 }  // namespace
 
+FeatureEdges featureEdges(const Primitive& primitive) {
+    std::vector<std::span<const std::uint32_t>> levels = {primitive.indices};
+    for (const LodLevel& lod : primitive.lods) levels.emplace_back(lod.indices);
+    return FeatureEdges(primitive.positions, levels);
+}
+
 std::size_t Model::triangleCount() const {
     std::size_t n = 0;
     for (const Primitive& p : primitives) n += p.indices.size() / 3;
@@ -242,6 +248,7 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
             model.warnings.push_back("level of detail: the " + std::to_string(static_cast<long long>(options.lod.budgetMs)) +
                                      " ms build budget ran out; some primitives draw at full detail only");
     }
+    for (Primitive& p : model.primitives) p.edges = std::make_shared<const FeatureEdges>(featureEdges(p));
     return model;
 }
 

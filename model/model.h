@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "clusters.h"
+#include "feature_edges.h"
 #include "image.h"
 #include "lod.h"
 #include "mesh.h"  // Bounds
@@ -44,6 +46,10 @@ struct Primitive {
     // Watertight and consistently wound (isClosedSurface, set by loadModel): from
     // outside no back face can show, so culling them changes no pixel.
     bool closed = false;
+    // Where colour can step, by level (0 = `indices`, then `lods`), for edge
+    // anti-aliasing; built by loadModel once every level exists and shared by
+    // every GL context's upload. Null: the upload builds its own.
+    std::shared_ptr<const FeatureEdges> edges;
 };
 
 // The paper's Phong coefficients, as the loader's rule derived them from the
@@ -98,6 +104,9 @@ struct ModelError : std::runtime_error {
 // reason. Supplied by a layer that has codecs (codec/image_decode.h), so that
 // model/ depends on no image library.
 using ImageDecoder = std::function<Image(std::span<const std::uint8_t> bytes, int maxSide)>;
+
+// The feature edges of every level of `primitive` (level 0, then its lods), for Primitive::edges.
+FeatureEdges featureEdges(const Primitive& primitive);
 
 // Sizes past which a file is refused, so that no file costs unbounded memory or time.
 struct ModelLimits {

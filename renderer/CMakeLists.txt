@@ -7,9 +7,11 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h" glserve
   "${GLSERVE_SHADER_DIR}/lighting.glsl" "${GLSERVE_SHADER_DIR}/phong.vert" "${GLSERVE_SHADER_DIR}/phong.frag"
   "${GLSERVE_SHADER_DIR}/gouraud.vert" "${GLSERVE_SHADER_DIR}/gouraud.frag"
   "${GLSERVE_SHADER_DIR}/fullscreen.vert" "${GLSERVE_SHADER_DIR}/msaa_resolve.frag"
-  "${GLSERVE_SHADER_DIR}/fxaa.frag" "${GLSERVE_SHADER_DIR}/downsample.frag")
+  "${GLSERVE_SHADER_DIR}/fxaa.frag" "${GLSERVE_SHADER_DIR}/downsample.frag"
+  "${GLSERVE_SHADER_DIR}/edge_aa.vert" "${GLSERVE_SHADER_DIR}/edge_aa.frag")
 
 add_library(renderer
+  edge_pass.cpp
   gl_context.cpp
   gl_objects.cpp
   gpu_model.cpp

@@ -31,6 +31,9 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.hasTexCoords = !p.texCoords.empty();
         gp.closed = p.closed;
         gp.clusters = p.clusters;
+        // Built at load for these levels; a primitive whose levels changed since gets its own.
+        gp.edges = p.edges && p.edges->levelCount() == p.lods.size() + 1 ? p.edges
+                                                                         : std::make_shared<const FeatureEdges>(featureEdges(p));
         std::vector<std::uint32_t> indices = p.indices;
         gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt});
         gp.errors.push_back(0.0);
@@ -128,7 +131,8 @@ std::vector<const GpuModel::GpuPrimitive*> GpuModel::nearestFirst(const glm::dve
     return order;
 }
 
-DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const {
+DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
+                         std::vector<glm::vec3>* edges) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
@@ -150,6 +154,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         const std::size_t level =
             frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
                                  : selectLevel(p.errors, distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
+        if (edges) p.edges->appendVisible(level, eye, *edges);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -43,7 +44,10 @@ public:
     // primitive with clusters (Primitive::clusters) draws only those in the
     // frustum and, where its back faces are culled, not facing away, as few
     // draws as runs of them. Primitives go nearest first. Leaves GL_CULL_FACE disabled.
-    DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene) const;
+    // `edges`, if given, gains the feature edges that can show of each level
+    // drawn (FeatureEdges::appendVisible), for the edge pass.
+    DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
+                   std::vector<glm::vec3>* edges = nullptr) const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
 
@@ -66,6 +70,7 @@ private:
         bool hasTexCoords = false;
         bool closed = false;          // Primitive::closed: back faces never show
         std::vector<Cluster> clusters;  // of level 0, offsets in indices
+        std::shared_ptr<const FeatureEdges> edges;  // by level
     };
     // By the nearest point of each bounding sphere to the eye (model space):
     // drawn in this order, nearer parts fill depth first and the rasterizer's

@@ -17,6 +17,13 @@ struct GpuVertex {  // the interleaved layout the VAO describes
     float texCoord[2];
 };
 
+FeatureEdges featureEdges(const Mesh& mesh) {
+    std::vector<glm::vec3> positions;
+    for (const Vertex& v : mesh.vertices) positions.emplace_back(v.position);
+    const std::vector<std::uint32_t> indices(mesh.indices.begin(), mesh.indices.end());
+    return FeatureEdges(positions, {indices});
+}
+
 gl::Sampler makeSampler(TextureFilter filter) {
     gl::Sampler sampler;
     const GLint minFilter = filter == TextureFilter::Nearest    ? GL_NEAREST
@@ -49,7 +56,8 @@ GpuScene::GpuScene(const Mesh& mesh, bool float32Filterable)
                 uploadTexture(builtinTextureLevels(TextureName::Wood), float32Filterable),
                 uploadTexture(builtinTextureLevels(TextureName::None), float32Filterable)},
       samplers_{makeSampler(TextureFilter::Nearest), makeSampler(TextureFilter::Bilinear),
-                makeSampler(TextureFilter::Trilinear)} {
+                makeSampler(TextureFilter::Trilinear)},
+      edges_(featureEdges(mesh)) {
     std::vector<GpuVertex> data;
     data.reserve(mesh.vertices.size());
     for (const auto& v : mesh.vertices)

@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "model/feature_edges.h"
 #include "model/frame_spec.h"
 #include "gl_objects.h"
 #include "model/mesh.h"
@@ -31,6 +32,8 @@ public:
     GLuint texture(TextureName name) const { return textures_[static_cast<std::size_t>(name)].id(); }
     GLuint sampler(TextureFilter filter) const { return samplers_[static_cast<std::size_t>(filter)].id(); }
     std::size_t triangleCount() const { return static_cast<std::size_t>(indexCount_) / 3; }
+    // The mesh's feature edges that can show from `eye` (model space), for the edge pass (FeatureEdges::appendVisible).
+    void appendEdges(const glm::dvec3& eye, std::vector<glm::vec3>& out) const { edges_.appendVisible(0, eye, out); }
 
 private:
     // Uploads the triangles nearest first for this view (model/draw_order.h)
@@ -48,6 +51,7 @@ private:
     GLsizei indexCount_;
     std::array<gl::Texture2D, 3> textures_;  // by TextureName
     std::array<gl::Sampler, 3> samplers_;    // by TextureFilter
+    FeatureEdges edges_;
 };
 
 }  // namespace glserve

@@ -55,7 +55,7 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
       drawHeight_(method_ == Antialiasing::Ssaa2 ? 2 * height : height) {
     if (method_ == Antialiasing::MsaaShader && samples_ < 2)
         throw gl::GlError("OffscreenTarget: a shader resolve needs 2 or more samples, not " + std::to_string(samples));
-    allocate(depth_, samples_, GL_DEPTH_COMPONENT24, drawWidth_, drawHeight_);
+    if (method_ != Antialiasing::Gpaa) allocate(depth_, samples_, GL_DEPTH_COMPONENT24, drawWidth_, drawHeight_);
     glBindFramebuffer(GL_FRAMEBUFFER, drawFramebuffer_.id());
     if (method_ == Antialiasing::Msaa) {
         allocate(color_, samples_, floatColor ? GL_RGBA32F : GL_RGBA8, width, height);
@@ -87,7 +87,17 @@ OffscreenTarget::OffscreenTarget(int width, int height, int samples, bool floatC
         glBindTexture(GL_TEXTURE_2D, 0);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colorTexture_.id(), 0);
     }
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    if (method_ == Antialiasing::Gpaa) {
+        // The edge pass reads depth (texelFetch), so it is a texture here.
+        glBindTexture(GL_TEXTURE_2D, depthTexture_.id());
+        glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT24, width, height);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depthTexture_.id(), 0);
+    } else {
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    }
     if (floatColor_) {
         allocate(unclampedColor_, 0, GL_RGBA32F, width, height);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, unclampedColor_.id());
@@ -123,6 +133,21 @@ void OffscreenTarget::bindForPostPass() const {
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, 0);  // the scene's sampler objects would override this texture's own filter
     glBindTexture(method_ == Antialiasing::MsaaShader ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D, colorTexture_.id());
+}
+
+void OffscreenTarget::bindForEdgePass() const {
+    if (method_ != Antialiasing::Gpaa) throw gl::GlError("OffscreenTarget::bindForEdgePass(): the target is not for gpaa");
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, resolveFramebuffer_.id());
+    glViewport(0, 0, width_, height_);
+    glActiveTexture(GL_TEXTURE1);
+    glBindSampler(1, 0);
+    glBindTexture(GL_TEXTURE_2D, depthTexture_.id());
+    glActiveTexture(GL_TEXTURE0);
+    glBindSampler(0, 0);
+    glBindTexture(GL_TEXTURE_2D, colorTexture_.id());
 }
 
 void OffscreenTarget::resolve() const {

@@ -18,6 +18,8 @@ public:
     // - MsaaShader: a multisampled texture (samples 2 or 4; GLES 3.1) for a resolve pass.
     // - Fxaa: a single-sample texture, bilinear, for the edge filter's pass.
     // - Ssaa2: a single-sample texture of twice the width and height, for a downsampling pass.
+    // - Gpaa: single-sample color and depth textures; the color is copied to
+    //   the read-back target, over which the edge pass draws, reading both.
     // Throws GlError if a framebuffer is incomplete.
     OffscreenTarget(int width, int height, int samples, bool floatColor = false,
                     Antialiasing method = Antialiasing::Msaa);
@@ -42,6 +44,12 @@ public:
     // color texture on unit 0 (GL_TEXTURE_2D_MULTISAMPLE for MsaaShader), for
     // a full-screen pass. Throws GlError for Msaa.
     void bindForPostPass() const;
+    // For Gpaa: copies the drawn color into the single-sample target that
+    // readPixels reads, binds that to draw into, with the frame's viewport,
+    // the drawn color texture on unit 0 and the depth texture on unit 1, for
+    // the edge pass, which overwrites only the pixels its lines cover. Throws
+    // GlError for other methods.
+    void bindForEdgePass() const;
     // Reads RGBA8 into `out` (bottom row first, as GL stores it; reusing its
     // buffer when the size matches). Call resolve() first.
     void readPixels(Image& out) const;
@@ -61,6 +69,7 @@ private:
     gl::Framebuffer drawFramebuffer_;
     gl::Renderbuffer color_, depth_;  // color_ unused where colorTexture_ holds the color
     gl::Texture2D colorTexture_;      // all but Msaa: what the post pass reads
+    gl::Texture2D depthTexture_;      // Gpaa: the depth the edge pass reads (depth_ unused then)
     gl::Renderbuffer unclampedColor_;  // float targets only: the shader's o_unclamped
     // With MSAA or a post pass: the single-sample target that readPixels reads.
     gl::Framebuffer resolveFramebuffer_;

@@ -56,8 +56,12 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
     // pay both now for the default frame, with and without MSAA, not in a request.
     FrameSpec warmUp;
     warmUp.camera = cameraMatrices(View{}, mesh.bounds, 1.0);
-    for (const int samples : {0, 4}) {  // the page's drag and rest frames, the request's default
-        warmUp.msaaSamples = std::min(samples, maxSamples_);
+    // The page's drag frames (none) and the request's default (gpaa, the page's
+    // rest frames), then MSAA 4, which `msaa` gives.
+    for (const AntialiasingChoice aa : {AntialiasingChoice{Antialiasing::Msaa, 0}, AntialiasingChoice{Antialiasing::Gpaa, 0},
+                                        AntialiasingChoice{Antialiasing::Msaa, std::min(4, maxSamples_)}}) {
+        warmUp.antialiasing = aa.method;
+        warmUp.msaaSamples = aa.msaaSamples;
         render(warmUp);
     }
     warmUp.shading = Shading::Gouraud;
@@ -144,13 +148,17 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     const ShadingProgram& program = frame.shading == Shading::Phong ? phong_ : gouraud_;
     program.use(frame);
     RenderedFrame out;
+    const bool edgePass = target.method() == Antialiasing::Gpaa;
+    edgeScratch_.clear();
     if (frame.model < 0) {
         scene_.draw(frame.texture, frame.filter, frame.camera.modelView);
+        if (edgePass)
+            scene_.appendEdges(glm::dvec3(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0)), edgeScratch_);
         out.draw.triangles = out.draw.fullTriangles = scene_.triangleCount();
         out.draw.primitivesDrawn = 1;
         out.draw.levels = {1};
     } else {
-        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_);
+        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_, edgePass ? &edgeScratch_ : nullptr);
     }
     glFinish();
     gl::checkError("Renderer::render()");
@@ -173,6 +181,10 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
         case Antialiasing::Ssaa2:
             target.bindForPostPass();
             downsample_.draw(2, frame.width, frame.height);
+            break;
+        case Antialiasing::Gpaa:
+            target.bindForEdgePass();
+            edgePass_.draw(edgeScratch_, frame.camera, frame.width, frame.height);
             break;
     }
     glFinish();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/frame_spec.h"
+#include "edge_pass.h"
 #include "gl_context.h"
 #include "gpu_model.h"
 #include "gpu_scene.h"
@@ -84,6 +85,8 @@ private:
     ShadingProgram phong_, gouraud_;
     PostProgram fxaa_, downsample_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
+    EdgePass edgePass_;
+    std::vector<glm::vec3> edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept)
     GpuScene scene_;
     std::vector<GpuModel> models_;
     TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing

@@ -292,6 +292,7 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
         int samples = 0;
         r.integer("msaa", samples, 0, 64);
         if (!parseMsaa(samples)) throw RequestError("msaa must be 0, 1, 2 or 4", "msaa");
+        request.antialiasing = Antialiasing::Msaa;
         request.msaa = samples;
     }
     if (r.has("aa")) {

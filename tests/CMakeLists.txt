@@ -53,6 +53,7 @@ glserve_test(unit_tests
   unit/clusters_test.cpp
   unit/collision_test.cpp
   unit/draw_order_test.cpp
+  unit/feature_edges_test.cpp
   unit/encode_gate_test.cpp
   unit/fast_png_test.cpp
   unit/frame_error_test.cpp

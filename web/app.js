@@ -129,7 +129,7 @@
       },
       texture: $("texture").value,
       shading: $("shading").value,
-      msaa: cheap ? 0 : parseInt($("msaa").value, 10),
+      aa: cheap ? "none" : $("aa").value,
     };
     // A model keeps its own materials unless asked; the house's request stays as it always was.
     const model = $("model").value;
@@ -236,7 +236,7 @@
     // frame rate (the round trip is mostly waiting for its main thread): the
     // script tools and the timing line are brought up to date at rest, and
     // the timing line at most every TIMING_EVERY_MS in between.
-    const cheap = want.body.format === "jpeg" || want.body.msaa === 0;
+    const cheap = want.body.format === "jpeg" || want.body.aa === "none";
     if (!cheap || !interacting()) showScriptTools(url);
     else hideScriptTools();
     const now = performance.now();
@@ -292,7 +292,7 @@
     const names = [...STAGES.filter((s) => parts.has(s)), ...[...parts.keys()].filter((s) => !STAGES.includes(s))];
     const stages = names.map((s) => `${s} ${parts.get(s).toFixed(1)}`).join(", ");
     const s = state.shown;
-    const kind = s.body.format === "jpeg" ? `JPEG q${s.body.quality}` : `PNG, MSAA ${s.body.msaa || "off"}`;
+    const kind = s.body.format === "jpeg" ? `JPEG q${s.body.quality}` : `PNG, aa ${s.body.aa}`;
     timing.textContent =
       `${kind} ${s.body.width}×${s.body.height}, ${(s.blob.size / 1024).toFixed(0)} KiB · ` +
       `${state.frameTimes.length} frames/s · round trip ${roundTripMs.toFixed(0)} ms\n` +

@@ -175,13 +175,13 @@ try {
     assert(jpegs.length >= 2, `only ${jpegs.length} JPEG frames of ${during.length} during the drag`);
     const box = await cssBox(page);
     for (const e of jpegs) {
-      assert(e.body.format === "jpeg" && e.body.msaa === 0 && e.body.quality === 70, `drag frame asked ${JSON.stringify(e.body)}`);
+      assert(e.body.format === "jpeg" && e.body.aa === "none" && e.body.quality === 70, `drag frame asked ${JSON.stringify(e.body)}`);
       assert(e.body.width === Math.round(box.width * 0.5), `drag frame ${e.body.width} wide, box ${box.width} (scale 0.5)`);
     }
     const rest = lastRender();
     assert(rest.contentType === "image/png" && rest.body.format === "png", `the frame at rest is ${rest.contentType}`);
-    const msaa = await page.locator("#msaa").inputValue();
-    assert(rest.body.msaa === Number(msaa) && rest.body.width === box.width, `rest frame ${JSON.stringify(rest.body)}`);
+    const aa = await page.locator("#aa").inputValue();
+    assert(aa === "gpaa" && rest.body.aa === aa && rest.body.width === box.width, `rest frame ${JSON.stringify(rest.body)}`);
     const s1 = await state(page);
     const want = await viewAfter({ view: s0.view, rotate: { dx: 240, dy: 0 }, width: rest.body.width, height: rest.body.height });
     assertSameView(s1.view, want, 1e-9, "after the drag");

@@ -1,7 +1,8 @@
 // Issue 12's anti-aliasing methods on llvmpipe: each smooths the silhouette
 // against the 8x8-supersampled reference, and each does what it says: the
 // shader resolve is the blit's, SSAA 2x2 is the double-size frame box-filtered,
-// FXAA leaves flat interiors alone.
+// FXAA leaves flat interiors alone, gpaa changes only the pixels a visible
+// edge crosses and reaches MSAA 4's edge error.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <memory>
 
 #include "model/camera.h"
+#include "model/shape_gen.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
@@ -53,7 +55,7 @@ TEST_F(AntialiasingGLTest, EveryMethodCutsTheEdgeErrorAgainstTheSupersampledRefe
     const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
     const double none = compareWithReference(render(f, {Antialiasing::Msaa, 0}), truth, truth).edge.rmse;
     ASSERT_GT(none, 4.0 / 255) << "the aliased frame should be well off at its edges";
-    for (const char* name : {"msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2"}) {
+    for (const char* name : {"msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2", "gpaa"}) {
         const AntialiasingChoice aa = *parseAntialiasing(name);
         if (aa.method == Antialiasing::MsaaShader && !renderer_->shaderResolve()) continue;
         const Image gl = render(f, aa);
@@ -132,6 +134,108 @@ TEST_F(AntialiasingGLTest, FxaaLeavesFlatInteriorsAloneAndSoftensTheSilhouette) 
     ASSERT_GT(edge, 50u);
     EXPECT_EQ(interiorChanged, 0u) << "of " << interior << " interior pixels";
     EXPECT_GT(double(edgeChanged) / edge, 0.5) << edgeChanged << " of " << edge << " silhouette pixels changed";
+}
+
+// Where the request's default comes from (bench/results/antialiasing.md): at
+// the benchmark's views, gpaa's edge error against the 8x8-supersampled
+// reference is at most MSAA 4's (median over the views), and no view is
+// worse than without anti-aliasing.
+TEST_F(AntialiasingGLTest, GpaaEdgeErrorIsAtMostMsaa4sOverTheBenchViews) {
+    const auto views = accuracyViews();
+    std::vector<double> gpaa, msaa4;
+    for (std::size_t i = 0; i < views.size(); i += views.size() / 8) {
+        FrameSpec f = accuracyFrame(views[i].second, 160, 160);
+        f.filter = TextureFilter::Bilinear;
+        const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
+        const double none = compareWithReference(render(f, {Antialiasing::Msaa, 0}), truth, truth).edge.rmse;
+        const Image edges = render(f, {Antialiasing::Gpaa, 0});
+        gpaa.push_back(compareWithReference(edges, truth, truth).edge.rmse);
+        msaa4.push_back(compareWithReference(render(f, {Antialiasing::Msaa, 4}), truth, truth).edge.rmse);
+        const test_support::ImageFailureDump dump(views[i].first, edges,
+                                                  test_support::imageFromColors(truth.width, truth.height, truth.color));
+        EXPECT_LE(gpaa.back(), none) << views[i].first << ": gpaa " << gpaa.back() * 255 << "/255, none " << none * 255;
+        std::printf("  %-16s edge RMSE: none %5.2f  gpaa %5.2f  msaa4 %5.2f (/255)\n", views[i].first.c_str(), none * 255,
+                    gpaa.back() * 255, msaa4.back() * 255);
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    EXPECT_LE(median(gpaa), median(msaa4)) << "median edge RMSE: gpaa " << median(gpaa) * 255 << "/255, msaa4 "
+                                           << median(msaa4) * 255 << "/255";
+}
+
+// The pass touches only the pixels its lines cover, and the depth test keeps
+// the edges that faces hide off the frame: inside a face (the pixel and its
+// 8 neighbours one face entirely) the textured frame is the plain one, byte
+// for byte; along the silhouette most pixels change.
+TEST_F(AntialiasingGLTest, GpaaChangesOnlyPixelsThatVisibleEdgesCross) {
+    const FrameSpec f = turnedHouse(160, 160);
+    const Image plain = render(f, {Antialiasing::Msaa, 0});
+    const Image edges = render(f, {Antialiasing::Gpaa, 0});
+    const ReferenceFrame coverage = renderReference(builtinHouse(), f, 4);
+    std::size_t interior = 0, interiorChanged = 0, edge = 0, edgeChanged = 0;
+    for (int y = 1; y + 1 < f.height; ++y)
+        for (int x = 1; x + 1 < f.width; ++x) {
+            bool inside = true;
+            const int face = coverage.face[std::size_t(y) * f.width + x];
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    inside = inside && coverage.face[std::size_t(y + dy) * f.width + x + dx] == face &&
+                             face != ReferenceFrame::kMixedFaces;
+            const double c = coverage.coverage[std::size_t(y) * f.width + x];
+            const bool changed = std::memcmp(plain.at(x, y), edges.at(x, y), 3) != 0;
+            if (inside) {
+                ++interior;
+                interiorChanged += changed;
+            } else if (c > 0.2 && c < 0.8) {
+                ++edge;
+                edgeChanged += changed;
+            }
+        }
+    const test_support::ImageFailureDump dump("gpaa", edges, plain);
+    ASSERT_GT(interior, 2000u);
+    ASSERT_GT(edge, 50u);
+    EXPECT_EQ(interiorChanged, 0u) << "of " << interior << " interior pixels";
+    EXPECT_GT(double(edgeChanged) / edge, 0.7) << edgeChanged << " of " << edge << " silhouette pixels changed";
+}
+
+// A smooth closed model (welded, no seams): only its silhouette is drawn as
+// edges, chosen per view; the pixels well inside it are the plain frame's,
+// and its silhouette comes closer to the supersampled reference.
+TEST_F(AntialiasingGLTest, GpaaOnASmoothModelDrawsItsSilhouetteAlone) {
+    const Model sphere = sphereModel(3);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    const std::vector<ModelView> views = modelAccuracyViews(sphere.bounds, 128, 128);
+    FrameSpec f = modelAccuracyFrame(sphere, views.front(), 128, 128);
+    f.filter = TextureFilter::Bilinear;
+    auto draw = [&](Antialiasing method) {
+        f.antialiasing = method;
+        f.msaaSamples = 0;
+        return renderer.render(f).image;
+    };
+    const Image plain = draw(Antialiasing::Msaa), edges = draw(Antialiasing::Gpaa);
+    const ReferenceFrame truth = renderReference(sphere, f, 8);
+    std::size_t inside = 0, insideChanged = 0;
+    for (int y = 1; y + 1 < f.height; ++y)
+        for (int x = 1; x + 1 < f.width; ++x) {
+            bool covered = true;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) covered = covered && truth.coverage[std::size_t(y + dy) * f.width + x + dx] == 1.0;
+            if (!covered) continue;
+            ++inside;
+            insideChanged += std::memcmp(plain.at(x, y), edges.at(x, y), 3) != 0;
+        }
+    const test_support::ImageFailureDump dump("sphere-gpaa", edges, plain);
+    ASSERT_GT(inside, 1000u);
+    EXPECT_EQ(insideChanged, 0u) << "of " << inside << " pixels inside the sphere";
+    const double none = compareWithReference(plain, truth, truth).edge.rmse;
+    const double gpaa = compareWithReference(edges, truth, truth).edge.rmse;
+    f.msaaSamples = 4;
+    f.antialiasing = Antialiasing::Msaa;
+    const double msaa4 = compareWithReference(renderer.render(f).image, truth, truth).edge.rmse;
+    std::printf("  sphere silhouette RMSE: none %.2f, gpaa %.2f, msaa4 %.2f (/255)\n", none * 255, gpaa * 255, msaa4 * 255);
+    EXPECT_LE(gpaa, msaa4) << "silhouette RMSE: gpaa " << gpaa * 255 << "/255, msaa4 " << msaa4 * 255 << "/255";
 }
 
 TEST_F(AntialiasingGLTest, SwitchingBetweenTwoMethodsAllocatesNothingOnceWarm) {

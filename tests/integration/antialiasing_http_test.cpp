@@ -34,7 +34,7 @@ TEST_F(HttpAntialiasingTest, EveryMethodRendersAFrameOfItsOwn) {
     auto client = server_->client();
     std::map<std::string, std::string> body;
     std::set<std::string> etags;
-    for (const char* aa : {"none", "msaa2", "msaa4", "msaa4-shader", "fxaa", "ssaa2"}) {
+    for (const char* aa : {"none", "msaa2", "msaa4", "msaa4-shader", "fxaa", "ssaa2", "gpaa"}) {
         const auto res = client.Get(std::string("/render?width=96&height=64&view.yaw=30&view.pitch=20&aa=") + aa);
         ASSERT_TRUE(res && res->status == 200) << aa << ": " << describe(res);
         const Image frame = decodePng(res->body);
@@ -43,11 +43,11 @@ TEST_F(HttpAntialiasingTest, EveryMethodRendersAFrameOfItsOwn) {
         etags.insert(res->get_header_value("ETag"));
         body[aa] = res->body;
     }
-    EXPECT_EQ(etags.size(), 6u) << "each method is its own frame to a cache";
+    EXPECT_EQ(etags.size(), 7u) << "each method is its own frame to a cache";
     // The bytes of the four kinds differ. (msaa2 may be msaa4's where GL
     // rounds 2 samples up to 4, as llvmpipe does, and the shader resolve may
     // equal the blit's to the bit: the same samples, the same mean.)
-    const char* kinds[] = {"none", "msaa4", "fxaa", "ssaa2"};
+    const char* kinds[] = {"none", "msaa4", "fxaa", "ssaa2", "gpaa"};
     for (const char* a : kinds)
         for (const char* b : kinds)
             if (std::string(a) < b) {
@@ -63,6 +63,21 @@ TEST_F(HttpAntialiasingTest, AaInTheBodyIsTheQuerysAa) {
     ASSERT_TRUE(post && post->status == 200) << describe(post);
     EXPECT_EQ(get->body, post->body);
     EXPECT_EQ(get->get_header_value("ETag"), post->get_header_value("ETag"));
+}
+
+// The default (bench/results/antialiasing.md's pick) is gpaa: the same
+// bytes and tag as asking for it; `msaa` alone still means blit-resolved MSAA.
+TEST_F(HttpAntialiasingTest, TheDefaultFrameIsGpaas) {
+    auto client = server_->client();
+    const auto plain = client.Get("/render?width=96&height=64&view.yaw=30");
+    const auto gpaa = client.Get("/render?width=96&height=64&view.yaw=30&aa=gpaa");
+    const auto msaa4 = client.Get("/render?width=96&height=64&view.yaw=30&msaa=4");
+    const auto aaMsaa4 = client.Get("/render?width=96&height=64&view.yaw=30&aa=msaa4");
+    for (const auto* res : {&plain, &gpaa, &msaa4, &aaMsaa4}) ASSERT_TRUE(*res && (*res)->status == 200) << describe(*res);
+    EXPECT_EQ(plain->body, gpaa->body);
+    EXPECT_EQ(plain->get_header_value("ETag"), gpaa->get_header_value("ETag"));
+    EXPECT_NE(plain->body, msaa4->body);
+    EXPECT_EQ(msaa4->body, aaMsaa4->body);
 }
 
 TEST_F(HttpAntialiasingTest, BadChoicesAre400NamingAa) {
