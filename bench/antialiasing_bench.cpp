@@ -3,8 +3,11 @@
 // median of warm renders) and its error against the 8x8-supersampled CPU
 // reference of the same view (reference/reference_renderer.h): edge RMSE (the
 // silhouette and creases), interior RMSE, all pixels. Writes
-// bench/results/antialiasing.md (a table, the rule's pick), .csv and .svg (a plot).
-// Chooses nothing in the code: the default stays the lead's decision.
+// bench/results/antialiasing.md (a table, the rule's pick), .csv and .svg (a plot),
+// and the edge error of the main methods on two models (a smooth sphere, the
+// bunny where its Debian package is installed), which the house cannot show.
+// Chooses nothing in the code: it says whether the rule's pick is the request's
+// default (server/render_request.h, gpaa), which was set from this table.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,7 +24,9 @@
 #include "bench/bench_main.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
+#include "codec/image_decode.h"
 #include "codec/png_codec.h"
+#include "model/shape_gen.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
 
@@ -117,6 +122,32 @@ FrameSpec frameFor(const View& view, int size, const AntialiasingChoice& aa) {
     f.antialiasing = aa.method;
     f.msaaSamples = aa.msaaSamples;
     return f;
+}
+
+// Edge error on a model, median and worst over its accuracy views, for the
+// methods a request would pick between; no timing (the house's table has it).
+struct ModelRow {
+    std::string method;
+    std::vector<double> edge;  // per view, in [0, 1]
+};
+
+std::vector<ModelRow> modelEdgeErrors(const Model& model, int size) {
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&model});
+    std::vector<ModelRow> rows;
+    for (const char* method : {"none", "msaa4", "gpaa", "ssaa2"}) rows.push_back({method, {}});
+    for (const ModelView& view : modelAccuracyViews(model.bounds, size, size)) {
+        FrameSpec f = modelAccuracyFrame(model, view, size, size);
+        f.filter = TextureFilter::Bilinear;
+        const ReferenceFrame truth = renderReference(model, f, 8);
+        for (ModelRow& row : rows) {
+            const AntialiasingChoice aa = *parseAntialiasing(row.method);
+            f.antialiasing = aa.method;
+            f.msaaSamples = aa.msaaSamples;
+            row.edge.push_back(compareWithReference(renderer.render(f).image, truth, truth).edge.rmse);
+        }
+        std::fprintf(stderr, "\r%s: view %zu    ", model.name.c_str(), rows.front().edge.size());
+    }
+    return rows;
 }
 
 // The plot: render ms (x) against edge RMSE (y), one labelled point per method and size.
@@ -291,7 +322,7 @@ int run(int argc, char** argv) {
        << "- **ms**: medians over " << o.rounds << " rounds x " << o.reps << " reps x " << views.size()
        << " views of warm renders (each method's turn starts with an untimed frame). draw: clear + draw (for ssaa2 "
           "at twice the width and height); resolve: the MSAA blit, or the post pass (shader resolve, FXAA, "
-          "downsample); readback: glReadPixels. total = the three. Encoding is the same for all and left out.\n"
+          "downsample; for gpaa the copy of the frame and its edges drawn as lines, whose CPU search is in draw); readback: glReadPixels. total = the three. Encoding is the same for all and left out.\n"
        << "- **error**: against the CPU reference (double precision) at 8x8 samples per pixel, box-filtered: "
           "the anti-aliased ground truth, `renderReference(mesh, frame, 8)`. RMSE in 1/255 over edge pixels "
           "(partly covered, or next to the silhouette or a crease), interior pixels (one face, eroded by one pixel), "
@@ -335,13 +366,15 @@ int run(int argc, char** argv) {
                    << "cost but for noise.\n\n";
             }
         if (msaa4 && pick) {
-            char line[400];
+            char line[600];
             std::snprintf(line, sizeof line,
                           "The issue's rule (edge error at most MSAA 4's, least total ms) picks **%s** here: %.2f ms, "
-                          "edge %.2f/255, against msaa4's %.2f ms, %.2f/255. The default is not changed by this "
-                          "program.\n\n",
+                          "edge %.2f/255, against msaa4's %.2f ms, %.2f/255. %s\n\n",
                           pick->method.c_str(), median(pick->total), median(pick->edge) * 255, median(msaa4->total),
-                          median(msaa4->edge) * 255);
+                          median(msaa4->edge) * 255,
+                          pick->method == "gpaa" ? "That is the request's default (server/render_request.h)."
+                                                 : "The request's default is gpaa (server/render_request.h): this run "
+                                                   "disagrees with it.");
             md << line;
             if (pick != msaa4 && pick->samples == msaa4->samples && pick->edge == msaa4->edge)
                 md << "That pick is msaa4's frame (the same samples, the same errors): it differs from msaa4 by "
@@ -349,6 +382,33 @@ int run(int argc, char** argv) {
         }
     }
     md << "![render ms against edge RMSE](antialiasing.svg)\n";
+    md << "\n## Models: edge RMSE (1/255), 256x256\n\n"
+          "The house's edges are straight creases and boundaries; a model's are mostly silhouettes of smooth surfaces, "
+          "found per view (model/feature_edges.h). Each model's accuracy views (reference/accuracy_views.cpp), its own "
+          "materials, bilinear, against the 8x8-supersampled reference; median and worst view.\n\n"
+          "| model | views | none | msaa4 | **gpaa** | ssaa2 |\n|---|---|---|---|---|---|\n";
+    std::vector<Model> models;
+    models.push_back(sphereModel(4));
+    models.back().name = "sphere (5,120 triangles)";
+    const std::string bunny = "/usr/share/glmark2/models/bunny.obj";
+    if (std::filesystem::exists(bunny)) {
+        ModelLoadOptions options;
+        options.decodeImage = textureImageDecoder();
+        models.push_back(loadModel(bunny, options));
+        models.back().name = "bunny (69,666 triangles, automatic LOD)";
+    }
+    for (const Model& model : models) {
+        const std::vector<ModelRow> rows = modelEdgeErrors(model, 256);
+        md << "| " << model.name << " | " << rows.front().edge.size();
+        for (const ModelRow& r : rows) {
+            char cell[80];
+            std::snprintf(cell, sizeof cell, r.method == "gpaa" ? " | **%.2f** (worst %.2f)" : " | %.2f (worst %.2f)",
+                          median(r.edge) * 255, *std::max_element(r.edge.begin(), r.edge.end()) * 255);
+            md << cell;
+        }
+        md << " |\n";
+    }
+    md << "\n";
     writeSvg(o.out + "/antialiasing.svg", rows, machine);
     std::cerr << "wrote " << o.out << "/antialiasing.md, .csv, .svg\n";
     return 0;
