@@ -52,6 +52,12 @@ void main() {
     float side = dot(line, vec3(gl_FragCoord.xy, 1.0));
     bool shallow = abs(line.y) >= abs(line.x);
     float offset = -side / (shallow ? line.y : line.x);  // from the center to the line, along y (shallow) or x
+    // Past half a pixel the line misses this pixel (a line's ends); NaN where
+    // the line's coordinates overflowed. Either way: nothing to mix.
+    if (!(abs(offset) <= 0.5)) {
+        o_color = self;
+        return;
+    }
     ivec2 step = shallow ? ivec2(0, offset > 0.0 ? 1 : -1) : ivec2(offset > 0.0 ? 1 : -1, 0);
     ivec2 neighbour = clamp(texel + step, ivec2(0), ivec2(u_size) - 1);
     float farther = max(texelFetch(u_depth, texel, 0).r, texelFetch(u_depth, neighbour, 0).r);
@@ -60,6 +66,6 @@ void main() {
         o_color = self;
         return;
     }
-    float share = clamp(0.5 - abs(offset), 0.0, 0.5);
+    float share = 0.5 - abs(offset);
     o_color = mix(self, texelFetch(u_frame, neighbour, 0), share);
 }
