@@ -258,7 +258,9 @@ int run(int argc, char** argv) {
         }
     }
 
+    std::filesystem::create_directories(o.out);
     std::ofstream csv(o.out + "/lod.csv");
+    if (!csv) throw std::runtime_error("cannot write " + o.out + "/lod.csv");
     csv << "model,distance_x_framing,level,triangles,render_ms,rmse_255,max_255,psnr_db,over2_share,"
            "ref_rmse_255,ref_max_255,ref_psnr_db,ref_over2_share,projected_px,picked\n";
     for (const Row& r : rows)
@@ -452,7 +454,7 @@ int run(int argc, char** argv) {
         md << "\nAutomatic LOD, largest against smallest: **" << fmt("%.2f", last / first) << "x** (goal: at most 2x).\n\n";
     }
     md << "![render ms against PSNR](lod.svg)\n";
-    std::ofstream(o.out + "/lod.md") << md.str();
+    if (!(std::ofstream(o.out + "/lod.md") << md.str())) throw std::runtime_error("cannot write " + o.out + "/lod.md");
     writeSvg(o.out + "/lod.svg", rows, machine);
     std::cerr << "wrote " << o.out << "/lod.md, .csv, .svg in "
               << std::lround(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()) << " s\n";

@@ -72,6 +72,12 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, const std::vect
     }
 }
 
+std::size_t FeatureEdges::edgeCount() const {
+    std::size_t count = 0;
+    for (const Level& level : levels_) count += level.seams.size() + level.smooth.size();
+    return count;
+}
+
 void FeatureEdges::appendVisible(std::size_t levelIndex, const glm::dvec3& eye, std::vector<glm::vec3>& out) const {
     const Level& level = levels_.at(levelIndex);
     auto append = [&](const Edge& e) {

@@ -28,6 +28,7 @@ public:
     std::size_t levelCount() const { return levels_.size(); }
     std::size_t seamCount(std::size_t level) const { return levels_.at(level).seams.size(); }
     std::size_t smoothCount(std::size_t level) const { return levels_.at(level).smooth.size(); }
+    std::size_t edgeCount() const;  // over every level
 
     // Appends, for `level` seen from `eye` (model space), every seam and every
     // smooth edge on the silhouette, each as four points: a, b, b, a (the two

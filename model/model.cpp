@@ -1,6 +1,7 @@
 #include "model.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
@@ -248,7 +249,13 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
             model.warnings.push_back("level of detail: the " + std::to_string(static_cast<long long>(options.lod.budgetMs)) +
                                      " ms build budget ran out; some primitives draw at full detail only");
     }
-    for (Primitive& p : model.primitives) p.edges = std::make_shared<const FeatureEdges>(featureEdges(p));
+    const auto edgesStart = std::chrono::steady_clock::now();
+    for (Primitive& p : model.primitives) {
+        p.edges = std::make_shared<const FeatureEdges>(featureEdges(p));
+        model.edgeBuild.edges += p.edges->edgeCount();
+    }
+    model.edgeBuild.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - edgesStart).count();
     return model;
 }
 

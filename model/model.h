@@ -80,6 +80,10 @@ struct Model {
     Bounds bounds;                        // of all positions
     std::vector<std::string> warnings;    // what was repaired or ignored, each said once, for the log
     LodBuildStats lodBuild;               // what buildLodChains did and how long it took, for the log
+    struct EdgeBuildStats {
+        std::size_t edges = 0;            // over every level of every primitive
+        double milliseconds = 0.0;
+    } edgeBuild;                          // the primitives' feature edges (Primitive::edges), for the log
     SurfaceBvh surface;                   // level 0's triangles, for the camera's collision (empty: the bounding sphere stops the eye)
     // 64-bit FNV-1a over everything that decides the pixels (geometry,
     // materials, texture texels) in a fixed order: the ETag's model part.

@@ -46,7 +46,8 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const M
                 std::to_string(m.lodBuild.levels) + " LOD levels in " + std::to_string(m.lodBuild.primitivesWithLevels) +
                 " primitives built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms, collision BVH of " +
                 std::to_string(m.surface.nodeCount()) + " nodes in " + std::to_string(static_cast<long long>(m.surface.buildMilliseconds())) +
-                " ms, from " + path);
+                " ms, " + std::to_string(m.edgeBuild.edges) + " feature edges (gpaa) in " +
+                std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms, from " + path);
         entries_.push_back(std::move(entry));
     } catch (const ModelError& e) {
         refuse(e.what());

@@ -165,6 +165,36 @@ TEST_F(AntialiasingGLTest, GpaaEdgeErrorIsAtMostMsaa4sOverTheBenchViews) {
                                            << median(msaa4) * 255 << "/255";
 }
 
+// Pixels whose 3x3 neighbourhood shows one face entirely, and of those how
+// many differ between two frames; pixels of the silhouette (20-80% covered),
+// and how many differ.
+struct ChangeCount {
+    std::size_t interior = 0, interiorChanged = 0, edge = 0, edgeChanged = 0;
+};
+
+ChangeCount changesAgainst(const Image& plain, const Image& other, const ReferenceFrame& coverage) {
+    ChangeCount n;
+    for (int y = 1; y + 1 < plain.height; ++y)
+        for (int x = 1; x + 1 < plain.width; ++x) {
+            bool inside = true;
+            const int face = coverage.face[std::size_t(y) * plain.width + x];
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    inside = inside && coverage.face[std::size_t(y + dy) * plain.width + x + dx] == face &&
+                             face != ReferenceFrame::kMixedFaces;
+            const double c = coverage.coverage[std::size_t(y) * plain.width + x];
+            const bool changed = std::memcmp(plain.at(x, y), other.at(x, y), 3) != 0;
+            if (inside) {
+                ++n.interior;
+                n.interiorChanged += changed;
+            } else if (c > 0.2 && c < 0.8) {
+                ++n.edge;
+                n.edgeChanged += changed;
+            }
+        }
+    return n;
+}
+
 // The pass touches only the pixels its lines cover, and the depth test keeps
 // the edges that faces hide off the frame: inside a face (the pixel and its
 // 8 neighbours one face entirely) the textured frame is the plain one, byte
@@ -173,31 +203,32 @@ TEST_F(AntialiasingGLTest, GpaaChangesOnlyPixelsThatVisibleEdgesCross) {
     const FrameSpec f = turnedHouse(160, 160);
     const Image plain = render(f, {Antialiasing::Msaa, 0});
     const Image edges = render(f, {Antialiasing::Gpaa, 0});
-    const ReferenceFrame coverage = renderReference(builtinHouse(), f, 4);
-    std::size_t interior = 0, interiorChanged = 0, edge = 0, edgeChanged = 0;
-    for (int y = 1; y + 1 < f.height; ++y)
-        for (int x = 1; x + 1 < f.width; ++x) {
-            bool inside = true;
-            const int face = coverage.face[std::size_t(y) * f.width + x];
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    inside = inside && coverage.face[std::size_t(y + dy) * f.width + x + dx] == face &&
-                             face != ReferenceFrame::kMixedFaces;
-            const double c = coverage.coverage[std::size_t(y) * f.width + x];
-            const bool changed = std::memcmp(plain.at(x, y), edges.at(x, y), 3) != 0;
-            if (inside) {
-                ++interior;
-                interiorChanged += changed;
-            } else if (c > 0.2 && c < 0.8) {
-                ++edge;
-                edgeChanged += changed;
-            }
-        }
+    const ChangeCount n = changesAgainst(plain, edges, renderReference(builtinHouse(), f, 4));
     const test_support::ImageFailureDump dump("gpaa", edges, plain);
-    ASSERT_GT(interior, 2000u);
-    ASSERT_GT(edge, 50u);
-    EXPECT_EQ(interiorChanged, 0u) << "of " << interior << " interior pixels";
-    EXPECT_GT(double(edgeChanged) / edge, 0.7) << edgeChanged << " of " << edge << " silhouette pixels changed";
+    ASSERT_GT(n.interior, 2000u);
+    ASSERT_GT(n.edge, 50u);
+    EXPECT_EQ(n.interiorChanged, 0u) << "of " << n.interior << " interior pixels";
+    EXPECT_GT(double(n.edgeChanged) / n.edge, 0.7) << n.edgeChanged << " of " << n.edge << " silhouette pixels changed";
+}
+
+// A hard case: the eye inside the house (it has no floor), so that edges run
+// behind the eye and GL clips their lines at the near plane, and the walls
+// around fill the frame. Still only the pixels the edges cross change: the
+// lines land where the faces meet, clipped or not. (A room seen from inside
+// hides none of its edges: the depth check is the test above's.)
+TEST_F(AntialiasingGLTest, GpaaHoldsWithTheEyeInsideAndEdgesBehindIt) {
+    View view;
+    view.orientation = fromYawPitchRoll({20, -15, 0});
+    view.distance = 0.3;
+    FrameSpec f = accuracyFrame(view, 160, 160);
+    f.filter = TextureFilter::Bilinear;
+    const Image plain = render(f, {Antialiasing::Msaa, 0});
+    const Image edges = render(f, {Antialiasing::Gpaa, 0});
+    const ChangeCount n = changesAgainst(plain, edges, renderReference(builtinHouse(), f, 4));
+    const test_support::ImageFailureDump dump("gpaa-inside", edges, plain);
+    ASSERT_GT(n.interior, 5000u);
+    EXPECT_EQ(n.interiorChanged, 0u) << "of " << n.interior << " interior pixels";
+    EXPECT_NE(std::memcmp(plain.pixels.data(), edges.pixels.data(), plain.pixels.size()), 0) << "no edge was drawn";
 }
 
 // A smooth closed model (welded, no seams): only its silhouette is drawn as
