@@ -18,11 +18,16 @@ FrameSpec houseFrame(int size, int samples) {
     return f;
 }
 
-TEST(TargetCacheGLTest, AlternatingMsaaAfterWarmUpAllocatesNothing) {
+TEST(TargetCacheGLTest, AlternatingQualitiesAfterWarmUpAllocatesNothing) {
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
     const long warm = renderer.targetAllocations();
-    // The default frame with and without MSAA is warm from the constructor.
-    for (int i = 0; i < 6; ++i) renderer.render(houseFrame(512, i % 2 ? 4 : 0));
+    // The default frame without anti-aliasing, with gpaa (the request's
+    // default and the page's rest frame) and with MSAA 4 is warm from the constructor.
+    for (int i = 0; i < 9; ++i) {
+        FrameSpec f = houseFrame(512, i % 3 == 2 ? 4 : 0);
+        if (i % 3 == 1) f.antialiasing = Antialiasing::Gpaa;
+        renderer.render(f);
+    }
     EXPECT_EQ(renderer.targetAllocations(), warm);
 }
 
