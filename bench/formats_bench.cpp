@@ -61,7 +61,7 @@ Row measure(const std::string& format, const Image& frame, const std::function<s
 FrameSpec houseFrame(const View& view, int size) {
     FrameSpec f;
     f.width = f.height = size;
-    f.msaaSamples = 4;  // the default request's anti-aliasing
+    f.msaaSamples = 4;  // the default request's anti-aliasing until 2026-12-17 (now gpaa; the bytes compress alike)
     f.camera = cameraMatrices(view, builtinHouse().bounds, 1.0);
     return f;
 }
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     std::ofstream md(out + "/formats.md");
     md << "# Frame formats: bytes, encode time, error\n\nMade by `build/release/bench/glserve-formats` on "
-       << renderer.context().glRenderer() << ". The house at 512x512, Phong, brick, MSAA 4 (the default request). "
+       << renderer.context().glRenderer() << ". The house at 512x512, Phong, brick, MSAA 4 (the default request's anti-aliasing when this was made; gpaa since 2026-12-17). "
        << "Encode time: median of " << kReps << " encodes after a warm-up, one thread. PSNR of the decoded frame "
        << "against the exact (PNG) frame over R, G, B.\n\n";
     for (const auto& [name, spec] : views) {

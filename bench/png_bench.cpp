@@ -52,7 +52,7 @@ std::vector<Scene> scenes(int size) {
     complex.light.position = {1.5, 1.0, 1.0};
     complex.material.shininess = 8;
     return {house,
-            {"default", "the default request: front view, MSAA 4, brick", {def}},
+            {"default", "the default request until 2026-12-17: front view, MSAA 4, brick", {def}},
             {"close-up", "textured close-up: the front face fills the frame, MSAA 4, brick", {close}},
             {"complex", "wood, corner view at distance 3.2, light off-axis, shininess 8, MSAA 4", {complex}}};
 }

@@ -117,7 +117,7 @@ mkdir -p bench/results
   echo
   echo "## Turntable replay: nginx's frame cache"
   echo
-  echo "bench/turntable.py: 36 views (yaw every 10 degrees, pitch 15), 512x512, the default request (MSAA 4, PNG),"
+  echo "bench/turntable.py: 36 views (yaw every 10 degrees, pitch 15), 512x512, the default request (gpaa, PNG),"
   echo "$rounds rounds in order, 8 clients on keep-alive connections; GET as a query, POST as a JSON body."
   echo "Hit ratio: answers nginx marked X-Cache-Status HIT; rendered: frames the replicas drew during the replay."
   echo "The cache is nginx's \`proxy_cache\` of docs/nginx-replicas.conf; \"no cache\" is the same config without it."

@@ -9,33 +9,54 @@
 namespace glserve {
 namespace {
 
-// welded[i]: the first index whose position equals positions[i] exactly (in
-// order of points, so `points` lists each distinct position once).
-std::vector<std::uint32_t> weld(std::span<const glm::vec3> positions, std::vector<glm::vec3>& points) {
-    std::vector<std::uint32_t> order(positions.size());
+// classes[i]: the class of vertex i among the classes of vertices with equal
+// keys (exact values), numbered in key order; `first` lists a member of each.
+template <typename Key>
+std::vector<std::uint32_t> classesBy(std::size_t count, Key key, std::vector<std::uint32_t>& first) {
+    std::vector<std::uint32_t> order(count);
     std::iota(order.begin(), order.end(), 0u);
-    auto key = [&](std::uint32_t i) { return std::tuple(positions[i].x, positions[i].y, positions[i].z); };
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return key(l) < key(r); });
-    std::vector<std::uint32_t> welded(positions.size());
+    std::vector<std::uint32_t> classes(count);
     for (std::size_t k = 0; k < order.size(); ++k) {
-        if (k == 0 || key(order[k]) != key(order[k - 1])) points.push_back(positions[order[k]]);
-        welded[order[k]] = static_cast<std::uint32_t>(points.size() - 1);
+        if (k == 0 || key(order[k]) != key(order[k - 1])) first.push_back(order[k]);
+        classes[order[k]] = static_cast<std::uint32_t>(first.size() - 1);
     }
-    return welded;
+    return classes;
 }
 
-// One face's side: the welded ends (lo < hi) and the vertices it used for them.
+// One face's side: the welded ends (lo < hi) and the attribute classes of the vertices it used for them.
 struct HalfEdge {
-    std::uint32_t lo, hi;          // welded
-    std::uint32_t vertexLo, vertexHi;  // the positions' own indices
+    std::uint32_t lo, hi;              // welded by position
+    std::uint32_t vertexLo, vertexHi;  // welded by position, normal and texture coordinate
     std::uint32_t face;
     bool operator<(const HalfEdge& o) const { return std::tie(lo, hi, face) < std::tie(o.lo, o.hi, o.face); }
 };
 
 }  // namespace
 
-FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, const std::vector<std::span<const std::uint32_t>>& levels) {
-    const std::vector<std::uint32_t> welded = weld(positions, points_);
+FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                           std::span<const glm::vec2> texCoords,
+                           const std::vector<std::span<const std::uint32_t>>& levels) {
+    if ((!normals.empty() && normals.size() != positions.size()) || (!texCoords.empty() && texCoords.size() != positions.size()))
+        throw std::invalid_argument("FeatureEdges: normals and texture coordinates must be one per position, or none");
+    std::vector<std::uint32_t> firsts;
+    const std::vector<std::uint32_t> welded = classesBy(
+        positions.size(), [&](std::uint32_t i) { return std::tuple(positions[i].x, positions[i].y, positions[i].z); }, firsts);
+    for (const std::uint32_t i : firsts) points_.push_back(positions[i]);
+    // Vertices that repeat one another (a file without indices lists every
+    // corner anew) are one vertex to the colour: only a change of normal or
+    // texture coordinate across an edge makes it a seam.
+    const glm::vec3 noNormal(0.0f);
+    const glm::vec2 noTexCoord(0.0f);
+    std::vector<std::uint32_t> unused;
+    const std::vector<std::uint32_t> vertexClass = classesBy(
+        positions.size(),
+        [&](std::uint32_t i) {
+            const glm::vec3& n = normals.empty() ? noNormal : normals[i];
+            const glm::vec2& t = texCoords.empty() ? noTexCoord : texCoords[i];
+            return std::tuple(welded[i], n.x, n.y, n.z, t.x, t.y);
+        },
+        unused);
     for (const std::span<const std::uint32_t> indices : levels) {
         if (indices.size() % 3 != 0) throw std::invalid_argument("FeatureEdges: an index list is not whole triangles");
         Level& level = levels_.emplace_back();
@@ -54,8 +75,9 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, const std::vect
             level.faceNormals.push_back(normal);
             for (int c = 0; c < 3; ++c) {
                 const int d = (c + 1) % 3;
-                if (w[c] < w[d]) halves.push_back({w[c], w[d], v[c], v[d], face});
-                else halves.push_back({w[d], w[c], v[d], v[c], face});
+                const std::uint32_t a = vertexClass[v[c]], b = vertexClass[v[d]];
+                if (w[c] < w[d]) halves.push_back({w[c], w[d], a, b, face});
+                else halves.push_back({w[d], w[c], b, a, face});
             }
         }
         std::sort(halves.begin(), halves.end());
@@ -66,7 +88,7 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, const std::vect
             const bool sharedVertices = end - begin == 2 && halves[begin + 1].vertexLo == first.vertexLo &&
                                         halves[begin + 1].vertexHi == first.vertexHi;
             if (sharedVertices) level.smooth.push_back({first.lo, first.hi, first.face, halves[begin + 1].face});
-            else level.seams.push_back({first.lo, first.hi, first.face, first.face});
+            else level.seams.push_back({first.lo, first.hi, first.face, halves[begin + (end - begin > 1 ? 1 : 0)].face});
             begin = end;
         }
     }
@@ -78,21 +100,25 @@ std::size_t FeatureEdges::edgeCount() const {
     return count;
 }
 
-void FeatureEdges::appendVisible(std::size_t levelIndex, const glm::dvec3& eye, std::vector<glm::vec3>& out) const {
+void FeatureEdges::appendVisible(std::size_t levelIndex, const glm::dvec3& eye, bool backFacesCulled,
+                                 EdgeLines& out) const {
     const Level& level = levels_.at(levelIndex);
-    auto append = [&](const Edge& e) {
-        const glm::vec3 a = points_[e.a], b = points_[e.b];
-        out.insert(out.end(), {a, b, b, a});
-    };
-    for (const Edge& e : level.seams) append(e);
     const glm::vec3 eyeF(eye);
-    for (const Edge& e : level.smooth) {
-        // Both faces hold point a: the sign of each normal against a's view vector says which way it turns.
-        const glm::vec3 view = eyeF - points_[e.a];
-        const bool front0 = glm::dot(level.faceNormals[e.face0], view) > 0.0f;
-        const bool front1 = glm::dot(level.faceNormals[e.face1], view) > 0.0f;
-        if (front0 != front1) append(e);
-    }
+    // Both faces hold point a: the sign of each normal against a's view vector says which way it turns.
+    auto fronts = [&](const Edge& e, std::uint32_t face) { return glm::dot(level.faceNormals[face], eyeF - points_[e.a]) > 0.0f; };
+    auto append = [&](const Edge& e) {
+        if (out.lines() >= out.maxLines) {
+            out.overflowed = true;
+            return;
+        }
+        const glm::vec3 a = points_[e.a], b = points_[e.b];
+        out.points.insert(out.points.end(), {a, b, b, a});
+    };
+    for (const Edge& e : level.seams)
+        // Where back faces are culled, a seam between two faces turned away has nothing drawn on either side.
+        if (!backFacesCulled || fronts(e, e.face0) || fronts(e, e.face1)) append(e);
+    for (const Edge& e : level.smooth)
+        if (fronts(e, e.face0) != fronts(e, e.face1)) append(e);
 }
 
 }  // namespace glserve

@@ -87,7 +87,7 @@ glm::vec3 unitOr(const glm::dvec3& v, const glm::vec3& fallback) {
 FeatureEdges featureEdges(const Primitive& primitive) {
     std::vector<std::span<const std::uint32_t>> levels = {primitive.indices};
     for (const LodLevel& lod : primitive.lods) levels.emplace_back(lod.indices);
-    return FeatureEdges(primitive.positions, levels);
+    return FeatureEdges(primitive.positions, primitive.normals, primitive.texCoords, levels);
 }
 
 std::size_t Model::triangleCount() const {

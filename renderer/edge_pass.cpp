@@ -48,22 +48,27 @@ EdgePass::EdgePass() : program_(build()) {
 }
 
 void EdgePass::draw(const std::vector<glm::vec3>& segments, const CameraMatrices& camera, int width, int height) {
-    if (segments.empty()) return;
-    glUseProgram(program_.id());
-    glUniform1i(frame_, 0);
-    glUniform1i(depth_, 1);
-    glUniform2f(size_, static_cast<float>(width), static_cast<float>(height));
-    glUniform2f(nearFar_, static_cast<float>(camera.nearPlane), static_cast<float>(camera.farPlane));
-    const glm::mat4 modelView(camera.modelView), projection(camera.projection);
-    glUniformMatrix4fv(modelView_, 1, GL_FALSE, glm::value_ptr(modelView));
-    glUniformMatrix4fv(projection_, 1, GL_FALSE, glm::value_ptr(projection));
-    glBindVertexArray(vertexArray_.id());
-    glBindBuffer(GL_ARRAY_BUFFER, vertices_.id());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(segments.size() * sizeof(glm::vec3)), segments.data(),
-                 GL_STREAM_DRAW);
-    glDisable(GL_DEPTH_TEST);  // the target has none: the shader compares depths itself
-    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(segments.size() / 2));
-    glBindVertexArray(0);
+    if (!segments.empty()) {
+        glUseProgram(program_.id());
+        glUniform1i(frame_, 0);
+        glUniform1i(depth_, 1);
+        glUniform2f(size_, static_cast<float>(width), static_cast<float>(height));
+        glUniform2f(nearFar_, static_cast<float>(camera.nearPlane), static_cast<float>(camera.farPlane));
+        const glm::mat4 modelView(camera.modelView), projection(camera.projection);
+        glUniformMatrix4fv(modelView_, 1, GL_FALSE, glm::value_ptr(modelView));
+        glUniformMatrix4fv(projection_, 1, GL_FALSE, glm::value_ptr(projection));
+        glBindVertexArray(vertexArray_.id());
+        glBindBuffer(GL_ARRAY_BUFFER, vertices_.id());
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(segments.size() * sizeof(glm::vec3)), segments.data(),
+                     GL_STREAM_DRAW);
+        glDisable(GL_DEPTH_TEST);  // the target has none: the shader compares depths itself
+        glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(segments.size() / 2));
+        glBindVertexArray(0);
+    }
+    // The next frame draws into the depth texture that bindForEdgePass() left on unit 1.
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glActiveTexture(GL_TEXTURE0);
 }
 
 }  // namespace glserve

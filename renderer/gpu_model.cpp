@@ -132,7 +132,7 @@ std::vector<const GpuModel::GpuPrimitive*> GpuModel::nearestFirst(const glm::dve
 }
 
 DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
-                         std::vector<glm::vec3>* edges) const {
+                         EdgeLines* edges) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
@@ -154,7 +154,6 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         const std::size_t level =
             frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
                                  : selectLevel(p.errors, distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
-        if (edges) p.edges->appendVisible(level, eye, *edges);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;
@@ -164,6 +163,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         // A double-sided material shows its back faces (the house's inside);
         // a closed surface has none in view from outside (the eye never enters a model).
         const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || p.closed);
+        if (edges) p.edges->appendVisible(level, eye, cull, *edges);
         if (cull != culling) {
             if (cull) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);

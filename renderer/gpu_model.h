@@ -24,6 +24,8 @@ struct DrawStats {
     int clustersCulled = 0;           // of primitives drawn at level 0: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
+    std::size_t edgeLines = 0;        // gpaa: the feature edges drawn as lines (0 for other methods)
+    bool edgeLinesOverflowed = false;  // gpaa: more than EdgeLines::maxLines; none drawn, the frame is aliased
 };
 
 class GpuModel {
@@ -47,7 +49,7 @@ public:
     // `edges`, if given, gains the feature edges that can show of each level
     // drawn (FeatureEdges::appendVisible), for the edge pass.
     DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
-                   std::vector<glm::vec3>* edges = nullptr) const;
+                   EdgeLines* edges = nullptr) const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
 

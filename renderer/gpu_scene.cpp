@@ -18,10 +18,15 @@ struct GpuVertex {  // the interleaved layout the VAO describes
 };
 
 FeatureEdges featureEdges(const Mesh& mesh) {
-    std::vector<glm::vec3> positions;
-    for (const Vertex& v : mesh.vertices) positions.emplace_back(v.position);
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec2> texCoords;
+    for (const Vertex& v : mesh.vertices) {
+        positions.emplace_back(v.position);
+        normals.emplace_back(glm::normalize(v.normal));  // proportional normals shade alike: the shader normalizes
+        texCoords.emplace_back(v.texCoord);
+    }
     const std::vector<std::uint32_t> indices(mesh.indices.begin(), mesh.indices.end());
-    return FeatureEdges(positions, {indices});
+    return FeatureEdges(positions, normals, texCoords, {indices});
 }
 
 gl::Sampler makeSampler(TextureFilter filter) {

@@ -33,7 +33,8 @@ public:
     GLuint sampler(TextureFilter filter) const { return samplers_[static_cast<std::size_t>(filter)].id(); }
     std::size_t triangleCount() const { return static_cast<std::size_t>(indexCount_) / 3; }
     // The mesh's feature edges that can show from `eye` (model space), for the edge pass (FeatureEdges::appendVisible).
-    void appendEdges(const glm::dvec3& eye, std::vector<glm::vec3>& out) const { edges_.appendVisible(0, eye, out); }
+    // The house is drawn without culling (its inside shows).
+    void appendEdges(const glm::dvec3& eye, EdgeLines& out) const { edges_.appendVisible(0, eye, false, out); }
 
 private:
     // Uploads the triangles nearest first for this view (model/draw_order.h)

@@ -27,6 +27,9 @@ bool atLeastGles31(const std::string& version) {
     return major > 3 || (major == 3 && minor >= 1);
 }
 
+// Edge points whose buffer a renderer keeps between frames (1.5 MiB): the house and a model's silhouette fit.
+constexpr std::size_t kKeptEdgePoints = 65'536;
+
 std::string aaName(const FrameSpec& frame) {
     const std::string_view name = antialiasingName({frame.antialiasing, frame.msaaSamples});
     return name.empty() ? "msaa " + std::to_string(frame.msaaSamples) : std::string(name);
@@ -184,7 +187,14 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
             break;
         case Antialiasing::Gpaa:
             target.bindForEdgePass();
-            edgePass_.draw(edgeScratch_, frame.camera, frame.width, frame.height);
+            if (edgeScratch_.overflowed) {
+                out.draw.edgeLinesOverflowed = true;  // the frame stays as drawn, aliased, and says so
+                edgeScratch_.clear();
+            }
+            out.draw.edgeLines = edgeScratch_.lines();
+            edgePass_.draw(edgeScratch_.points, frame.camera, frame.width, frame.height);
+            // A frame of many edges leaves no large buffer behind for the next ones.
+            if (edgeScratch_.points.capacity() > 4 * kKeptEdgePoints) edgeScratch_.points = {};
             break;
     }
     glFinish();

@@ -86,7 +86,7 @@ private:
     PostProgram fxaa_, downsample_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;
-    std::vector<glm::vec3> edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept)
+    EdgeLines edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept up to a point)
     GpuScene scene_;
     std::vector<GpuModel> models_;
     TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing

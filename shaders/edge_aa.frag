@@ -30,9 +30,17 @@ float eyeDistance(float windowDepth) {
     return 2.0 * f * n / ((f + n) - (2.0 * windowDepth - 1.0) * (f - n));
 }
 
-// How much farther than both pixels an edge may be and still show: depth
-// quantization and a concave crease's faces, which come nearer than it.
+// How much farther than both pixels an edge may be and still show: a
+// concave crease's faces come nearer than it; and two steps of the 24-bit
+// depth buffer, which near the far plane of a close near plane (the eye
+// 1e-3 from a face) span more than this share.
 const float kDepthSlack = 0.002;
+
+// One step of the depth buffer as a distance there: d(distance)/d(depth) = distance^2 (f - n) / (f n).
+float depthStep(float distance) {
+    float n = u_nearFar.x, f = u_nearFar.y;
+    return distance * distance * ((f - n) / (f * n)) * exp2(-24.0);
+}
 
 flat in vec3 v_line;
 
@@ -62,7 +70,8 @@ void main() {
     ivec2 neighbour = clamp(texel + step, ivec2(0), ivec2(u_size) - 1);
     float farther = max(texelFetch(u_depth, texel, 0).r, texelFetch(u_depth, neighbour, 0).r);
     float edge = eyeDistance(gl_FragCoord.z);
-    if (edge > eyeDistance(farther) * (1.0 + kDepthSlack)) {
+    float behind = eyeDistance(farther);
+    if (edge > behind * (1.0 + kDepthSlack) + 2.0 * depthStep(behind)) {
         o_color = self;
         return;
     }

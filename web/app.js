@@ -2,8 +2,9 @@
 // (drag to rotate, PgUp/PgDn to zoom) plus pan, by mouse, keys and touch.
 //
 // Frames: while the user moves the model the page asks for cheap frames (JPEG,
-// no MSAA, optionally fewer pixels that the browser scales up); once input has
-// rested REST_MS it asks for the exact frame (PNG, full size, the MSAA set).
+// no anti-aliasing, optionally fewer pixels that the browser scales up); once
+// input has rested REST_MS it asks for the exact frame (PNG, full size, the
+// anti-aliasing set: gpaa unless chosen otherwise).
 //
 // Deltas, with up to two requests in flight and no session on the server:
 // every input is added to `totals`, a sum that only grows. The page holds a

@@ -158,7 +158,7 @@ try {
   const box = await page.locator("#frame").boundingBox();
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
 
-  await check("a drag shows JPEG frames while moving, a PNG with MSAA at rest; X-View is the summed input", async () => {
+  await check("a drag shows JPEG frames while moving, a PNG with gpaa at rest; X-View is the summed input", async () => {
     const s0 = await state(page);
     const first = renders.requests.length;
     const before = await frameShot(page);

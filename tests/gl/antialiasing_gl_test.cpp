@@ -143,7 +143,7 @@ TEST_F(AntialiasingGLTest, FxaaLeavesFlatInteriorsAloneAndSoftensTheSilhouette) 
 TEST_F(AntialiasingGLTest, GpaaEdgeErrorIsAtMostMsaa4sOverTheBenchViews) {
     const auto views = accuracyViews();
     std::vector<double> gpaa, msaa4;
-    for (std::size_t i = 0; i < views.size(); i += views.size() / 8) {
+    for (std::size_t i = 0; i < views.size(); i += std::max<std::size_t>(1, views.size() / 8)) {
         FrameSpec f = accuracyFrame(views[i].second, 160, 160);
         f.filter = TextureFilter::Bilinear;
         const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
@@ -267,6 +267,23 @@ TEST_F(AntialiasingGLTest, GpaaOnASmoothModelDrawsItsSilhouetteAlone) {
     const double msaa4 = compareWithReference(renderer.render(f).image, truth, truth).edge.rmse;
     std::printf("  sphere silhouette RMSE: none %.2f, gpaa %.2f, msaa4 %.2f (/255)\n", none * 255, gpaa * 255, msaa4 * 255);
     EXPECT_LE(gpaa, msaa4) << "silhouette RMSE: gpaa " << gpaa * 255 << "/255, msaa4 " << msaa4 * 255 << "/255";
+}
+
+// gpaa leaves no GL state behind that changes another method's frame (its
+// depth texture on unit 1, the depth test, the framebuffers), and takes any size.
+TEST_F(AntialiasingGLTest, AFrameAfterAGpaaFrameIsTheSameAsBefore) {
+    const FrameSpec f = turnedHouse(96, 80);
+    for (const char* name : {"none", "msaa4", "fxaa", "ssaa2"}) {
+        const AntialiasingChoice aa = *parseAntialiasing(name);
+        const Image before = render(f, aa);
+        render(f, {Antialiasing::Gpaa, 0});
+        EXPECT_TRUE(render(f, aa) == before) << name << " after gpaa";
+    }
+    for (const auto& [width, height] : {std::pair{1, 1}, std::pair{1, 7}, std::pair{9, 1}}) {
+        const Image tiny = render(turnedHouse(width, height), {Antialiasing::Gpaa, 0});
+        EXPECT_EQ(tiny.width, width);
+        EXPECT_EQ(tiny.height, height);
+    }
 }
 
 TEST_F(AntialiasingGLTest, SwitchingBetweenTwoMethodsAllocatesNothingOnceWarm) {

@@ -67,7 +67,7 @@ TEST_F(HttpAntialiasingTest, AaInTheBodyIsTheQuerysAa) {
 
 // The default (bench/results/antialiasing.md's pick) is gpaa: the same
 // bytes and tag as asking for it; `msaa` alone still means blit-resolved MSAA.
-TEST_F(HttpAntialiasingTest, TheDefaultFrameIsGpaas) {
+TEST_F(HttpAntialiasingTest, TheDefaultFrameIsTheGpaaFrame) {
     auto client = server_->client();
     const auto plain = client.Get("/render?width=96&height=64&view.yaw=30");
     const auto gpaa = client.Get("/render?width=96&height=64&view.yaw=30&aa=gpaa");

@@ -50,10 +50,12 @@ TEST_F(HttpLodTest, XLodSaysTheLevelsAndTriangles) {
     auto coarse = post({{"lod", {{"max_pixel_error", 8}}}});
     ASSERT_TRUE(coarse);
     EXPECT_LT(triangles(coarse), triangles(automatic));
-    // The house: one primitive, 14 triangles.
+    // The house: one primitive, 14 triangles; anti-aliased by default with
+    // gpaa, whose lines are counted (its 15 seams: the house is drawn two-sided,
+    // so every one shows; the quads' diagonals are smooth).
     auto house = server_->client().Post("/render", R"({"width": 64, "height": 64})", "application/json");
     ASSERT_TRUE(house);
-    EXPECT_EQ(house->get_header_value("X-LOD"), "levels=0:1; triangles=14; full=14; culled=0; error=0.000");
+    EXPECT_EQ(house->get_header_value("X-LOD"), "levels=0:1; triangles=14; full=14; culled=0; error=0.000; edges=15");
     // The page may read it across origins.
     auto metrics = server_->client().Get("/metrics");
     ASSERT_TRUE(metrics);

@@ -26,18 +26,24 @@ void weldedCube(std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& i
         for (const int c : {q[0], q[1], q[2], q[0], q[2], q[3]}) indices.push_back(std::uint32_t(c));
 }
 
-// Flat: 4 vertices of its own per face (as a file with face normals has it).
-void splitCube(std::vector<glm::vec3>& positions, std::vector<std::uint32_t>& indices) {
+// Flat: 4 vertices of its own per face, with the face's normal (as a file with face normals has it).
+void splitCube(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals, std::vector<std::uint32_t>& indices) {
     for (const auto& q : kQuads) {
         const auto base = std::uint32_t(positions.size());
-        for (const int c : q) positions.push_back(corner(c));
+        const glm::vec3 normal = glm::normalize(glm::cross(corner(q[1]) - corner(q[0]), corner(q[2]) - corner(q[0])));
+        for (const int c : q) {
+            positions.push_back(corner(c));
+            normals.push_back(normal);
+        }
         for (const std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) indices.push_back(base + k);
     }
 }
 
-std::size_t edgesSeenFrom(const FeatureEdges& edges, glm::dvec3 eye) {
-    std::vector<glm::vec3> out;
-    edges.appendVisible(0, eye, out);
+std::size_t edgesSeenFrom(const FeatureEdges& edges, glm::dvec3 eye, bool backFacesCulled = false) {
+    EdgeLines lines;
+    edges.appendVisible(0, eye, backFacesCulled, lines);
+    EXPECT_FALSE(lines.overflowed);
+    const std::vector<glm::vec3>& out = lines.points;
     EXPECT_EQ(out.size() % 4, 0u);
     for (std::size_t i = 0; i + 3 < out.size(); i += 4) {  // a, b, b, a
         EXPECT_EQ(out[i], out[i + 3]);
@@ -47,21 +53,26 @@ std::size_t edgesSeenFrom(const FeatureEdges& edges, glm::dvec3 eye) {
 }
 
 TEST(FeatureEdges, ASplitCubeHasTwelveSeamsAndItsDiagonalsAreSmooth) {
-    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> positions, normals;
     std::vector<std::uint32_t> indices;
-    splitCube(positions, indices);
-    const FeatureEdges edges(positions, {indices});
-    EXPECT_EQ(edges.seamCount(0), 12u);   // the cube's edges: each face's own vertices
+    splitCube(positions, normals, indices);
+    const FeatureEdges edges(positions, normals, {}, {indices});
+    EXPECT_EQ(edges.seamCount(0), 12u);   // the cube's edges: the normal changes across each
     EXPECT_EQ(edges.smoothCount(0), 6u);  // the quads' diagonals: coplanar, never a silhouette
     EXPECT_EQ(edgesSeenFrom(edges, {5, 0.5, 0.5}), 12u);
     EXPECT_EQ(edgesSeenFrom(edges, {3, 4, 5}), 12u);
+    // With back faces culled, the seams between two faces turned away go:
+    // facing x = 1 only its four sides stay; from a corner's direction the
+    // three faces seen keep their nine edges.
+    EXPECT_EQ(edgesSeenFrom(edges, {5, 0.5, 0.5}, true), 4u);
+    EXPECT_EQ(edgesSeenFrom(edges, {3, 4, 5}, true), 9u);
 }
 
 TEST(FeatureEdges, AWeldedCubeShowsTheEdgesBetweenFacesTurnedToAndFromTheEye) {
     std::vector<glm::vec3> positions;
     std::vector<std::uint32_t> indices;
     weldedCube(positions, indices);
-    const FeatureEdges edges(positions, {indices});
+    const FeatureEdges edges(positions, positions, {}, {indices});  // normals = positions: smooth
     EXPECT_EQ(edges.seamCount(0), 0u);
     EXPECT_EQ(edges.smoothCount(0), 18u);
     // Facing x = 1 head-on: its four sides, between it and the faces seen edge-on (turned away here).
@@ -70,11 +81,28 @@ TEST(FeatureEdges, AWeldedCubeShowsTheEdgesBetweenFacesTurnedToAndFromTheEye) {
     EXPECT_EQ(edgesSeenFrom(edges, {5, 6, 7}), 6u);
 }
 
+// A file without indices lists every corner anew: alike vertices are one vertex.
+TEST(FeatureEdges, RepeatedVerticesWithTheSameAttributesShareTheirEdgesSmoothly) {
+    std::vector<glm::vec3> positions, repeated;
+    std::vector<std::uint32_t> indices, iota;
+    weldedCube(positions, indices);
+    for (const std::uint32_t i : indices) {
+        iota.push_back(std::uint32_t(repeated.size()));
+        repeated.push_back(positions[i]);
+    }
+    const FeatureEdges edges(repeated, repeated, {}, {iota});
+    EXPECT_EQ(edges.seamCount(0), 0u);
+    EXPECT_EQ(edges.smoothCount(0), 18u);
+    EXPECT_EQ(edgesSeenFrom(edges, {5, 0.5, 0.5}), 4u);
+}
+
 TEST(FeatureEdges, PositionsAreWeldedAcrossASeamAndBoundariesAlwaysShow) {
-    // Two triangles over one quad, the shared edge's vertices duplicated (a texture seam).
+    // Two triangles over one quad, the shared edge's vertices duplicated with
+    // other texture coordinates (a texture seam).
     const std::vector<glm::vec3> positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const std::vector<glm::vec2> texCoords = {{0, 0}, {1, 0}, {1, 1}, {0.5f, 0}, {1, 0.5f}, {0, 1}};
     const std::vector<std::uint32_t> indices = {0, 1, 2, 3, 4, 5};
-    const FeatureEdges edges(positions, {indices});
+    const FeatureEdges edges(positions, {}, texCoords, {indices});
     EXPECT_EQ(edges.seamCount(0), 5u);  // four sides (one face each) and the seam
     EXPECT_EQ(edges.smoothCount(0), 0u);
     EXPECT_EQ(edgesSeenFrom(edges, {0.5, 0.5, -3}), 5u);  // from behind as from the front
@@ -84,9 +112,24 @@ TEST(FeatureEdges, AnEdgeOfThreeFacesIsASeamAndDegenerateFacesBoundNothing) {
     const std::vector<glm::vec3> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {2, 0, 0}};
     // Three fins on the edge 0-1, and a face with no area (0, 1, 5 on a line).
     const std::vector<std::uint32_t> indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1, 5};
-    const FeatureEdges edges(positions, {indices});
+    const FeatureEdges edges(positions, {}, {}, {indices});
     EXPECT_EQ(edges.seamCount(0), 7u);  // the shared edge, and each fin's two others
     EXPECT_EQ(edges.smoothCount(0), 0u);
+}
+
+TEST(FeatureEdges, AFullListTakesNoMoreAndSaysSo) {
+    std::vector<glm::vec3> positions, normals;
+    std::vector<std::uint32_t> indices;
+    splitCube(positions, normals, indices);
+    const FeatureEdges edges(positions, normals, {}, {indices});
+    EdgeLines lines;
+    lines.maxLines = 5;
+    edges.appendVisible(0, {3, 4, 5}, false, lines);
+    EXPECT_EQ(lines.lines(), 5u);
+    EXPECT_TRUE(lines.overflowed);
+    lines.clear();
+    EXPECT_EQ(lines.lines(), 0u);
+    EXPECT_FALSE(lines.overflowed);
 }
 
 TEST(FeatureEdges, EachLevelHasItsOwnEdgesOverTheSamePositions) {
@@ -94,12 +137,14 @@ TEST(FeatureEdges, EachLevelHasItsOwnEdgesOverTheSamePositions) {
     std::vector<std::uint32_t> indices;
     weldedCube(positions, indices);
     const std::vector<std::uint32_t> oneTriangle = {0, 2, 3};
-    const FeatureEdges edges(positions, {indices, oneTriangle});
+    const FeatureEdges edges(positions, {}, {}, {indices, oneTriangle});
     ASSERT_EQ(edges.levelCount(), 2u);
     EXPECT_EQ(edges.smoothCount(0), 18u);
     EXPECT_EQ(edges.seamCount(1), 3u);
-    EXPECT_THROW(FeatureEdges(positions, {std::vector<std::uint32_t>{0, 1}}), std::invalid_argument);
-    EXPECT_THROW(FeatureEdges(positions, {std::vector<std::uint32_t>{0, 1, 99}}), std::invalid_argument);
+    EXPECT_THROW(FeatureEdges(positions, {}, {}, {std::vector<std::uint32_t>{0, 1}}), std::invalid_argument);
+    EXPECT_THROW(FeatureEdges(positions, {}, {}, {std::vector<std::uint32_t>{0, 1, 99}}), std::invalid_argument);
+    const std::vector<glm::vec3> tooFew(3);
+    EXPECT_THROW(FeatureEdges(positions, tooFew, {}, {indices}), std::invalid_argument);
 }
 
 }  // namespace
