@@ -31,7 +31,8 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.hasTexCoords = !p.texCoords.empty();
         gp.closed = p.closed;
         gp.clusters = p.clusters;
-        // Built at load for these levels; a primitive whose levels changed since gets its own.
+        // Built at load for these levels; a primitive whose level count changed since gets its own
+        // (the count is what is checked: loadModel builds both from the same lods, once).
         gp.edges = p.edges && p.edges->levelCount() == p.lods.size() + 1 ? p.edges
                                                                          : std::make_shared<const FeatureEdges>(featureEdges(p));
         std::vector<std::uint32_t> indices = p.indices;
