@@ -65,6 +65,8 @@ public:
     // Whether Antialiasing::MsaaShader works here (GLES 3.1: multisampled textures).
     bool shaderResolve() const { return msaaResolve_.has_value(); }
     int maxSide() const { return maxSide_; }
+    // The most feature edges a gpaa frame draws (EdgeLines::maxLines); past it the frame stays aliased.
+    void setMaxEdgeLines(std::size_t lines) { edgeScratch_.maxLines = lines; }
     // Render targets allocated so far: switching between cached shapes adds none.
     long targetAllocations() const { return targets_.allocations(); }
 

@@ -286,6 +286,24 @@ TEST_F(AntialiasingGLTest, AFrameAfterAGpaaFrameIsTheSameAsBefore) {
     }
 }
 
+// Past its line budget a gpaa frame is the plain frame, and says so.
+TEST_F(AntialiasingGLTest, AGpaaFramePastItsLineBudgetIsLeftAliasedAndSaysSo) {
+    const Model sphere = sphereModel(3);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    FrameSpec f = modelAccuracyFrame(sphere, modelAccuracyViews(sphere.bounds, 96, 96).front(), 96, 96);
+    f.antialiasing = Antialiasing::Gpaa;
+    const RenderedFrame within = renderer.render(f);
+    ASSERT_GT(within.draw.edgeLines, 10u);
+    EXPECT_FALSE(within.draw.edgeLinesOverflowed);
+    renderer.setMaxEdgeLines(10);
+    const RenderedFrame past = renderer.render(f);
+    EXPECT_TRUE(past.draw.edgeLinesOverflowed);
+    EXPECT_EQ(past.draw.edgeLines, 0u);
+    f.antialiasing = Antialiasing::Msaa;
+    EXPECT_TRUE(past.image == renderer.render(f).image) << "the frame past the budget is not the plain one";
+    EXPECT_FALSE(within.image == past.image);
+}
+
 TEST_F(AntialiasingGLTest, SwitchingBetweenTwoMethodsAllocatesNothingOnceWarm) {
     const FrameSpec f = turnedHouse(200, 150);
     render(f, {Antialiasing::Fxaa, 0});
