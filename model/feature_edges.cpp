@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <tuple>
@@ -39,6 +40,9 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, std::span<const
                            const std::vector<std::span<const std::uint32_t>>& levels) {
     if ((!normals.empty() && normals.size() != positions.size()) || (!texCoords.empty() && texCoords.size() != positions.size()))
         throw std::invalid_argument("FeatureEdges: normals and texture coordinates must be one per position, or none");
+    for (const glm::vec3& p : positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))  // the sort below needs an order
+            throw std::invalid_argument("FeatureEdges: a position is not finite");
     std::vector<std::uint32_t> firsts;
     const std::vector<std::uint32_t> welded = classesBy(
         positions.size(), [&](std::uint32_t i) { return std::tuple(positions[i].x, positions[i].y, positions[i].z); }, firsts);
@@ -88,7 +92,8 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, std::span<const
             const bool sharedVertices = end - begin == 2 && halves[begin + 1].vertexLo == first.vertexLo &&
                                         halves[begin + 1].vertexHi == first.vertexHi;
             if (sharedVertices) level.smooth.push_back({first.lo, first.hi, first.face, halves[begin + 1].face});
-            else level.seams.push_back({first.lo, first.hi, first.face, halves[begin + (end - begin > 1 ? 1 : 0)].face});
+            else if (end - begin > 2) level.seams.push_back({first.lo, first.hi, first.face, kAnyFace});  // a fin: never culled
+            else level.seams.push_back({first.lo, first.hi, first.face, halves[end - 1].face});
             begin = end;
         }
     }
@@ -105,7 +110,9 @@ void FeatureEdges::appendVisible(std::size_t levelIndex, const glm::dvec3& eye, 
     const Level& level = levels_.at(levelIndex);
     const glm::vec3 eyeF(eye);
     // Both faces hold point a: the sign of each normal against a's view vector says which way it turns.
-    auto fronts = [&](const Edge& e, std::uint32_t face) { return glm::dot(level.faceNormals[face], eyeF - points_[e.a]) > 0.0f; };
+    auto fronts = [&](const Edge& e, std::uint32_t face) {
+        return face == kAnyFace || glm::dot(level.faceNormals[face], eyeF - points_[e.a]) > 0.0f;
+    };
     auto append = [&](const Edge& e) {
         if (out.lines() >= out.maxLines) {
             out.overflowed = true;
@@ -114,11 +121,15 @@ void FeatureEdges::appendVisible(std::size_t levelIndex, const glm::dvec3& eye, 
         const glm::vec3 a = points_[e.a], b = points_[e.b];
         out.points.insert(out.points.end(), {a, b, b, a});
     };
-    for (const Edge& e : level.seams)
+    for (const Edge& e : level.seams) {
+        if (out.overflowed) return;
         // Where back faces are culled, a seam between two faces turned away has nothing drawn on either side.
         if (!backFacesCulled || fronts(e, e.face0) || fronts(e, e.face1)) append(e);
-    for (const Edge& e : level.smooth)
+    }
+    for (const Edge& e : level.smooth) {
+        if (out.overflowed) return;
         if (fronts(e, e.face0) != fronts(e, e.face1)) append(e);
+    }
 }
 
 }  // namespace glserve

@@ -51,15 +51,16 @@ public:
     std::size_t edgeCount() const;  // over every level
 
     // Appends, for `level` seen from `eye` (model space), every seam (but
-    // those whose faces both turn away, where `backFacesCulled`) and every
+    // those of two faces that both turn away, where `backFacesCulled`) and every
     // smooth edge on the silhouette, until `out` is full.
     void appendVisible(std::size_t level, const glm::dvec3& eye, bool backFacesCulled, EdgeLines& out) const;
 
 private:
     struct Edge {
         std::uint32_t a = 0, b = 0;           // welded points
-        std::uint32_t face0 = 0, face1 = 0;   // its two faces (a boundary's one twice; of three or more, the first two)
+        std::uint32_t face0 = 0, face1 = 0;   // its two faces (a boundary's one twice; of three or more, kAnyFace)
     };
+    static constexpr std::uint32_t kAnyFace = 0xffffffffu;  // stands for a face that always counts as turned to the eye
     struct Level {
         std::vector<glm::vec3> faceNormals;  // unnormalized, by face
         std::vector<Edge> seams, smooth;

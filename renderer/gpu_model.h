@@ -24,6 +24,7 @@ struct DrawStats {
     int clustersCulled = 0;           // of primitives drawn at level 0: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
+    bool edgePass = false;            // gpaa's pass ran (then edgeLines is its count, 0 included)
     std::size_t edgeLines = 0;        // gpaa: the feature edges drawn as lines (0 for other methods)
     bool edgeLinesOverflowed = false;  // gpaa: more than EdgeLines::maxLines; none drawn, the frame is aliased
 };

@@ -27,7 +27,8 @@ bool atLeastGles31(const std::string& version) {
     return major > 3 || (major == 3 && minor >= 1);
 }
 
-// Edge points whose buffer a renderer keeps between frames (1.5 MiB): the house and a model's silhouette fit.
+// Edge points whose buffer a renderer keeps between frames (up to 4 times this, 3 MiB): the house and a
+// model's silhouette fit.
 constexpr std::size_t kKeptEdgePoints = 65'536;
 
 std::string aaName(const FrameSpec& frame) {
@@ -191,6 +192,7 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
                 out.draw.edgeLinesOverflowed = true;  // the frame stays as drawn, aliased, and says so
                 edgeScratch_.clear();
             }
+            out.draw.edgePass = true;
             out.draw.edgeLines = edgeScratch_.lines();
             edgePass_.draw(edgeScratch_.points, frame.camera, frame.width, frame.height);
             // A frame of many edges leaves no large buffer behind for the next ones.

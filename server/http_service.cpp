@@ -191,7 +191,7 @@ std::string lodHeader(const DrawStats& draw) {
                   draw.primitivesCulled, draw.maxProjectedError);
     out += rest;
     if (draw.edgeLinesOverflowed) out += "; edges=too many, not drawn";  // gpaa's cap: EdgeLines::maxLines
-    else if (draw.edgeLines > 0) out += "; edges=" + std::to_string(draw.edgeLines);  // gpaa's lines
+    else if (draw.edgePass) out += "; edges=" + std::to_string(draw.edgeLines);  // gpaa's lines
     return out;
 }
 

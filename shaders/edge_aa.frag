@@ -25,22 +25,19 @@ uniform vec2 u_nearFar;     // the projection's near and far distances
 
 // What the depths are compared in: distance along the view axis, so that the
 // tolerance is a share of it wherever the edge is.
+// 2fn / ((f + n) - (2 d - 1)(f - n)), written with 1 - d, which is exact
+// near the far plane where the other form cancels to one float step.
 float eyeDistance(float windowDepth) {
     float n = u_nearFar.x, f = u_nearFar.y;
-    return 2.0 * f * n / ((f + n) - (2.0 * windowDepth - 1.0) * (f - n));
+    return f * n / (n + (1.0 - windowDepth) * (f - n));
 }
 
 // How much farther than both pixels an edge may be and still show: a
-// concave crease's faces come nearer than it; and two steps of the 24-bit
-// depth buffer, which near the far plane of a close near plane (the eye
-// 1e-3 from a face) span more than this share.
+// concave crease's faces come nearer than it. And the depth compared is two
+// steps of the 24-bit buffer behind the pixels', which near the far plane of
+// a close near plane (the eye 1e-3 from a face) span more than this share.
 const float kDepthSlack = 0.002;
-
-// One step of the depth buffer as a distance there: d(distance)/d(depth) = distance^2 (f - n) / (f n).
-float depthStep(float distance) {
-    float n = u_nearFar.x, f = u_nearFar.y;
-    return distance * distance * ((f - n) / (f * n)) * exp2(-24.0);
-}
+const float kTwoDepthSteps = 2.0 / 16777216.0;
 
 flat in vec3 v_line;
 
@@ -70,8 +67,8 @@ void main() {
     ivec2 neighbour = clamp(texel + step, ivec2(0), ivec2(u_size) - 1);
     float farther = max(texelFetch(u_depth, texel, 0).r, texelFetch(u_depth, neighbour, 0).r);
     float edge = eyeDistance(gl_FragCoord.z);
-    float behind = eyeDistance(farther);
-    if (edge > behind * (1.0 + kDepthSlack) + 2.0 * depthStep(behind)) {
+    float behind = eyeDistance(min(farther + kTwoDepthSteps, 1.0));
+    if (edge > behind * (1.0 + kDepthSlack)) {
         o_color = self;
         return;
     }

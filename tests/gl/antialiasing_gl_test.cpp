@@ -269,11 +269,13 @@ TEST_F(AntialiasingGLTest, GpaaOnASmoothModelDrawsItsSilhouetteAlone) {
     EXPECT_LE(gpaa, msaa4) << "silhouette RMSE: gpaa " << gpaa * 255 << "/255, msaa4 " << msaa4 * 255 << "/255";
 }
 
-// gpaa leaves no GL state behind that changes another method's frame (its
-// depth texture on unit 1, the depth test, the framebuffers), and takes any size.
+// gpaa leaves no GL state behind that changes the next frame (the depth
+// test, the framebuffers, texture units), and takes any size. Every
+// renderer's warm-up draws a gpaa frame, so ReferenceGLTest's accuracy
+// already holds only if it leaves none; this checks it frame by frame.
 TEST_F(AntialiasingGLTest, AFrameAfterAGpaaFrameIsTheSameAsBefore) {
     const FrameSpec f = turnedHouse(96, 80);
-    for (const char* name : {"none", "msaa4", "fxaa", "ssaa2"}) {
+    for (const char* name : {"none", "msaa4", "fxaa", "ssaa2", "gpaa"}) {
         const AntialiasingChoice aa = *parseAntialiasing(name);
         const Image before = render(f, aa);
         render(f, {Antialiasing::Gpaa, 0});

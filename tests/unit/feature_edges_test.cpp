@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "model/feature_edges.h"
@@ -115,6 +116,16 @@ TEST(FeatureEdges, AnEdgeOfThreeFacesIsASeamAndDegenerateFacesBoundNothing) {
     const FeatureEdges edges(positions, {}, {}, {indices});
     EXPECT_EQ(edges.seamCount(0), 7u);  // the shared edge, and each fin's two others
     EXPECT_EQ(edges.smoothCount(0), 0u);
+    // From below and in front (-z, -y), with back faces culled, the two fins
+    // in the z = 0 plane (normals +z) turn away and the third (normal -y)
+    // turns to the eye: the shared edge stays.
+    EdgeLines lines;
+    edges.appendVisible(0, {0.5, -3.0, -5.0}, true, lines);
+    bool shared = false;
+    for (std::size_t i = 0; i < lines.points.size(); i += 4)
+        shared = shared || (lines.points[i] == glm::vec3(0, 0, 0) && lines.points[i + 1] == glm::vec3(1, 0, 0)) ||
+                 (lines.points[i] == glm::vec3(1, 0, 0) && lines.points[i + 1] == glm::vec3(0, 0, 0));
+    EXPECT_TRUE(shared) << "the edge of three faces was culled";
 }
 
 TEST(FeatureEdges, AFullListTakesNoMoreAndSaysSo) {
@@ -123,6 +134,11 @@ TEST(FeatureEdges, AFullListTakesNoMoreAndSaysSo) {
     splitCube(positions, normals, indices);
     const FeatureEdges edges(positions, normals, {}, {indices});
     EdgeLines lines;
+    lines.maxLines = 12;  // exactly the 12 seams: full, not over
+    edges.appendVisible(0, {3, 4, 5}, false, lines);
+    EXPECT_EQ(lines.lines(), 12u);
+    EXPECT_FALSE(lines.overflowed);
+    lines.clear();
     lines.maxLines = 5;
     edges.appendVisible(0, {3, 4, 5}, false, lines);
     EXPECT_EQ(lines.lines(), 5u);
@@ -145,6 +161,9 @@ TEST(FeatureEdges, EachLevelHasItsOwnEdgesOverTheSamePositions) {
     EXPECT_THROW(FeatureEdges(positions, {}, {}, {std::vector<std::uint32_t>{0, 1, 99}}), std::invalid_argument);
     const std::vector<glm::vec3> tooFew(3);
     EXPECT_THROW(FeatureEdges(positions, tooFew, {}, {indices}), std::invalid_argument);
+    std::vector<glm::vec3> notFinite = positions;
+    notFinite[2].y = std::nanf("");
+    EXPECT_THROW(FeatureEdges(notFinite, {}, {}, {indices}), std::invalid_argument);
 }
 
 }  // namespace
