@@ -4,10 +4,12 @@
 // reference of the same view (reference/reference_renderer.h): edge RMSE (the
 // silhouette and creases), interior RMSE, all pixels. Writes
 // bench/results/antialiasing.md (a table, the rule's pick), .csv and .svg (a plot),
-// and the edge error of the main methods on two models (a smooth sphere, the
-// bunny where its Debian package is installed), which the house cannot show.
-// Chooses nothing in the code: it says whether the rule's pick is the request's
-// default (server/render_request.h, gpaa), which was set from this table.
+// and the edge error of the main methods on three models (a smooth sphere, the
+// bunny and the engine where their Debian packages are installed), which the
+// house cannot show.
+// Chooses nothing in the code: it says whether the rule's picks agree with the
+// request's default, auto (model/frame_spec.h: gpaa for the house, MSAA 4 for
+// a model), which was set from these tables.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -372,8 +374,8 @@ int run(int argc, char** argv) {
                           "edge %.2f/255, against msaa4's %.2f ms, %.2f/255. %s\n\n",
                           pick->method.c_str(), median(pick->total), median(pick->edge) * 255, median(msaa4->total),
                           median(msaa4->edge) * 255,
-                          pick->method == "gpaa" ? "That is the request's default (server/render_request.h)."
-                                                 : "The request's default is gpaa (server/render_request.h): this run "
+                          pick->method == "gpaa" ? "That is what the request's default, auto, draws the house with."
+                                                 : "The request's default, auto, draws the house with gpaa: this run "
                                                    "disagrees with it.");
             md << line;
             if (pick != msaa4 && pick->samples == msaa4->samples && pick->edge == msaa4->edge)
@@ -383,8 +385,8 @@ int run(int argc, char** argv) {
     }
     md << "![render ms against edge RMSE](antialiasing.svg)\n";
     md << "\n## Models: edge RMSE (1/255), 256x256\n\n"
-          "The house's edges are straight creases and boundaries; a model's are mostly silhouettes of smooth surfaces, "
-          "found per view (model/feature_edges.h). Each model's accuracy views (reference/accuracy_views.cpp), its own "
+          "The house's edges are straight creases and boundaries; a model's are silhouettes of smooth surfaces, "
+          "found per view, and the seams of flat-shaded parts (model/feature_edges.h). Each model's accuracy views (reference/accuracy_views.cpp), its own "
           "materials, bilinear, against the 8x8-supersampled reference; median and worst view.\n\n"
           "| model | views | none | msaa4 | **gpaa** | ssaa2 |\n|---|---|---|---|---|---|\n";
     std::vector<Model> models;
@@ -397,18 +399,42 @@ int run(int argc, char** argv) {
         models.push_back(loadModel(bunny, options));
         models.back().name = "bunny (69,666 triangles, automatic LOD)";
     }
+    const std::string engine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    if (std::filesystem::exists(engine)) {
+        ModelLoadOptions options;
+        options.decodeImage = textureImageDecoder();
+        models.push_back(loadModel(engine, options));
+        models.back().name = "engine (121,496 triangles in 115 parts, flat-shaded: every crease a seam)";
+    }
+    std::string gpaaFails;  // models where gpaa's median edge error is above MSAA 4's
     for (const Model& model : models) {
         const std::vector<ModelRow> rows = modelEdgeErrors(model, 256);
         md << "| " << model.name << " | " << rows.front().edge.size();
+        double msaa4 = 0, gpaa = 0;
         for (const ModelRow& r : rows) {
             char cell[80];
             std::snprintf(cell, sizeof cell, r.method == "gpaa" ? " | **%.2f** (worst %.2f)" : " | %.2f (worst %.2f)",
                           median(r.edge) * 255, *std::max_element(r.edge.begin(), r.edge.end()) * 255);
             md << cell;
+            if (r.method == "msaa4") msaa4 = median(r.edge);
+            if (r.method == "gpaa") gpaa = median(r.edge);
         }
         md << " |\n";
+        if (gpaa > msaa4) {
+            char why[200];
+            std::snprintf(why, sizeof why, "%s%s (%.2f against %.2f)", gpaaFails.empty() ? "" : "; ",
+                          model.name.substr(0, model.name.find(' ')).c_str(), gpaa * 255, msaa4 * 255);
+            gpaaFails += why;
+        }
     }
-    md << "\n";
+    md << "\n"
+       << (gpaaFails.empty()
+               ? std::string("gpaa's edge error is at most MSAA 4's on every model here; the request's default, auto, "
+                             "still draws models with MSAA 4 (model/frame_spec.h).")
+               : "gpaa's edge error is above MSAA 4's on the " + gpaaFails +
+                     ": detail thinner than a pixel, which only samples resolve. So the request's default, auto, "
+                     "draws models with MSAA 4 (model/frame_spec.h); `aa: gpaa` asks for the cheaper frame.")
+       << "\n\n";
     writeSvg(o.out + "/antialiasing.svg", rows, machine);
     std::cerr << "wrote " << o.out << "/antialiasing.md, .csv, .svg\n";
     return 0;

@@ -14,6 +14,7 @@ constexpr NamedAntialiasing kAntialiasings[] = {
     {"msaa4", {Antialiasing::Msaa, 4}},         {"msaa2-shader", {Antialiasing::MsaaShader, 2}},
     {"msaa4-shader", {Antialiasing::MsaaShader, 4}}, {"fxaa", {Antialiasing::Fxaa, 0}},
     {"ssaa2", {Antialiasing::Ssaa2, 0}},        {"gpaa", {Antialiasing::Gpaa, 0}},
+    {"auto", {Antialiasing::Auto, 0}},
 };
 
 }  // namespace

@@ -37,6 +37,12 @@ enum class Antialiasing {
     Ssaa2,       // 2x2 samples per pixel: drawn at twice the width and height, averaged down
     Gpaa,        // one sample per pixel, then the mesh's feature edges drawn as lines that blend each pixel they
                  // cross with its neighbour by the share the edge cuts off (shaders/edge_aa.frag)
+    // The request's default: Gpaa for the house, MSAA 4 for a model. gpaa
+    // meets MSAA 4's edge error at a third of its cost on the house's
+    // creases, and on smooth models, but not where a model has detail
+    // thinner than a pixel, which only samples resolve: the engine's fins
+    // (edge RMSE 15.0 against MSAA 4's 7.0; bench/results/antialiasing.md).
+    Auto,
 };
 
 // A request's `aa` name: the method and its sample count.
@@ -46,10 +52,10 @@ struct AntialiasingChoice {
     bool operator==(const AntialiasingChoice&) const = default;
 };
 
-// "none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2", "gpaa".
+// "none", "msaa2", "msaa4", "msaa2-shader", "msaa4-shader", "fxaa", "ssaa2", "gpaa", "auto".
 std::optional<AntialiasingChoice> parseAntialiasing(std::string_view name);
 std::string_view antialiasingName(const AntialiasingChoice& choice);  // "" for a choice without a name
-inline constexpr std::string_view kAntialiasingNames = "none, msaa2, msaa4, msaa2-shader, msaa4-shader, fxaa, ssaa2, gpaa";
+inline constexpr std::string_view kAntialiasingNames = "auto, none, msaa2, msaa4, msaa2-shader, msaa4-shader, fxaa, ssaa2, gpaa";
 
 std::optional<TextureName> parseTextureName(std::string_view name);
 std::string_view textureNameString(TextureName name);

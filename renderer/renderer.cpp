@@ -137,7 +137,22 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
     return targets_.acquire(frame.width, frame.height, samples, frame.floatColor, method);
 }
 
+AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame) const {
+    if (frame.antialiasing != Antialiasing::Auto) return {frame.antialiasing, frame.msaaSamples};
+    if (frame.model < 0) return {Antialiasing::Gpaa, 0};
+    return {Antialiasing::Msaa, std::min(4, maxSamples_)};
+}
+
 RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
+    if (frame.antialiasing != Antialiasing::Auto || frame.floatColor) return renderResolved(frame, std::move(reuse));
+    FrameSpec resolved = frame;
+    const AntialiasingChoice aa = resolvedAntialiasing(frame);
+    resolved.antialiasing = aa.method;
+    resolved.msaaSamples = aa.msaaSamples;
+    return renderResolved(resolved, std::move(reuse));
+}
+
+RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     validate(frame);
     context_.ensureCurrent();
     const auto start = std::chrono::steady_clock::now();
@@ -198,11 +213,14 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
             // A frame of many edges leaves no large buffer behind for the next ones.
             if (edgeScratch_.points.capacity() > 4 * kKeptEdgePoints) edgeScratch_.points = {};
             break;
+        case Antialiasing::Auto:  // render() resolves it before drawing; a target never has it
+            throw gl::GlError("Renderer: an unresolved aa auto reached the resolve step");
     }
     glFinish();
     gl::checkError("Renderer::render(): resolving");
     out.resolveMs = millisecondsSince(resolveStart);
     out.samples = target.method() == Antialiasing::Ssaa2 ? 4 : std::max(target.actualSamples(), 1);
+    out.antialiasing = {target.method(), target.samples()};
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)
         target.readPixels(out.floatPixels, out.unclampedPixels);

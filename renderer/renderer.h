@@ -37,6 +37,7 @@ struct RenderedFrame {
     double drawMs = 0.0;      // clear + draw, until the GPU finished
     double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
+    AntialiasingChoice antialiasing;  // the method drawn (Antialiasing::Auto resolved: gpaa or MSAA 4)
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
     DrawStats draw;           // levels and triangles drawn, primitives culled
 };
@@ -59,6 +60,8 @@ public:
 
     // `reuse`: a spent frame's image, whose buffer the readback fills if the size matches.
     RenderedFrame render(const FrameSpec& frame, Image reuse = {});
+    // What Antialiasing::Auto draws for `frame` (any other choice is itself).
+    AntialiasingChoice resolvedAntialiasing(const FrameSpec& frame) const;
 
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }
@@ -71,6 +74,7 @@ public:
     long targetAllocations() const { return targets_.allocations(); }
 
 private:
+    RenderedFrame renderResolved(const FrameSpec& frame, Image reuse);
     void validate(const FrameSpec& frame) const;
     OffscreenTarget& targetFor(const FrameSpec& frame);
 

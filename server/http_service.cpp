@@ -260,7 +260,7 @@ bool HttpService::screen(const httplib::Request& request, httplib::Response& res
     if (!options_.corsOrigin.empty()) response.set_header("Vary", "Origin");
     if (allowedOrigin) {
         response.set_header("Access-Control-Allow-Origin", origin);
-        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id, X-LOD");
+        response.set_header("Access-Control-Expose-Headers", "X-View, Server-Timing, ETag, X-Request-Id, X-LOD, X-Antialiasing");
     }
     if (request.method == "OPTIONS") {
         if (!allowedOrigin) {
@@ -455,6 +455,8 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
     response.set_header("X-LOD", lodHeader(outcome.frame.draw));
+    // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for a model).
+    response.set_header("X-Antialiasing", std::string(antialiasingName(outcome.frame.antialiasing)));
     response.set_header("Cache-Control", cacheControl);
     response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }

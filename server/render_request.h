@@ -42,10 +42,10 @@ struct RenderRequest {
     bool distanceGiven = false;      // else a model's view is framed by its bounding sphere (the house's: 8)
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
-    // The default is the cheapest method whose edge error is at most MSAA 4's
-    // (bench/results/antialiasing.md): gpaa.
+    // The default, auto, is the cheapest method whose edge error is at most
+    // MSAA 4's (bench/results/antialiasing.md): gpaa for the house, MSAA 4 for a model.
     int msaa = 0;                                    // samples; with `aa`, the choice's
-    Antialiasing antialiasing = Antialiasing::Gpaa;  // `aa`; Msaa with `msaa` samples when only `msaa` is given
+    Antialiasing antialiasing = Antialiasing::Auto;  // `aa`; Msaa with `msaa` samples when only `msaa` is given
     glm::dvec3 background{0.1, 0.1, 0.15};
     LodSettings lod;                                 // `lod.max_pixel_error`, `lod.level` (-1: chosen by error)
     FrameFormat format = FrameFormat::Png;

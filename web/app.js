@@ -4,7 +4,7 @@
 // Frames: while the user moves the model the page asks for cheap frames (JPEG,
 // no anti-aliasing, optionally fewer pixels that the browser scales up); once
 // input has rested REST_MS it asks for the exact frame (PNG, full size, the
-// anti-aliasing set: gpaa unless chosen otherwise).
+// anti-aliasing set: the server's automatic choice unless chosen otherwise).
 //
 // Deltas, with up to two requests in flight and no session on the server:
 // every input is added to `totals`, a sum that only grows. The page holds a

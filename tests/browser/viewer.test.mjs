@@ -158,7 +158,7 @@ try {
   const box = await page.locator("#frame").boundingBox();
   const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
 
-  await check("a drag shows JPEG frames while moving, a PNG with gpaa at rest; X-View is the summed input", async () => {
+  await check("a drag shows JPEG frames while moving, a PNG anti-aliased at rest; X-View is the summed input", async () => {
     const s0 = await state(page);
     const first = renders.requests.length;
     const before = await frameShot(page);
@@ -181,7 +181,7 @@ try {
     const rest = lastRender();
     assert(rest.contentType === "image/png" && rest.body.format === "png", `the frame at rest is ${rest.contentType}`);
     const aa = await page.locator("#aa").inputValue();
-    assert(aa === "gpaa" && rest.body.aa === aa && rest.body.width === box.width, `rest frame ${JSON.stringify(rest.body)}`);
+    assert(aa === "auto" && rest.body.aa === aa && rest.body.width === box.width, `rest frame ${JSON.stringify(rest.body)}`);
     const s1 = await state(page);
     const want = await viewAfter({ view: s0.view, rotate: { dx: 240, dy: 0 }, width: rest.body.width, height: rest.body.height });
     assertSameView(s1.view, want, 1e-9, "after the drag");

@@ -288,6 +288,24 @@ TEST_F(AntialiasingGLTest, AFrameAfterAGpaaFrameIsTheSameAsBefore) {
     }
 }
 
+// auto, the request's default: gpaa for the house, MSAA 4 for a model (whose
+// sub-pixel detail gpaa cannot resolve), byte for byte, and the frame says which.
+TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndMsaa4ForAModel) {
+    const FrameSpec house = turnedHouse(96, 80);
+    const RenderedFrame autoHouse = renderer_->render([&] { FrameSpec f = house; f.antialiasing = Antialiasing::Auto; return f; }());
+    EXPECT_TRUE(autoHouse.image == render(house, {Antialiasing::Gpaa, 0}));
+    EXPECT_EQ(antialiasingName(autoHouse.antialiasing), "gpaa");
+    const Model sphere = sphereModel(3);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    FrameSpec f = modelAccuracyFrame(sphere, modelAccuracyViews(sphere.bounds, 96, 96).front(), 96, 96);
+    f.antialiasing = Antialiasing::Auto;
+    const RenderedFrame autoModel = renderer.render(f);
+    EXPECT_EQ(antialiasingName(autoModel.antialiasing), "msaa4");
+    f.antialiasing = Antialiasing::Msaa;
+    f.msaaSamples = 4;
+    EXPECT_TRUE(autoModel.image == renderer.render(f).image);
+}
+
 // Past its line budget a gpaa frame is the plain frame, and says so.
 TEST_F(AntialiasingGLTest, AGpaaFramePastItsLineBudgetIsLeftAliasedAndSaysSo) {
     const Model sphere = sphereModel(3);

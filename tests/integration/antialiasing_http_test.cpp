@@ -65,9 +65,10 @@ TEST_F(HttpAntialiasingTest, AaInTheBodyIsTheQuerysAa) {
     EXPECT_EQ(get->get_header_value("ETag"), post->get_header_value("ETag"));
 }
 
-// The default (bench/results/antialiasing.md's pick) is gpaa: the same
-// bytes and tag as asking for it; `msaa` alone still means blit-resolved MSAA.
-TEST_F(HttpAntialiasingTest, TheDefaultFrameIsTheGpaaFrame) {
+// The default, auto, draws the house with gpaa (bench/results/antialiasing.md's
+// pick): the same bytes as asking for it, and X-Antialiasing says so; `msaa`
+// alone still means blit-resolved MSAA.
+TEST_F(HttpAntialiasingTest, TheDefaultFrameOfTheHouseIsTheGpaaFrame) {
     auto client = server_->client();
     const auto plain = client.Get("/render?width=96&height=64&view.yaw=30");
     const auto gpaa = client.Get("/render?width=96&height=64&view.yaw=30&aa=gpaa");
@@ -75,7 +76,8 @@ TEST_F(HttpAntialiasingTest, TheDefaultFrameIsTheGpaaFrame) {
     const auto aaMsaa4 = client.Get("/render?width=96&height=64&view.yaw=30&aa=msaa4");
     for (const auto* res : {&plain, &gpaa, &msaa4, &aaMsaa4}) ASSERT_TRUE(*res && (*res)->status == 200) << describe(*res);
     EXPECT_EQ(plain->body, gpaa->body);
-    EXPECT_EQ(plain->get_header_value("ETag"), gpaa->get_header_value("ETag"));
+    EXPECT_EQ(plain->get_header_value("X-Antialiasing"), "gpaa");
+    EXPECT_EQ(msaa4->get_header_value("X-Antialiasing"), "msaa4");
     EXPECT_NE(plain->body, msaa4->body);
     EXPECT_EQ(msaa4->body, aaMsaa4->body);
 }

@@ -18,6 +18,7 @@ TEST(Antialiasing, EveryNameMapsToItsMethodAndSamples) {
         {"msaa4", {Antialiasing::Msaa, 4}},         {"msaa2-shader", {Antialiasing::MsaaShader, 2}},
         {"msaa4-shader", {Antialiasing::MsaaShader, 4}}, {"fxaa", {Antialiasing::Fxaa, 0}},
         {"ssaa2", {Antialiasing::Ssaa2, 0}},        {"gpaa", {Antialiasing::Gpaa, 0}},
+        {"auto", {Antialiasing::Auto, 0}},
     };
     for (const auto& [name, choice] : cases) {
         const RenderRequest r = parse((std::string(R"({"aa": ")") + name + "\"}").c_str());
@@ -30,10 +31,10 @@ TEST(Antialiasing, EveryNameMapsToItsMethodAndSamples) {
     }
 }
 
-TEST(Antialiasing, TheDefaultIsGpaaAndTheMsaaFieldKeepsItsMeaning) {
+TEST(Antialiasing, TheDefaultIsAutoAndTheMsaaFieldKeepsItsMeaning) {
     // bench/results/antialiasing.md: the cheapest method with MSAA 4's edge error or less.
     const RenderRequest byDefault = parse("{}");
-    EXPECT_EQ(byDefault.antialiasing, Antialiasing::Gpaa);
+    EXPECT_EQ(byDefault.antialiasing, Antialiasing::Auto);
     EXPECT_EQ(byDefault.msaa, 0);
     // `msaa` names blit-resolved MSAA, whatever the default method is.
     for (const int samples : {0, 4}) {
@@ -77,7 +78,8 @@ TEST(Antialiasing, TheETagTellsMethodsApart) {
     EXPECT_NE(tag(R"({"aa": "none"})"), tag(R"({"aa": "fxaa"})"));
     EXPECT_NE(tag(R"({"aa": "fxaa"})"), tag(R"({"aa": "ssaa2"})"));
     EXPECT_NE(tag(R"({"aa": "gpaa"})"), tag(R"({"aa": "none"})"));
-    EXPECT_EQ(tag(R"({"aa": "gpaa"})"), tag("{}"));
+    EXPECT_NE(tag(R"({"aa": "gpaa"})"), tag(R"({"aa": "auto"})"));  // the same bytes for the house, not for a model
+    EXPECT_EQ(tag(R"({"aa": "auto"})"), tag("{}"));
     EXPECT_EQ(tag(R"({"aa": "msaa4"})"), tag(R"({"msaa": 4})"));  // the same frame, the same tag
     EXPECT_EQ(tag(R"({"aa": "none"})"), tag(R"({"msaa": 0})"));
 }
