@@ -5,7 +5,7 @@ row, against the same frame when each one follows a cheap drag frame (JPEG
 quality 70, no anti-aliasing, half the size), as dragging and resting
 alternate. The cost is the server's render + resolve (Server-Timing), median
 over the frames; the goal: each full frame within 1.3 times its warm time.
-Runs for each full-frame kind in turn: the default (gpaa) and msaa4.
+Runs for each full-frame kind in turn: the default (auto: gpaa for the house) and msaa4.
 Starts its own glserve on a free port; prints a table and writes
 bench/results/switch.md.
 
@@ -104,7 +104,7 @@ def main():
         "|---|---|---|---|---|",
     ]
     for kind, warm, switched, worst in rows:
-        name = "default (gpaa)" if kind == "default" else kind
+        name = "default (auto: gpaa)" if kind == "default" else kind
         lines.append(f"| {name} | {warm:.2f} | {switched:.2f} | **{switched / warm:.2f}x** | {worst:.2f} |")
     text = "\n".join(lines) + "\n"
     print(text)
