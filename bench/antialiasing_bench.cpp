@@ -392,19 +392,18 @@ int run(int argc, char** argv) {
     std::vector<Model> models;
     models.push_back(sphereModel(4));
     models.back().name = "sphere (5,120 triangles)";
-    const std::string bunny = "/usr/share/glmark2/models/bunny.obj";
-    if (std::filesystem::exists(bunny)) {
+    // The sample models come from Debian packages (./test installs them); a machine without one skips it.
+    const std::pair<const char*, const char*> installed[] = {
+        {"/usr/share/glmark2/models/bunny.obj", "bunny (69,666 triangles, automatic LOD)"},
+        {"/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
+         "engine (121,496 triangles in 115 parts, flat-shaded: every crease a seam)"},
+    };
+    for (const auto& [path, name] : installed) {
+        if (!std::filesystem::exists(path)) continue;
         ModelLoadOptions options;
         options.decodeImage = textureImageDecoder();
-        models.push_back(loadModel(bunny, options));
-        models.back().name = "bunny (69,666 triangles, automatic LOD)";
-    }
-    const std::string engine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-    if (std::filesystem::exists(engine)) {
-        ModelLoadOptions options;
-        options.decodeImage = textureImageDecoder();
-        models.push_back(loadModel(engine, options));
-        models.back().name = "engine (121,496 triangles in 115 parts, flat-shaded: every crease a seam)";
+        models.push_back(loadModel(path, options));
+        models.back().name = name;
     }
     std::string gpaaFails;  // models where gpaa's median edge error is above MSAA 4's
     for (const Model& model : models) {

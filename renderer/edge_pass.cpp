@@ -21,20 +21,14 @@ gl::Program build() {
 }  // namespace
 
 EdgePass::EdgePass() : program_(build()) {
-    std::string missing;
-    auto location = [this, &missing](const char* uniform) {
-        const GLint at = glGetUniformLocation(program_.id(), uniform);
-        if (at == -1) missing += (missing.empty() ? "" : ", ") + std::string(uniform);
-        return at;
-    };
+    gl::UniformLookup location(program_);
     frame_ = location("u_frame");
     depth_ = location("u_depth");
     size_ = location("u_size");
     nearFar_ = location("u_nearFar");
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
-    if (!missing.empty())
-        throw gl::GlError("EdgePass: the edge_aa program has no active uniform " + missing + ", which the renderer sets");
+    location.requireAll("EdgePass: the edge_aa program", "which the renderer sets");
     glBindVertexArray(vertexArray_.id());
     glBindBuffer(GL_ARRAY_BUFFER, vertices_.id());
     // Each vertex: its end, then the other end (the next vec3 in the list).

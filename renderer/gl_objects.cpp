@@ -57,4 +57,14 @@ Program linkProgram(const Shader& vertex, const Shader& fragment, const std::str
     return program;
 }
 
+GLint UniformLookup::operator()(const char* uniform) {
+    const GLint at = glGetUniformLocation(program_, uniform);
+    if (at == -1) missing_ += (missing_.empty() ? "" : ", ") + std::string(uniform);
+    return at;
+}
+
+void UniformLookup::requireAll(const std::string& what, const std::string& why) const {
+    if (!missing_.empty()) throw GlError(what + " has no active uniform " + missing_ + ", " + why);
+}
+
 }  // namespace glserve::gl

@@ -90,4 +90,20 @@ struct AttributeBinding {
 Program linkProgram(const Shader& vertex, const Shader& fragment, const std::string& name,
                     std::initializer_list<AttributeBinding> attributes);
 
+// Looks up a linked program's uniforms and collects the ones it lacks:
+// glGetUniformLocation gives -1 for a uniform the program lacks (GLSL drops
+// unused ones), and glUniform* on -1 is a silent no-op, so a program that
+// lacks one the renderer sets is refused, every missing name in one message.
+class UniformLookup {
+public:
+    explicit UniformLookup(const Program& program) : program_(program.id()) {}
+    GLint operator()(const char* uniform);
+    // Throws GlError "<what> has no active uniform <names>, <why>" if any was missing.
+    void requireAll(const std::string& what, const std::string& why) const;
+
+private:
+    GLuint program_;
+    std::string missing_;
+};
+
 }  // namespace glserve::gl

@@ -40,17 +40,10 @@ gl::Program build(const PassSource& source) {
 
 PostProgram::PostProgram(Pass pass) : pass_(pass), program_(build(sourceOf(pass))) {
     const PassSource source = sourceOf(pass);
-    std::string missing;
-    auto location = [this, &missing](const char* uniform) {
-        const GLint at = glGetUniformLocation(program_.id(), uniform);
-        if (at == -1) missing += (missing.empty() ? "" : ", ") + std::string(uniform);
-        return at;
-    };
+    gl::UniformLookup location(program_);
     source_ = location(source.sourceUniform);
     param_ = location(source.paramUniform);
-    if (!missing.empty())
-        throw gl::GlError(std::string("PostProgram: the ") + source.name + " program has no active uniform " + missing +
-                          ", which the renderer sets");
+    location.requireAll(std::string("PostProgram: the ") + source.name + " program", "which the renderer sets");
 }
 
 void PostProgram::draw(int param, int width, int height) const {

@@ -60,8 +60,8 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
     // pay both now for the default frame, with and without MSAA, not in a request.
     FrameSpec warmUp;
     warmUp.camera = cameraMatrices(View{}, mesh.bounds, 1.0);
-    // The page's drag frames (none) and the request's default (gpaa, the page's
-    // rest frames), then MSAA 4, which `msaa` gives.
+    // The page's drag frames (none), the house's default and rest frames
+    // (auto: gpaa), then MSAA 4 (auto for a model, and what `msaa` gives).
     for (const AntialiasingChoice aa : {AntialiasingChoice{Antialiasing::Msaa, 0}, AntialiasingChoice{Antialiasing::Gpaa, 0},
                                         AntialiasingChoice{Antialiasing::Msaa, std::min(4, maxSamples_)}}) {
         warmUp.antialiasing = aa.method;

@@ -45,15 +45,7 @@ ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines)
 
 ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource)
     : program_(build(name, vertexSource, fragmentSource)) {
-    const GLuint id = program_.id();
-    // glGetUniformLocation gives -1 for a uniform the program lacks, and
-    // glUniform* on -1 is a silent no-op: collect them and refuse the program.
-    std::string missing;
-    auto location = [id, &missing](const char* uniform) {
-        const GLint at = glGetUniformLocation(id, uniform);
-        if (at == -1) missing += (missing.empty() ? "" : ", ") + std::string(uniform);
-        return at;
-    };
+    gl::UniformLookup location(program_);
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
     normalMatrix_ = location("u_normalMatrix");
@@ -66,9 +58,8 @@ ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexS
     materialDiffuse_ = location("u_materialDiffuse");
     materialSpecular_ = location("u_materialSpecular");
     shininess_ = location("u_shininess");
-    if (!missing.empty())
-        throw gl::GlError("ShadingProgram: the " + name + " program has no active uniform " + missing +
-                          ", which the renderer sets; declare and use it in the shader (GLSL drops unused uniforms)");
+    location.requireAll("ShadingProgram: the " + name + " program",
+                        "which the renderer sets; declare and use it in the shader (GLSL drops unused uniforms)");
 }
 
 void ShadingProgram::use(const FrameSpec& frame) const {

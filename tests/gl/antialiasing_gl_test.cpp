@@ -104,67 +104,6 @@ TEST_F(AntialiasingGLTest, Ssaa2IsTheDoubleSizeFrameBoxFiltered) {
     EXPECT_LE(maxChannelDifference(ssaa, expected), 1);
 }
 
-TEST_F(AntialiasingGLTest, FxaaLeavesFlatInteriorsAloneAndSoftensTheSilhouette) {
-    FrameSpec f = turnedHouse(128, 128);
-    f.texture = TextureName::None;  // smooth shading only: no contrast inside a face
-    const Image plain = render(f, {Antialiasing::Msaa, 0});
-    const Image fxaa = render(f, {Antialiasing::Fxaa, 0});
-    const ReferenceFrame coverage = renderReference(builtinHouse(), f, 4);
-    std::size_t interior = 0, interiorChanged = 0, edge = 0, edgeChanged = 0;
-    for (int y = 1; y + 1 < f.height; ++y)
-        for (int x = 1; x + 1 < f.width; ++x) {
-            bool inside = true;  // this pixel and its 8 neighbours show one face entirely
-            const int face = coverage.face[std::size_t(y) * f.width + x];
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    inside = inside && coverage.face[std::size_t(y + dy) * f.width + x + dx] == face &&
-                             face != ReferenceFrame::kMixedFaces;
-            const double c = coverage.coverage[std::size_t(y) * f.width + x];
-            const bool changed = std::memcmp(plain.at(x, y), fxaa.at(x, y), 3) != 0;
-            if (inside) {
-                ++interior;
-                interiorChanged += changed;
-            } else if (c > 0.2 && c < 0.8) {
-                ++edge;
-                edgeChanged += changed;
-            }
-        }
-    const test_support::ImageFailureDump dump("fxaa", fxaa, plain);
-    ASSERT_GT(interior, 1000u);
-    ASSERT_GT(edge, 50u);
-    EXPECT_EQ(interiorChanged, 0u) << "of " << interior << " interior pixels";
-    EXPECT_GT(double(edgeChanged) / edge, 0.5) << edgeChanged << " of " << edge << " silhouette pixels changed";
-}
-
-// Where the request's default comes from (bench/results/antialiasing.md): at
-// the benchmark's views, gpaa's edge error against the 8x8-supersampled
-// reference is at most MSAA 4's (median over the views), and no view is
-// worse than without anti-aliasing.
-TEST_F(AntialiasingGLTest, GpaaEdgeErrorIsAtMostMsaa4sOverTheBenchViews) {
-    const auto views = accuracyViews();
-    std::vector<double> gpaa, msaa4;
-    for (std::size_t i = 0; i < views.size(); i += std::max<std::size_t>(1, views.size() / 8)) {
-        FrameSpec f = accuracyFrame(views[i].second, 160, 160);
-        f.filter = TextureFilter::Bilinear;
-        const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
-        const double none = compareWithReference(render(f, {Antialiasing::Msaa, 0}), truth, truth).edge.rmse;
-        const Image edges = render(f, {Antialiasing::Gpaa, 0});
-        gpaa.push_back(compareWithReference(edges, truth, truth).edge.rmse);
-        msaa4.push_back(compareWithReference(render(f, {Antialiasing::Msaa, 4}), truth, truth).edge.rmse);
-        const test_support::ImageFailureDump dump(views[i].first, edges,
-                                                  test_support::imageFromColors(truth.width, truth.height, truth.color));
-        EXPECT_LE(gpaa.back(), none) << views[i].first << ": gpaa " << gpaa.back() * 255 << "/255, none " << none * 255;
-        std::printf("  %-16s edge RMSE: none %5.2f  gpaa %5.2f  msaa4 %5.2f (/255)\n", views[i].first.c_str(), none * 255,
-                    gpaa.back() * 255, msaa4.back() * 255);
-    }
-    auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-    };
-    EXPECT_LE(median(gpaa), median(msaa4)) << "median edge RMSE: gpaa " << median(gpaa) * 255 << "/255, msaa4 "
-                                           << median(msaa4) * 255 << "/255";
-}
-
 // Pixels whose 3x3 neighbourhood shows one face entirely, and of those how
 // many differ between two frames; pixels of the silhouette (20-80% covered),
 // and how many differ.
@@ -193,6 +132,44 @@ ChangeCount changesAgainst(const Image& plain, const Image& other, const Referen
             }
         }
     return n;
+}
+
+TEST_F(AntialiasingGLTest, FxaaLeavesFlatInteriorsAloneAndSoftensTheSilhouette) {
+    FrameSpec f = turnedHouse(128, 128);
+    f.texture = TextureName::None;  // smooth shading only: no contrast inside a face
+    const Image plain = render(f, {Antialiasing::Msaa, 0});
+    const Image fxaa = render(f, {Antialiasing::Fxaa, 0});
+    const ChangeCount n = changesAgainst(plain, fxaa, renderReference(builtinHouse(), f, 4));
+    const test_support::ImageFailureDump dump("fxaa", fxaa, plain);
+    ASSERT_GT(n.interior, 1000u);
+    ASSERT_GT(n.edge, 50u);
+    EXPECT_EQ(n.interiorChanged, 0u) << "of " << n.interior << " interior pixels";
+    EXPECT_GT(double(n.edgeChanged) / n.edge, 0.5) << n.edgeChanged << " of " << n.edge << " silhouette pixels changed";
+}
+
+TEST_F(AntialiasingGLTest, GpaaEdgeErrorIsAtMostMsaa4sOverTheBenchViews) {
+    const auto views = accuracyViews();
+    std::vector<double> gpaa, msaa4;
+    for (std::size_t i = 0; i < views.size(); i += std::max<std::size_t>(1, views.size() / 8)) {
+        FrameSpec f = accuracyFrame(views[i].second, 160, 160);
+        f.filter = TextureFilter::Bilinear;
+        const ReferenceFrame truth = renderReference(builtinHouse(), f, 8);
+        const double none = compareWithReference(render(f, {Antialiasing::Msaa, 0}), truth, truth).edge.rmse;
+        const Image edges = render(f, {Antialiasing::Gpaa, 0});
+        gpaa.push_back(compareWithReference(edges, truth, truth).edge.rmse);
+        msaa4.push_back(compareWithReference(render(f, {Antialiasing::Msaa, 4}), truth, truth).edge.rmse);
+        const test_support::ImageFailureDump dump(views[i].first, edges,
+                                                  test_support::imageFromColors(truth.width, truth.height, truth.color));
+        EXPECT_LE(gpaa.back(), none) << views[i].first << ": gpaa " << gpaa.back() * 255 << "/255, none " << none * 255;
+        std::printf("  %-16s edge RMSE: none %5.2f  gpaa %5.2f  msaa4 %5.2f (/255)\n", views[i].first.c_str(), none * 255,
+                    gpaa.back() * 255, msaa4.back() * 255);
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    EXPECT_LE(median(gpaa), median(msaa4)) << "median edge RMSE: gpaa " << median(gpaa) * 255 << "/255, msaa4 "
+                                           << median(msaa4) * 255 << "/255";
 }
 
 // The pass touches only the pixels its lines cover, and the depth test keeps
