@@ -61,42 +61,46 @@ FeatureEdges::FeatureEdges(std::span<const glm::vec3> positions, std::span<const
             return std::tuple(welded[i], n.x, n.y, n.z, t.x, t.y);
         },
         unused);
-    for (const std::span<const std::uint32_t> indices : levels) {
-        if (indices.size() % 3 != 0) throw std::invalid_argument("FeatureEdges: an index list is not whole triangles");
-        Level& level = levels_.emplace_back();
-        std::vector<HalfEdge> halves;
-        halves.reserve(indices.size());
-        for (std::size_t t = 0; t < indices.size(); t += 3) {
-            std::array<std::uint32_t, 3> v{}, w{};
-            for (int c = 0; c < 3; ++c) {
-                v[c] = indices[t + c];
-                if (v[c] >= positions.size()) throw std::invalid_argument("FeatureEdges: an index is past the positions");
-                w[c] = welded[v[c]];
-            }
-            const glm::vec3 normal = glm::cross(points_[w[1]] - points_[w[0]], points_[w[2]] - points_[w[0]]);
-            if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2] || normal == glm::vec3(0.0f)) continue;
-            const auto face = static_cast<std::uint32_t>(level.faceNormals.size());
-            level.faceNormals.push_back(normal);
-            for (int c = 0; c < 3; ++c) {
-                const int d = (c + 1) % 3;
-                const std::uint32_t a = vertexClass[v[c]], b = vertexClass[v[d]];
-                if (w[c] < w[d]) halves.push_back({w[c], w[d], a, b, face});
-                else halves.push_back({w[d], w[c], b, a, face});
-            }
+    for (const std::span<const std::uint32_t> indices : levels) levels_.push_back(buildLevel(indices, welded, vertexClass));
+}
+
+FeatureEdges::Level FeatureEdges::buildLevel(std::span<const std::uint32_t> indices, const std::vector<std::uint32_t>& welded,
+                                             const std::vector<std::uint32_t>& vertexClass) const {
+    if (indices.size() % 3 != 0) throw std::invalid_argument("FeatureEdges: an index list is not whole triangles");
+    Level level;
+    std::vector<HalfEdge> halves;
+    halves.reserve(indices.size());
+    for (std::size_t t = 0; t < indices.size(); t += 3) {
+        std::array<std::uint32_t, 3> v{}, w{};
+        for (int c = 0; c < 3; ++c) {
+            v[c] = indices[t + c];
+            if (v[c] >= welded.size()) throw std::invalid_argument("FeatureEdges: an index is past the positions");
+            w[c] = welded[v[c]];
         }
-        std::sort(halves.begin(), halves.end());
-        for (std::size_t begin = 0; begin < halves.size();) {
-            std::size_t end = begin + 1;
-            while (end < halves.size() && halves[end].lo == halves[begin].lo && halves[end].hi == halves[begin].hi) ++end;
-            const HalfEdge& first = halves[begin];
-            const bool sharedVertices = end - begin == 2 && halves[begin + 1].vertexLo == first.vertexLo &&
-                                        halves[begin + 1].vertexHi == first.vertexHi;
-            if (sharedVertices) level.smooth.push_back({first.lo, first.hi, first.face, halves[begin + 1].face});
-            else if (end - begin > 2) level.seams.push_back({first.lo, first.hi, first.face, kAnyFace});  // a fin: never culled
-            else level.seams.push_back({first.lo, first.hi, first.face, halves[end - 1].face});
-            begin = end;
+        const glm::vec3 normal = glm::cross(points_[w[1]] - points_[w[0]], points_[w[2]] - points_[w[0]]);
+        if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2] || normal == glm::vec3(0.0f)) continue;
+        const auto face = static_cast<std::uint32_t>(level.faceNormals.size());
+        level.faceNormals.push_back(normal);
+        for (int c = 0; c < 3; ++c) {
+            const int d = (c + 1) % 3;
+            const std::uint32_t a = vertexClass[v[c]], b = vertexClass[v[d]];
+            if (w[c] < w[d]) halves.push_back({w[c], w[d], a, b, face});
+            else halves.push_back({w[d], w[c], b, a, face});
         }
     }
+    std::sort(halves.begin(), halves.end());
+    for (std::size_t begin = 0; begin < halves.size();) {
+        std::size_t end = begin + 1;
+        while (end < halves.size() && halves[end].lo == halves[begin].lo && halves[end].hi == halves[begin].hi) ++end;
+        const HalfEdge& first = halves[begin];
+        const bool sharedVertices = end - begin == 2 && halves[begin + 1].vertexLo == first.vertexLo &&
+                                    halves[begin + 1].vertexHi == first.vertexHi;
+        if (sharedVertices) level.smooth.push_back({first.lo, first.hi, first.face, halves[begin + 1].face});
+        else if (end - begin > 2) level.seams.push_back({first.lo, first.hi, first.face, kAnyFace});  // a fin: never culled
+        else level.seams.push_back({first.lo, first.hi, first.face, halves[end - 1].face});
+        begin = end;
+    }
+    return level;
 }
 
 std::size_t FeatureEdges::edgeCount() const {

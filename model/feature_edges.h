@@ -65,6 +65,11 @@ private:
         std::vector<glm::vec3> faceNormals;  // unnormalized, by face
         std::vector<Edge> seams, smooth;
     };
+    // One level's faces and edges; `welded` and `vertexClass` by vertex: its
+    // point (points_) and its class of equal position, normal and texture coordinate.
+    Level buildLevel(std::span<const std::uint32_t> indices, const std::vector<std::uint32_t>& welded,
+                     const std::vector<std::uint32_t>& vertexClass) const;
+
     std::vector<glm::vec3> points_;  // the welded positions
     std::vector<Level> levels_;
 };
