@@ -10,10 +10,12 @@
 #include "reference/accuracy_views.h"
 #include "codec/png_codec.h"
 #include "renderer/renderer.h"
+#include "renderer/heap_tuning.h"
 
 using namespace glserve;
 
 int main(int argc, char** argv) {
+    glserve::keepFreedHeapMemory();  // as the server does
     const int size = argc > 1 ? std::stoi(argv[1]) : 512;
     const double seconds = argc > 2 ? std::stod(argv[2]) : 5.0;
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());

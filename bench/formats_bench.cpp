@@ -16,6 +16,7 @@
 #include "codec/png_codec.h"
 #include "model/camera.h"
 #include "renderer/renderer.h"
+#include "renderer/heap_tuning.h"
 
 using namespace glserve;
 
@@ -84,6 +85,7 @@ FrameSpec bunnyFrame(const Model& bunny, int size) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    glserve::keepFreedHeapMemory();  // as the server does
     const std::string out = argc > 1 ? argv[1] : "bench/results";
     std::vector<Model> models;
     if (std::filesystem::exists(kBunny)) {

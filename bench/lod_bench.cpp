@@ -191,10 +191,13 @@ int run(int argc, char** argv) {
     vcache.lod.optimizeVertexCache = true;
     models.push_back(loadModel(kBunny, vcache));
     models.push_back(loadModel(kEngine, vcache));
+    // Without normal maps: its section compares vertex normals alone (the bunny drawn with lod.normalMaps off).
     ModelLoadOptions points = load;
     points.lod.prefilterNormals = false;
+    points.lod.normalMaps = false;
     models.push_back(loadModel(kBunny, points));
     names.push_back("bunny-point-normals");
+
     const int firstSphere = int(models.size());
     // The sphere sweep: 1k .. 1M source triangles.
     const std::vector<int> sphereSizes = o.quick ? std::vector<int>{3, 5} : std::vector<int>{3, 4, 5, 6, 7, 8};
@@ -424,11 +427,53 @@ int run(int argc, char** argv) {
         for (std::size_t level = 1; level <= models[0].primitives[0].lods.size(); ++level) {
             FrameSpec a = frameAt(4, models[4], 1.0, o.side), b = frameAt(0, models[0], 1.0, o.side);
             a.lod.level = b.lod.level = int(level);
+            b.lod.normalMaps = false;
             const RenderedFrame fa = renderer.render(a), fb = renderer.render(b);
             const ImageDiff da = diffImages(fa.image, reference), db = diffImages(fb.image, reference);
             md << "| " << level << " | " << fb.draw.triangles << " | " << fmt("%.1f", da.psnrDb) << " | **"
                << fmt("%.1f", db.psnrDb) << "** | " << fmt("%.1f%%", da.over2 * 100) << " | " << fmt("%.1f%%", db.over2 * 100)
                << " |\n";
+        }
+        md << "\n";
+    }
+
+    // Normal maps: the same levels drawn with their baked map (the default) and with their vertex normals alone.
+    {
+        const Model& mapped = models[0];
+        md << "## Normal maps: the same levels with and without\n\n"
+           << "The bunny at the default framing (LodOptions::normalMaps, model/normal_map.h): each level's map of the "
+              "full surface's normals, one cell of " << load.lod.normalMapCellTexels << "x" << load.lod.normalMapCellTexels
+           << " texels a triangle, against the same triangles with their (prefiltered) vertex normals. Baked at load: "
+           << mapped.lodBuild.normalMaps << " maps, " << mapped.lodBuild.normalMapTexels << " texels, in "
+           << fmt("%.0f", mapped.lodBuild.normalMapMilliseconds) << " ms (of a " << fmt("%.0f", mapped.lodBuild.milliseconds)
+           << " ms LOD build). **deviation**: the RMS angle between a level's interpolated vertex normals and its map, what decides "
+              "whether it gets one (at least " << load.lod.normalMapMinDeviationDegrees << " degrees). ms: median of 3 "
+              "alternated rounds.\n\n"
+              "| level | triangles | map | deviation | PSNR without | PSNR with | ms without | ms with |\n"
+              "|---|---|---|---|---|---|---|---|\n";
+        FrameSpec full = frameAt(0, mapped, 1.0, o.side);
+        full.lod.level = 0;
+        const Image reference = renderer.render(full).image;
+        for (std::size_t level = 1; level <= mapped.primitives[0].lods.size(); ++level) {
+            FrameSpec with = frameAt(0, mapped, 1.0, o.side);
+            FrameSpec without = with;
+            with.lod.level = without.lod.level = int(level);
+            without.lod.normalMaps = false;
+            std::vector<double> msWith, msWithout;
+            Timed a, b;
+            for (int round = 0; round < 3; ++round) {
+                b = timed(renderer, without, o.reps);
+                a = timed(renderer, with, o.reps);
+                msWithout.push_back(b.ms);
+                msWith.push_back(a.ms);
+            }
+            const NormalMap* map = mapped.primitives[0].lods[level - 1].normalMap.get();
+            md << "| " << level << " | " << a.frame.draw.triangles << " | "
+               << (map ? std::to_string(map->width) + "x" + std::to_string(map->height) : std::string("none")) << " | "
+               << (map ? fmt("%.1f", map->rmsDeviationDegrees) + " deg" : std::string("")) << " | "
+               << fmt("%.1f", diffImages(b.frame.image, reference).psnrDb) << " | **"
+               << fmt("%.1f", diffImages(a.frame.image, reference).psnrDb) << "** | " << fmt("%.2f", median(msWithout))
+               << " | " << fmt("%.2f", median(msWith)) << " |\n";
         }
         md << "\n";
     }

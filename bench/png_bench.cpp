@@ -12,6 +12,7 @@
 #include "reference/accuracy_views.h"
 #include "codec/png_codec.h"
 #include "renderer/renderer.h"
+#include "renderer/heap_tuning.h"
 
 using namespace glserve;
 
@@ -109,6 +110,7 @@ void compareEngines(Renderer& renderer, std::ostream& md) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    glserve::keepFreedHeapMemory();  // as the server does
     const std::string out = argc > 1 ? argv[1] : "bench/results";
     const bool fastOnly = argc > 2 && std::string(argv[2]) == "fast";
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());

@@ -17,6 +17,7 @@ add_library(model
   mip_chain.cpp
   model.cpp
   model_files.cpp
+  normal_map.cpp
   obj_loader.cpp
   shape_gen.cpp
   surface_bvh.cpp
@@ -29,7 +30,7 @@ target_include_directories(model
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(model
   PUBLIC glm::glm
-  PRIVATE nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
+  PRIVATE nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer Threads::Threads)
 
 # tinygltf from Debian's header only: its .so decodes images with stb_image and
 # reads files itself; compiled here without either (model/tinygltf_impl.cpp).

@@ -68,6 +68,13 @@ struct LodSettings {
     int level = -1;              // 0 and up: this level everywhere (a primitive with fewer draws its coarsest); 0 is full detail
     bool frustumCull = true;     // skip primitives whose bounding sphere lies outside the view frustum
     bool backFaceCull = true;    // cull back faces where the material is single-sided or the primitive is closed
+    bool normalMaps = true;      // draw a level that has a baked normal map with it (LodLevel::normalMap)
+    // A level drawn with its normal map shades like full detail; what is left
+    // of its error is the geometry's, at silhouettes. It is chosen as if its
+    // projected error were this many times smaller: on the bunny a mapped
+    // level at 1.12 px is 40.2 dB from full detail and one at 1.98 px 36.0 dB,
+    // where a plain level at 0.63 px is 35.7 dB (bench/results/lod.md).
+    double mappedErrorScale = 1.5;
 };
 
 struct FrameSpec {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <unordered_map>
 
 #include <meshoptimizer.h>
@@ -150,6 +152,47 @@ void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clo
     }
 }
 
+// The primitive's level-0 triangles as a BVH that names them by index, for the bake.
+SurfaceBvh fullSurface(const Primitive& p) {
+    std::vector<SurfaceBvh::Triangle> triangles;
+    std::vector<std::uint32_t> ids;
+    for (std::uint32_t t = 0; 3 * std::size_t(t) + 2 < p.indices.size(); ++t) {
+        const SurfaceBvh::Triangle corners{p.positions[p.indices[3 * t]], p.positions[p.indices[3 * t + 1]],
+                                           p.positions[p.indices[3 * t + 2]]};
+        if (glm::cross(corners[1] - corners[0], corners[2] - corners[0]) == glm::vec3(0.0f)) continue;
+        triangles.push_back(corners);
+        ids.push_back(t);
+    }
+    return SurfaceBvh::build(std::move(triangles), std::move(ids));
+}
+
+// Normal maps for the levels that need one (LodOptions::normalMaps), coarsest
+// first: they are the cheapest and the ones drawn over the widest range of distances.
+void bakeNormalMaps(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline,
+                    LodBuildStats& stats) {
+    if (!options.normalMaps || p.lods.empty()) return;
+    std::optional<SurfaceBvh> bvh;
+    const auto cell = static_cast<std::size_t>(options.normalMapCellTexels);
+    for (auto lod = p.lods.rbegin(); lod != p.lods.rend(); ++lod) {
+        const std::size_t triangles = lod->indices.size() / 3;
+        if (triangles > options.normalMapMaxTriangles) break;  // finer levels only grow
+        if (stats.normalMapTexels + triangles * cell * cell > options.normalMapBudgetTexels) break;
+        if (std::chrono::steady_clock::now() > deadline) {
+            stats.budgetExhausted = true;
+            break;
+        }
+        if (!bvh) bvh = fullSurface(p);
+        const BakeSource source{p.positions, p.normals, p.indices, &*bvh};
+        auto map = std::make_shared<NormalMap>(bakeNormalMap(source, lod->indices, lod->normals.empty() ? p.normals : lod->normals,
+                                                             options.normalMapCellTexels));
+        stats.normalMapMilliseconds += map->bakeMilliseconds;
+        if (map->texels.empty() || map->rmsDeviationDegrees < options.normalMapMinDeviationDegrees) continue;
+        stats.normalMapTexels += map->texels.size();
+        ++stats.normalMaps;
+        lod->normalMap = std::move(map);
+    }
+}
+
 }  // namespace
 
 LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
@@ -162,6 +205,7 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
         // After the chain, which is simplified from the file's order: the
         // clusters reorder level 0 alone.
         if (options.clusters) buildClusters(p);
+        bakeNormalMaps(p, options, deadline, stats);
         stats.clusters += p.clusters.size();
         // Level 0 is in the hash already; only a reordering adds to it.
         if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
@@ -173,6 +217,9 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
             hash = fold(hash, lod.indices.data(), lod.indices.size() * sizeof(std::uint32_t));
             hash = fold(hash, &lod.error, sizeof lod.error);
             hash = fold(hash, lod.normals.data(), lod.normals.size() * sizeof(glm::vec3));
+            // The bake is deterministic: its inputs are already in, its parameters must be.
+            const std::int64_t mapped[2] = {lod.normalMap ? 1 : 0, lod.normalMap ? lod.normalMap->cellTexels : 0};
+            hash = fold(hash, mapped, sizeof mapped);
         }
     }
     model.contentHash = hash;

@@ -34,6 +34,19 @@ struct LodOptions {
     // (6.3 against 5.8 ms with the same triangles) and culling a quarter of
     // the triangles won nothing back (bench/results/lod.md, "Culling").
     bool clusters = false;
+    // Bake each level's normal map of the full surface (model/normal_map.h)
+    // where the level's own vertex normals stray from it: a coarse level then
+    // shades like full detail (the bunny's level 3: 35.7 -> 44.5 dB against
+    // full detail, bench/results/lod.md). A level gets one if it has at most
+    // normalMapMaxTriangles triangles, the model's maps stay within
+    // normalMapBudgetTexels, and the RMS angle between the level's
+    // interpolated normals and the baked ones is at least
+    // normalMapMinDeviationDegrees (flat CAD parts keep plain levels).
+    bool normalMaps = true;
+    int normalMapCellTexels = 8;
+    std::size_t normalMapMaxTriangles = 20'000;
+    std::size_t normalMapBudgetTexels = 8u << 20;
+    double normalMapMinDeviationDegrees = 2.0;
 };
 
 struct LodBuildStats {
@@ -42,6 +55,9 @@ struct LodBuildStats {
     std::size_t primitivesWithLevels = 0;
     std::size_t clusters = 0;         // over all primitives (LodOptions::clusters)
     bool budgetExhausted = false;     // some primitives got fewer levels than they could have
+    std::size_t normalMaps = 0;       // levels with a baked normal map (LodOptions::normalMaps)
+    std::size_t normalMapTexels = 0;  // over all of them
+    double normalMapMilliseconds = 0.0;  // baking them (included in milliseconds)
 };
 
 // Builds every primitive's lods (meshopt_simplify from the full index list,

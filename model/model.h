@@ -17,6 +17,7 @@
 #include "image.h"
 #include "lod.h"
 #include "mesh.h"  // Bounds
+#include "normal_map.h"
 #include "surface_bvh.h"
 
 namespace glserve {
@@ -30,6 +31,10 @@ struct LodLevel {
     // vertex normals (LodOptions::prefilterNormals), for the vertices its
     // indices use; the others are the primitive's.
     std::vector<glm::vec3> normals;
+    // Non-null: the full surface's normals baked for this level
+    // (LodOptions::normalMaps); the renderer then draws the level from its
+    // own vertices, three a triangle, with the map's coordinates.
+    std::shared_ptr<const NormalMap> normalMap;
 };
 
 // One draw: a triangle list with one material. Node transforms are already

@@ -160,21 +160,32 @@ glm::dvec3 closestPointOnTriangle(const glm::dvec3& p, const glm::dvec3& a, cons
 
 SurfaceBvh SurfaceBvh::build(const Model& model) {
     std::vector<Triangle> triangles;
+    std::vector<std::uint32_t> ids;
     triangles.reserve(model.triangleCount());
+    ids.reserve(model.triangleCount());
+    std::uint32_t id = 0;
     for (const Primitive& p : model.primitives)
-        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) {
+        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3, ++id) {
             const Triangle t{p.positions[p.indices[i]], p.positions[p.indices[i + 1]], p.positions[p.indices[i + 2]]};
             // A triangle of no area draws nothing; it must not stop the eye either.
-            if (glm::cross(glm::dvec3(t[1]) - glm::dvec3(t[0]), glm::dvec3(t[2]) - glm::dvec3(t[0])) != glm::dvec3(0.0))
+            if (glm::cross(glm::dvec3(t[1]) - glm::dvec3(t[0]), glm::dvec3(t[2]) - glm::dvec3(t[0])) != glm::dvec3(0.0)) {
                 triangles.push_back(t);
+                ids.push_back(id);
+            }
         }
-    return build(std::move(triangles));
+    return build(std::move(triangles), std::move(ids));
 }
 
 SurfaceBvh SurfaceBvh::build(std::vector<Triangle> triangles) {
+    std::vector<std::uint32_t> ids(triangles.size());
+    for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+    return build(std::move(triangles), std::move(ids));
+}
+
+SurfaceBvh SurfaceBvh::build(std::vector<Triangle> triangles, std::vector<std::uint32_t> ids) {
     const auto start = std::chrono::steady_clock::now();
     SurfaceBvh bvh;
-    if (triangles.empty()) return bvh;
+    if (triangles.empty() || ids.size() != triangles.size()) return bvh;
     std::vector<glm::vec3> centroids(triangles.size());
     for (std::size_t i = 0; i < triangles.size(); ++i)
         centroids[i] = (triangles[i][0] + triangles[i][1] + triangles[i][2]) / 3.0f;
@@ -184,8 +195,13 @@ SurfaceBvh SurfaceBvh::build(std::vector<Triangle> triangles) {
     bvh.triangles_ = std::move(triangles);
     bvh.buildNode(centroids, order, 0, static_cast<std::uint32_t>(order.size()));
     std::vector<Triangle> sorted(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = bvh.triangles_[order[i]];
+    std::vector<std::uint32_t> sortedIds(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        sorted[i] = bvh.triangles_[order[i]];
+        sortedIds[i] = ids[order[i]];
+    }
     bvh.triangles_ = std::move(sorted);
+    bvh.ids_ = std::move(sortedIds);
     bvh.buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return bvh;
 }
@@ -273,6 +289,48 @@ double SurfaceBvh::nearest(const glm::dvec3& p, double slack, std::size_t maxNod
         if (near.distance2 < best2 * keep) stack[top++] = near;
     }
     return std::sqrt(best2);
+}
+
+SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& facing) const {
+    Closest best;
+    if (nodes_.empty()) return best;
+    const bool filtered = facing != glm::dvec3(0.0);
+    double best2 = kInfinity;
+    auto consider = [&](std::uint32_t i) {
+        const glm::dvec3 a(triangles_[i][0]), b(triangles_[i][1]), c(triangles_[i][2]);
+        if (filtered && !(glm::dot(glm::cross(b - a, c - a), facing) > 0.0)) return;
+        const glm::dvec3 q = closestPointOnTriangle(p, a, b, c);
+        const double d2 = glm::dot(p - q, p - q);
+        if (d2 < best2) {
+            best2 = d2;
+            best.point = q;
+            best.triangle = ids_[i];
+        }
+    };
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = nodes_[stack[--top]];
+        if (squaredDistanceToBox(p, node.min, node.max) >= best2) continue;
+        if (node.count > 0) {
+            for (std::uint32_t i = node.first; i < node.first + node.count; ++i) consider(i);
+            continue;
+        }
+        const std::uint32_t left = static_cast<std::uint32_t>(&node - nodes_.data()) + 1, right = node.first;
+        const double dl = squaredDistanceToBox(p, nodes_[left].min, nodes_[left].max);
+        const double dr = squaredDistanceToBox(p, nodes_[right].min, nodes_[right].max);
+        // The nearer child on top, searched first.
+        if (dl <= dr) {
+            stack[top++] = right;
+            stack[top++] = left;
+        } else {
+            stack[top++] = left;
+            stack[top++] = right;
+        }
+    }
+    best.distance = std::sqrt(best2);
+    return best;
 }
 
 double SurfaceBvh::sweep(const glm::dvec3& from, const glm::dvec3& to, double clearance) const {

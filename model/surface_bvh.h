@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -27,6 +28,8 @@ public:
     // a median split on the longest axis down to a few triangles a leaf. Deterministic.
     static SurfaceBvh build(const Model& model);
     static SurfaceBvh build(std::vector<Triangle> triangles);
+    // `ids[i]`: what closest() names triangles[i] by (the same size).
+    static SurfaceBvh build(std::vector<Triangle> triangles, std::vector<std::uint32_t> ids);
 
     bool empty() const { return triangles_.empty(); }
     std::size_t triangleCount() const { return triangles_.size(); }
@@ -35,6 +38,19 @@ public:
 
     // The distance from p to the nearest triangle (exact, in double), +infinity when empty.
     double distance(const glm::dvec3& p) const;
+    // The nearest point of the surface to p and the triangle it lies on, as
+    // `triangle`: its index among the triangles given to build (for
+    // build(Model): among every primitive's level-0 triangles, in order,
+    // degenerate ones counted). `facing` non-zero: only triangles whose
+    // winding normal has a positive dot product with it (the side a baked
+    // normal map looks from). distance is +infinity when nothing qualifies.
+    struct Closest {
+        double distance = std::numeric_limits<double>::infinity();
+        glm::dvec3 point{0.0};
+        std::uint32_t triangle = 0;
+    };
+    Closest closest(const glm::dvec3& p, const glm::dvec3& facing = glm::dvec3(0.0)) const;
+
     // A lower bound of distance(p) for what needs no more (the near plane):
     // at least (1 - slack)^2 of it, unless the search has visited maxNodes
     // nodes first (the centre of a dome, where every triangle is about as
@@ -61,6 +77,7 @@ private:
                             std::uint32_t count);
 
     std::vector<Triangle> triangles_;  // reordered so that each leaf's are contiguous
+    std::vector<std::uint32_t> ids_;   // by triangles_: the triangle's index as given to build
     std::vector<Node> nodes_;          // nodes_[0] is the root
     double buildMs_ = 0.0;
 };

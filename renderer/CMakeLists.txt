@@ -16,6 +16,7 @@ add_library(renderer
   gl_objects.cpp
   gpu_model.cpp
   gpu_scene.cpp
+  heap_tuning.cpp
   offscreen_target.cpp
   post_program.cpp
   renderer.cpp

@@ -15,7 +15,56 @@ struct GpuVertex {  // the interleaved layout of GpuScene's, so both programs' a
     float texCoord[2];
 };
 
+struct MappedVertex {  // a normal-mapped level's: GpuVertex's, and where the corner lies in the map
+    float position[3];
+    float normal[3];
+    float texCoord[2];
+    float normalCoord[2];
+};
+
+void floatAttribute(GLuint location, GLint size, GLsizei stride, std::size_t offset) {
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
+}
+
 }  // namespace
+
+// A level's own vertices, one per corner, and its map as an RGBA8 texture
+// (bilinear, no mipmaps: each triangle's cell has a gutter for one texel of
+// filtering, not for a mip chain's).
+std::shared_ptr<GpuModel::Level::Mapped> GpuModel::uploadMapped(const Primitive& p, const LodLevel& lod) {
+    auto out = std::make_shared<Level::Mapped>();
+    const NormalMap& map = *lod.normalMap;
+    const std::vector<glm::vec3>& normals = lod.normals.size() == p.positions.size() ? lod.normals : p.normals;
+    std::vector<MappedVertex> data(lod.indices.size());
+    for (std::size_t i = 0; i < data.size(); ++i) {
+        const std::uint32_t v = lod.indices[i];
+        const glm::vec2 uv = p.texCoords.empty() ? glm::vec2(0.0f) : p.texCoords[v];
+        data[i] = {{p.positions[v].x, p.positions[v].y, p.positions[v].z},
+                   {normals[v].x, normals[v].y, normals[v].z},
+                   {uv.x, uv.y},
+                   {map.coords[i].x, map.coords[i].y}};
+    }
+    out->vertexCount = static_cast<GLsizei>(data.size());
+    glBindVertexArray(out->vertexArray.id());
+    glBindBuffer(GL_ARRAY_BUFFER, out->vertices.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(MappedVertex)), data.data(), GL_STATIC_DRAW);
+    floatAttribute(kPositionAttribute, 3, sizeof(MappedVertex), offsetof(MappedVertex, position));
+    floatAttribute(kNormalAttribute, 3, sizeof(MappedVertex), offsetof(MappedVertex, normal));
+    floatAttribute(kTexCoordAttribute, 2, sizeof(MappedVertex), offsetof(MappedVertex, texCoord));
+    floatAttribute(kNormalCoordAttribute, 2, sizeof(MappedVertex), offsetof(MappedVertex, normalCoord));
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, out->texture.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, map.width, map.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, map.texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    return out;
+}
 
 GpuModel::GpuModel(const Model& model, bool float32Filterable) {
     for (const PhongMaterial& m : model.materials) {
@@ -36,11 +85,11 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.edges = p.edges && p.edges->levelCount() == p.lods.size() + 1 ? p.edges
                                                                          : std::make_shared<const FeatureEdges>(featureEdges(p));
         std::vector<std::uint32_t> indices = p.indices;
-        gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt});
+        gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt, nullptr});
         gp.errors.push_back(0.0);
         for (const LodLevel& lod : p.lods) {
             gp.levels.push_back({indices.size() * sizeof(std::uint32_t), static_cast<GLsizei>(lod.indices.size()),
-                                 std::nullopt, std::nullopt});
+                                 std::nullopt, std::nullopt, nullptr});
             gp.errors.push_back(lod.error);
             indices.insert(indices.end(), lod.indices.begin(), lod.indices.end());
         }
@@ -62,10 +111,7 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
             glBindVertexArray(vertexArray);
             glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
             glBindBuffer(GL_ARRAY_BUFFER, gp.vertices.id());
-            auto attribute = [](GLuint location, GLint size, GLsizei stride, std::size_t offset) {
-                glEnableVertexAttribArray(location);
-                glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offset));
-            };
+            const auto attribute = floatAttribute;
             attribute(kPositionAttribute, 3, sizeof(GpuVertex), offsetof(GpuVertex, position));
             attribute(kTexCoordAttribute, 2, sizeof(GpuVertex), offsetof(GpuVertex, texCoord));
             if (normals) {
@@ -77,6 +123,9 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
             glBindVertexArray(0);
         };
         describe(gp.vertexArray.id(), nullptr);
+        for (std::size_t k = 0; k < p.lods.size(); ++k)
+            if (p.lods[k].normalMap && p.lods[k].normalMap->coords.size() == p.lods[k].indices.size())
+                gp.levels[k + 1].mapped = uploadMapped(p, p.lods[k]);
         for (std::size_t k = 0; k < p.lods.size(); ++k) {
             const std::vector<glm::vec3>& normals = p.lods[k].normals;
             if (normals.size() != p.positions.size()) continue;  // the primitive's own
@@ -132,8 +181,24 @@ std::vector<const GpuModel::GpuPrimitive*> GpuModel::nearestFirst(const glm::dve
     return order;
 }
 
-DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
-                         EdgeLines* edges) const {
+std::vector<double> GpuModel::selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram) {
+    std::vector<double> errors = p.errors;
+    if (!mappedProgram || !lod.normalMaps || !(lod.mappedErrorScale > 0.0)) return errors;
+    for (std::size_t k = 0; k < errors.size(); ++k)
+        if (p.levels[k].mapped) errors[k] /= lod.mappedErrorScale;
+    return errors;
+}
+
+int GpuModel::coarsestMappedLevel() const {
+    int coarsest = -1;
+    for (const GpuPrimitive& p : primitives_)
+        for (std::size_t k = 0; k < p.levels.size(); ++k)
+            if (p.levels[k].mapped) coarsest = std::max(coarsest, static_cast<int>(k));
+    return coarsest;
+}
+
+DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
+                         const GpuScene& scene, EdgeLines* edges) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
@@ -143,6 +208,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     bool culling = false;
+    const ShadingProgram* inUse = &program;
     for (const GpuPrimitive* primitive : nearestFirst(eye)) {
         const GpuPrimitive& p = *primitive;
         stats.fullTriangles += static_cast<std::size_t>(p.levels[0].indexCount) / 3;
@@ -154,7 +220,8 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
         const double distance = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
         const std::size_t level =
             frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
-                                 : selectLevel(p.errors, distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
+                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr), distance, p.sphere.radius,
+                                               lodView, frame.lod.maxPixelError);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;
@@ -170,7 +237,13 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
             else glDisable(GL_CULL_FACE);
             culling = cull;
         }
-        program.setMaterial(frame.overrideMaterial ? frame.material : materials_[p.material]);
+        const Level::Mapped* levelMap = mapped && frame.lod.normalMaps ? p.levels[level].mapped.get() : nullptr;
+        const ShadingProgram* wanted = levelMap ? mapped : &program;
+        if (wanted != inUse) {
+            wanted->use(frame);
+            inUse = wanted;
+        }
+        inUse->setMaterial(frame.overrideMaterial ? frame.material : materials_[p.material]);
         GLuint texture = scene.texture(TextureName::None);  // white: the material colours alone
         if (p.hasTexCoords) {
             const int own = baseTextures_[p.material];
@@ -178,6 +251,16 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
             else if (own >= 0) texture = textures_[static_cast<std::size_t>(own)].id();
         }
         glBindTexture(GL_TEXTURE_2D, texture);
+        if (levelMap) {
+            glActiveTexture(GL_TEXTURE0 + kNormalMapUnit);
+            glBindTexture(GL_TEXTURE_2D, levelMap->texture.id());
+            glActiveTexture(GL_TEXTURE0);
+            glBindVertexArray(levelMap->vertexArray.id());
+            glDrawArrays(GL_TRIANGLES, 0, levelMap->vertexCount);
+            stats.triangles += static_cast<std::size_t>(levelMap->vertexCount) / 3;
+            ++stats.normalMapped;
+            continue;
+        }
         glBindVertexArray(p.levels[level].vertexArray ? p.levels[level].vertexArray->id() : p.vertexArray.id());
         if (level != 0 || p.clusters.empty() || (!frame.lod.frustumCull && !cull)) {
             drawRange(p.levels[level].offsetBytes, 0, static_cast<std::size_t>(p.levels[level].indexCount));
@@ -208,6 +291,12 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const FrameSpec& frame, 
     }
     glDisable(GL_CULL_FACE);
     glBindVertexArray(0);
+    if (stats.normalMapped > 0) {
+        glActiveTexture(GL_TEXTURE0 + kNormalMapUnit);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glActiveTexture(GL_TEXTURE0);
+    }
+    if (inUse != &program) program.use(frame);  // the caller's program in use again, as it left it
     return stats;
 }
 

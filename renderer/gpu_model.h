@@ -23,6 +23,7 @@ struct DrawStats {
     int primitivesCulled = 0;         // outside the frustum
     int clustersCulled = 0;           // of primitives drawn at level 0: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
+    int normalMapped = 0;             // of those, drawn with their level's normal map
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
     bool edgePass = false;            // gpaa's pass ran (then edgeLines is its count, 0 included)
     std::size_t edgeLines = 0;        // gpaa: the feature edges drawn as lines (0 for other methods)
@@ -42,15 +43,22 @@ public:
     // (which also gives the white texture where a primitive has none or no
     // texture coordinates, and the samplers). Per primitive: culled when its
     // bounding sphere is outside the frustum, else drawn at the level that
-    // frame.lod selects (model/lod.h); back faces culled where its material
+    // frame.lod selects (model/lod.h; a level with a normal map counts its
+    // error divided by frame.lod.mappedErrorScale); back faces culled where its material
     // is single-sided or the primitive is a closed surface. At level 0 a
     // primitive with clusters (Primitive::clusters) draws only those in the
     // frustum and, where its back faces are culled, not facing away, as few
     // draws as runs of them. Primitives go nearest first. Leaves GL_CULL_FACE disabled.
     // `edges`, if given, gains the feature edges that can show of each level
     // drawn (FeatureEdges::appendVisible), for the edge pass.
-    DrawStats draw(const ShadingProgram& program, const FrameSpec& frame, const GpuScene& scene,
-                   EdgeLines* edges = nullptr) const;
+    // A level with a normal map (LodLevel::normalMap) draws from its own
+    // vertices with `mapped` where given (Phong), which then stays in use
+    // until a level without one; else with `program` and its vertex normals.
+    DrawStats draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
+                   const GpuScene& scene, EdgeLines* edges = nullptr) const;
+
+    // The coarsest level of any primitive that has a normal map, -1 if none (the renderer's warm-up draws it).
+    int coarsestMappedLevel() const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
 
@@ -62,6 +70,15 @@ private:
         // vertex array: the primitive's positions and texture coordinates, these normals.
         std::optional<gl::VertexArray> vertexArray;
         std::optional<gl::Buffer> normals;
+        // With a normal map: three vertices a triangle in index order, each
+        // with its map coordinates, drawn by glDrawArrays; the map's texture.
+        struct Mapped {
+            gl::VertexArray vertexArray;
+            gl::Buffer vertices;
+            gl::Texture2D texture;
+            GLsizei vertexCount = 0;
+        };
+        std::shared_ptr<Mapped> mapped;  // shared: Level is copied into its vector
     };
     struct GpuPrimitive {
         gl::VertexArray vertexArray;
@@ -75,6 +92,10 @@ private:
         std::vector<Cluster> clusters;  // of level 0, offsets in indices
         std::shared_ptr<const FeatureEdges> edges;  // by level
     };
+    static std::shared_ptr<Level::Mapped> uploadMapped(const Primitive& p, const LodLevel& lod);
+    // The errors the selector compares, by level: a level drawn with its
+    // normal map divided by lod.mappedErrorScale (FrameSpec), the rest as built.
+    static std::vector<double> selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram);
     // By the nearest point of each bounding sphere to the eye (model space):
     // drawn in this order, nearer parts fill depth first and the rasterizer's
     // early depth test skips the shading of what they hide.

@@ -44,7 +44,8 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::s
 Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const std::vector<const Model*>& models,
                    std::string_view testShaderDefines)
     : context_(std::move(display)), phong_(Shading::Phong, testShaderDefines),
-      gouraud_(Shading::Gouraud, testShaderDefines), fxaa_(PostProgram::Pass::Fxaa),
+      gouraud_(Shading::Gouraud, testShaderDefines),
+      phongMapped_(Shading::Phong, testShaderDefines, NormalSource::Mapped), fxaa_(PostProgram::Pass::Fxaa),
       downsample_(PostProgram::Pass::Downsample),
       scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
     models_.reserve(models.size());
@@ -70,6 +71,17 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
     }
     warmUp.shading = Shading::Gouraud;
     render(warmUp);
+    // The normal-mapped program's first draw JITs it too: one mapped level, once.
+    for (std::size_t i = 0; i < models_.size(); ++i) {
+        const int level = models_[i].coarsestMappedLevel();
+        if (level < 0) continue;
+        FrameSpec mapped;
+        mapped.model = static_cast<int>(i);
+        mapped.lod.level = level;
+        mapped.camera = warmUp.camera;
+        render(mapped);
+        break;
+    }
 }
 
 Renderer::~Renderer() {
@@ -177,7 +189,8 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
         out.draw.primitivesDrawn = 1;
         out.draw.levels = {1};
     } else {
-        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame, scene_, edgePass ? &edgeScratch_ : nullptr);
+        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, scene_,
+                                                                    edgePass ? &edgeScratch_ : nullptr);
     }
     glFinish();
     gl::checkError("Renderer::render()");

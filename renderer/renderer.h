@@ -89,6 +89,7 @@ private:
     RestoreCurrent restore_;
     EglContext context_;
     ShadingProgram phong_, gouraud_;
+    ShadingProgram phongMapped_;  // Phong with a level's normal map (NormalSource::Mapped)
     PostProgram fxaa_, downsample_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;

@@ -15,7 +15,8 @@ gl::Program build(const std::string& name, std::string_view vertexSource, std::s
     return gl::linkProgram(vertex, fragment, name + " program",
                            {{kPositionAttribute, "a_position"},
                             {kNormalAttribute, "a_normal"},
-                            {kTexCoordAttribute, "a_texCoord"}});
+                            {kTexCoordAttribute, "a_texCoord"},
+                            {kNormalCoordAttribute, "a_normalCoord"}});
 }
 
 // Puts `defines` after the #version line (which must stay the first line).
@@ -38,14 +39,31 @@ std::string expandIncludes(std::string_view source) {
     return out;
 }
 
-ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines)
-    : ShadingProgram(std::string(shadingString(shading)),
-                     withDefines(shading == Shading::Phong ? shaders::phong_vert : shaders::gouraud_vert, testDefines),
-                     withDefines(shading == Shading::Phong ? shaders::phong_frag : shaders::gouraud_frag, testDefines)) {}
+namespace {
 
-ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource)
-    : program_(build(name, vertexSource, fragmentSource)) {
+std::string definesFor(std::string_view testDefines, NormalSource normals) {
+    return (normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : "") + std::string(testDefines);
+}
+
+std::string nameFor(Shading shading, NormalSource normals) {
+    return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "");
+}
+
+}  // namespace
+
+ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines, NormalSource normals)
+    : ShadingProgram(nameFor(shading, normals),
+                     withDefines(shading == Shading::Phong ? shaders::phong_vert : shaders::gouraud_vert,
+                                 definesFor(testDefines, normals)),
+                     withDefines(shading == Shading::Phong ? shaders::phong_frag : shaders::gouraud_frag,
+                                 definesFor(testDefines, normals)),
+                     normals) {}
+
+ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
+                               NormalSource normals)
+    : program_(build(name, vertexSource, fragmentSource)), normals_(normals) {
     gl::UniformLookup location(program_);
+    if (normals == NormalSource::Mapped) normalMap_ = location("u_normalMap");
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
     normalMatrix_ = location("u_normalMatrix");
@@ -71,6 +89,7 @@ void ShadingProgram::use(const FrameSpec& frame) const {
     glUniformMatrix4fv(projection_, 1, GL_FALSE, glm::value_ptr(projection));
     glUniformMatrix3fv(normalMatrix_, 1, GL_FALSE, glm::value_ptr(normalMatrix));
     glUniform1i(texture_, 0);
+    if (normals_ == NormalSource::Mapped) glUniform1i(normalMap_, kNormalMapUnit);
     setVec3(lightPosition_, frame.light.position);
     setVec3(lightAmbient_, frame.light.ambient);
     setVec3(lightDiffuse_, frame.light.diffuse);

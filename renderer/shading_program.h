@@ -11,7 +11,21 @@
 namespace glserve {
 
 // Attribute locations, bound before linking so the mesh's VAO serves both programs.
-enum AttributeLocation : GLuint { kPositionAttribute = 0, kNormalAttribute = 1, kTexCoordAttribute = 2 };
+enum AttributeLocation : GLuint {
+    kPositionAttribute = 0,
+    kNormalAttribute = 1,
+    kTexCoordAttribute = 2,
+    kNormalCoordAttribute = 3,  // a level's normal-map coordinates (the normal-mapped Phong program only)
+};
+
+// The texture unit a normal-mapped program reads its map from (unit 0 is the base texture).
+constexpr GLint kNormalMapUnit = 1;
+
+// Where the Phong program's per-fragment normal comes from.
+enum class NormalSource {
+    Interpolated,  // the vertex normals, interpolated
+    Mapped,        // the level's normal map (model/normal_map.h), GLSERVE_NORMAL_MAP in the shaders
+};
 
 // Replaces `#pragma include "lighting.glsl"` with the shared lighting code.
 std::string expandIncludes(std::string_view source);
@@ -20,11 +34,15 @@ class ShadingProgram {
 public:
     // `testDefines`: lines such as "#define GLSERVE_TEST_NO_ZERO_VECTOR_GUARD\n"
     // put after #version; tests only (they switch a guard off), empty in the service.
-    explicit ShadingProgram(Shading shading, std::string_view testDefines = {});
+    explicit ShadingProgram(Shading shading, std::string_view testDefines = {},
+                            NormalSource normals = NormalSource::Interpolated);
     // From sources (the #pragma include expanded); `name` goes into every error.
     // Throws GlError if the linked program lacks a uniform that use() sets: a
     // renamed or optimized-out uniform would otherwise be silently left unset.
-    ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource);
+    ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
+                   NormalSource normals = NormalSource::Interpolated);
+
+    NormalSource normals() const { return normals_; }
 
     // Binds the program and sets every uniform of the frame.
     void use(const FrameSpec& frame) const;
@@ -33,7 +51,8 @@ public:
 
 private:
     gl::Program program_;
-    GLint modelView_, projection_, normalMatrix_, texture_;
+    NormalSource normals_;
+    GLint modelView_, projection_, normalMatrix_, texture_, normalMap_ = -1;
     GLint lightPosition_, lightAmbient_, lightDiffuse_, lightSpecular_;
     GLint materialAmbient_, materialDiffuse_, materialSpecular_, shininess_;
 };

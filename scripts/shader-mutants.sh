@@ -30,7 +30,11 @@ mutant "specular only where N.L > 0" lighting.glsl \
 mutant "zero-normal fallback to the face normal" phong.frag \
   '    n = safeNormalize(n, face);' '    n = safeNormalize(n, vec3(0.0, 0.0, 1.0));'
 mutant "back-face flip" phong.frag \
-  '    vec3 n = gl_FrontFacing ? v_normal : -v_normal;' '    vec3 n = v_normal;'
+  '    vec3 n = gl_FrontFacing ? normal : -normal;' '    vec3 n = normal;'
+mutant "normal map decoded from [0, 1] to [-1, 1]" phong.frag \
+  'texture(u_normalMap, v_normalCoord).xyz * 2.0 - 1.0' 'texture(u_normalMap, v_normalCoord).xyz'
+mutant "normal map in model space, turned by the normal matrix" phong.frag \
+  'vec3 normal = u_normalMatrix * (texture' 'vec3 normal = (texture'
 mutant "final clamp" phong.frag \
   '    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);' '    o_color = vec4(lit, 1.0);'
 

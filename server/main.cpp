@@ -5,12 +5,15 @@
 
 #include "cli.h"
 #include "codec/png_codec.h"
+#include "renderer/heap_tuning.h"
 #include "log.h"
 #include "render_command.h"
 #include "serve_command.h"
 
 int main(int argc, char** argv) {
     using namespace glserve;
+    // Before any thread: llvmpipe's per-draw buffers stay in the heap (renderer/heap_tuning.h).
+    keepFreedHeapMemory();
     // libpng's warnings (a damaged chunk in a PNG we read) become log lines.
     setPngWarningSink([](std::string_view message) { logWarning(message); });
     try {

@@ -6,6 +6,12 @@ precision highp float;
 #pragma include "lighting.glsl"
 
 uniform sampler2D u_texture;
+#ifdef GLSERVE_NORMAL_MAP
+// A coarse level's map of the full surface's normals, model space, n * 0.5 + 0.5.
+uniform sampler2D u_normalMap;
+uniform mat3 u_normalMatrix;
+centroid in vec2 v_normalCoord;
+#endif
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -25,7 +31,14 @@ void main() {
     // The house has no floor: seen from inside, a wall is lit from its inner
     // side. Only the interpolated normal is turned: the fallback already faces
     // the eye, and turning it again would light the fragment from behind.
-    vec3 n = gl_FrontFacing ? v_normal : -v_normal;
+#ifdef GLSERVE_NORMAL_MAP
+    // The full mesh's normal where this coarse surface lies over it: the
+    // level's shading follows the detail its triangles no longer have.
+    vec3 normal = u_normalMatrix * (texture(u_normalMap, v_normalCoord).xyz * 2.0 - 1.0);
+#else
+    vec3 normal = v_normal;
+#endif
+    vec3 n = gl_FrontFacing ? normal : -normal;
     n = safeNormalize(n, face);
     vec4 texel = texture(u_texture, v_texCoord);
     vec3 lit = texel.rgb * phongLighting(v_position, n);

@@ -65,6 +65,7 @@ glserve_test(unit_tests
   unit/model_catalog_test.cpp
   unit/model_samples_test.cpp
   unit/model_test.cpp
+  unit/normal_map_test.cpp
   unit/phong_model_test.cpp
   unit/png_codec_test.cpp
   unit/reference_renderer_test.cpp

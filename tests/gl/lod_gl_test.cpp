@@ -10,6 +10,7 @@
 #include "model/camera.h"
 #include "model/image_diff.h"
 #include "model/shape_gen.h"
+#include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
 
 namespace glserve {
@@ -97,11 +98,18 @@ TEST_F(LodGLTest, ForcedLevelsDrawTheirTriangles) {
 TEST_F(LodGLTest, AutomaticChoiceKeepsTheProjectedErrorAndCoarsensWithDistance) {
     std::size_t previous = SIZE_MAX;
     for (double scale : {0.8, 1.0, 2.0, 4.0, 8.0, 16.0}) {
-        const RenderedFrame r = renderer_->render(frame(0, scale));
+        FrameSpec f = frame(0, scale);
+        const RenderedFrame r = renderer_->render(f);
         SCOPED_TRACE("distance x" + std::to_string(scale));
-        EXPECT_LE(r.draw.maxProjectedError, 1.0);
+        // A level drawn with its normal map may have lod.mappedErrorScale times the error.
+        EXPECT_LE(r.draw.maxProjectedError, r.draw.normalMapped > 0 ? f.lod.mappedErrorScale : 1.0);
         EXPECT_LE(r.draw.triangles, previous) << "farther away, never more triangles";
         previous = r.draw.triangles;
+        f.lod.normalMaps = false;
+        const RenderedFrame plain = renderer_->render(f);
+        EXPECT_LE(plain.draw.maxProjectedError, 1.0);
+        EXPECT_EQ(plain.draw.normalMapped, 0);
+        EXPECT_LE(r.draw.triangles, plain.draw.triangles) << "a mapped level is never chosen finer";
     }
     const RenderedFrame near = renderer_->render(frame(0, 1.0));
     EXPECT_LT(near.draw.triangles, models_[0].primitives[0].indices.size() / 2)
@@ -118,11 +126,63 @@ TEST_F(LodGLTest, AutomaticChoiceKeepsTheProjectedErrorAndCoarsensWithDistance) 
 
 TEST_F(LodGLTest, TheDefaultChoiceStaysCloseToFullDetail) {
     FrameSpec f = frame(0);
-    const Image automatic = renderer_->render(f).image;
+    const RenderedFrame automatic = renderer_->render(f);
+    f.lod.normalMaps = false;
+    const RenderedFrame plain = renderer_->render(f);
     f.lod.level = 0;
     const Image full = renderer_->render(f).image;
-    const ImageDiff d = diffImages(automatic, full);
-    EXPECT_GT(d.psnrDb, 35.0) << "rmse " << d.rmse * 255 << "/255";
+    const ImageDiff d = diffImages(automatic.image, full), p = diffImages(plain.image, full);
+    // The bunny's default choice is a normal-mapped level (4, measured 40.2 dB)
+    // coarser than the plain choice (3, 35.7 dB): issue 11's "3x at 40 dB".
+    EXPECT_EQ(automatic.draw.normalMapped, 1);
+    EXPECT_LT(automatic.draw.triangles, plain.draw.triangles);
+    EXPECT_GT(d.psnrDb, 39.5) << "rmse " << d.rmse * 255 << "/255";
+    EXPECT_GT(p.psnrDb, 35.0) << "rmse " << p.rmse * 255 << "/255";
+}
+
+// A coarse level drawn with its baked normal map shades like full detail: 6-9
+// dB closer at levels 3 and 4 (bench/lod). Turned as well as head-on, so that the map's
+// model-space normals must go through the normal matrix.
+TEST_F(LodGLTest, NormalMapsBringCoarseLevelsNearFullDetail) {
+    for (const View& base : {View{}, View{fromYawPitchRoll({60, 20, 0})}}) {
+        FrameSpec f = frame(0, 1.0, base);
+        f.lod.level = 0;
+        const Image full = renderer_->render(f).image;
+        for (int level : {3, 4}) {
+            f.lod.level = level;
+            const RenderedFrame mapped = renderer_->render(f);
+            f.lod.normalMaps = false;
+            const RenderedFrame plain = renderer_->render(f);
+            f.lod.normalMaps = true;
+            EXPECT_EQ(mapped.draw.normalMapped, 1);
+            EXPECT_EQ(plain.draw.normalMapped, 0);
+            EXPECT_EQ(mapped.draw.triangles, plain.draw.triangles);
+            const double with = diffImages(mapped.image, full).psnrDb, without = diffImages(plain.image, full).psnrDb;
+            EXPECT_GT(with, without + 5.0) << "level " << level;
+            EXPECT_GT(with, level == 3 ? 40.0 : 37.0) << "level " << level;  // measured 41.8-44.4, 38.5-40.2
+        }
+    }
+}
+
+// The same against what shares nothing with the bake, the maps or GL: the
+// double-precision CPU reference of the full mesh.
+TEST_F(LodGLTest, ANormalMappedLevelIsNearTheReferenceOfFullDetail) {
+    FrameSpec f = frame(0, 1.0, View{fromYawPitchRoll({-30, 15, 0})});
+    f.lod.level = 3;
+    const Image reference = quantized(renderReference(models_[0], f, 1));
+    const RenderedFrame mapped = renderer_->render(f);
+    ASSERT_EQ(mapped.draw.normalMapped, 1);
+    EXPECT_GT(diffImages(mapped.image, reference).psnrDb, 41.0);  // measured 43.4
+    // With MSAA 4 (a model's default) the map gains less: full detail's
+    // sub-pixel triangles are each shaded at their own samples, the coarse
+    // level once a pixel (measured 39.6 against 35.9 dB without the map).
+    f.msaaSamples = 4;
+    const Image msaa = renderer_->render(f).image;
+    f.lod.normalMaps = false;
+    const Image plainMsaa = renderer_->render(f).image;
+    f.lod.level = 0;
+    const Image fullMsaa = renderer_->render(f).image;
+    EXPECT_GT(diffImages(msaa, fullMsaa).psnrDb, diffImages(plainMsaa, fullMsaa).psnrDb + 2.0);
 }
 
 TEST_F(LodGLTest, TheSameFrameGivesTheSameLevelsAndBytes) {

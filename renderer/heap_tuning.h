@@ -1,0 +1,17 @@
+// Keeps the C library from handing llvmpipe's per-draw buffers back to the kernel: a large draw's time should not depend on the heap's history.
+#pragma once
+
+namespace glserve {
+
+// llvmpipe allocates and frees its vertex buffers on every draw (about 3 MB
+// for 35,000 vertices). glibc's malloc serves blocks past its mmap threshold
+// with fresh mappings and trims the heap's top past its trim threshold; both
+// thresholds move with what the process freed before, so the same draw either
+// reuses warm memory or faults in and zeroes new pages on every frame. On this
+// machine the bunny at full detail drew in 11 ms or 33 ms by that alone
+// (NOTES.md, "Heap"). Fixing both thresholds high keeps the memory.
+// Call once at the start of main(), before threads; a no-op where malloc is not glibc's.
+// Returns whether the settings took.
+bool keepFreedHeapMemory();
+
+}  // namespace glserve
