@@ -172,19 +172,30 @@ void bakeNormalMaps(Primitive& p, const LodOptions& options, std::chrono::steady
                     LodBuildStats& stats) {
     if (!options.normalMaps || p.lods.empty()) return;
     std::optional<SurfaceBvh> bvh;
+    std::vector<glm::vec3> sides;
     const auto cell = static_cast<std::size_t>(options.normalMapCellTexels);
+    // Where the simplifier reports no error at all, the full surface is still
+    // a rounding away: a floor relative to the primitive's size.
+    const double floor = 1e-4 * static_cast<double>(boundingSphere(p.positions).radius);
     for (auto lod = p.lods.rbegin(); lod != p.lods.rend(); ++lod) {
         const std::size_t triangles = lod->indices.size() / 3;
         if (triangles > options.normalMapMaxTriangles) break;  // finer levels only grow
-        if (stats.normalMapTexels + triangles * cell * cell > options.normalMapBudgetTexels) break;
+        const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(double(triangles))));
+        const std::size_t texels = columns * ((triangles + columns - 1) / columns) * cell * cell;  // the atlas, as baked
+        if (stats.normalMapTexels + texels > options.normalMapBudgetTexels) break;
         if (std::chrono::steady_clock::now() > deadline) {
-            stats.budgetExhausted = true;
+            stats.normalMapsSkipped = true;
             break;
         }
-        if (!bvh) bvh = fullSurface(p);
-        const BakeSource source{p.positions, p.normals, p.indices, &*bvh};
+        if (!bvh) {
+            bvh = fullSurface(p);
+            sides = triangleSides(p.normals, p.indices);
+        }
+        const BakeSource source{p.positions, p.normals, p.indices, &*bvh, sides};
+        // Four times the level's error: its surface strays at most about that
+        // far from the full one, and the search stops there.
         auto map = std::make_shared<NormalMap>(bakeNormalMap(source, lod->indices, lod->normals.empty() ? p.normals : lod->normals,
-                                                             options.normalMapCellTexels));
+                                                             options.normalMapCellTexels, std::max(4.0 * lod->error, floor)));
         stats.normalMapMilliseconds += map->bakeMilliseconds;
         if (map->texels.empty() || map->rmsDeviationDegrees < options.normalMapMinDeviationDegrees) continue;
         stats.normalMapTexels += map->texels.size();
@@ -205,7 +216,11 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
         // After the chain, which is simplified from the file's order: the
         // clusters reorder level 0 alone.
         if (options.clusters) buildClusters(p);
-        bakeNormalMaps(p, options, deadline, stats);
+    }
+    // Every chain first: maps are a refinement, and must not take the time
+    // that a later primitive's levels need.
+    for (Primitive& p : model.primitives) bakeNormalMaps(p, options, deadline, stats);
+    for (Primitive& p : model.primitives) {
         stats.clusters += p.clusters.size();
         // Level 0 is in the hash already; only a reordering adds to it.
         if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));

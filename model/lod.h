@@ -55,6 +55,7 @@ struct LodBuildStats {
     std::size_t primitivesWithLevels = 0;
     std::size_t clusters = 0;         // over all primitives (LodOptions::clusters)
     bool budgetExhausted = false;     // some primitives got fewer levels than they could have
+    bool normalMapsSkipped = false;   // the time budget ran out before every level that qualified was baked
     std::size_t normalMaps = 0;       // levels with a baked normal map (LodOptions::normalMaps)
     std::size_t normalMapTexels = 0;  // over all of them
     double normalMapMilliseconds = 0.0;  // baking them (included in milliseconds)
@@ -67,7 +68,8 @@ struct LodBuildStats {
 // lods already there, then folds the chains into model.contentHash, so
 // that the ETag changes if the simplifier does. Then, with options.clusters,
 // splits each large primitive's level 0 into clusters (buildClusters), its
-// reordered indices folded into the hash too. Deterministic.
+// reordered indices folded into the hash too. Once every chain is built, bakes
+// the levels' normal maps (LodOptions::normalMaps) with the time left. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 
 // Whether the triangles form closed surfaces, consistently wound: every
@@ -94,7 +96,9 @@ struct LodView {
 double projectedErrorPixels(double error, double distance, double radius, const LodView& view);
 
 // The coarsest level whose projected error is at most maxPixelError.
-// errors[0] is level 0 (full detail, 0), non-decreasing after it.
+// errors[0] is level 0 (full detail, 0). They need not be in order: the
+// renderer divides a normal-mapped level's (LodSettings::mappedErrorScale),
+// and the scan goes from the coarsest level down.
 std::size_t selectLevel(std::span<const double> errors, double distance, double radius, const LodView& view,
                         double maxPixelError);
 

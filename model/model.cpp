@@ -106,7 +106,11 @@ std::uint64_t Model::gpuBytes() const {
     std::uint64_t bytes = 0;
     for (const Primitive& p : primitives) {
         bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
-        for (const LodLevel& lod : p.lods) bytes += lod.indices.size() * 4ull + lod.normals.size() * 12ull;
+        for (const LodLevel& lod : p.lods) {
+            bytes += lod.indices.size() * 4ull + lod.normals.size() * 12ull;
+            // A normal-mapped level: its RGBA8 map and its own vertices (GpuModel's MappedVertex, 40 bytes).
+            if (lod.normalMap) bytes += lod.normalMap->texels.size() * 4ull + lod.indices.size() * 40ull;
+        }
     }
     for (const ModelTexture& t : textures) bytes += detail::textureGpuBytes(t.image.width, t.image.height);
     return bytes;
@@ -248,6 +252,9 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
         if (model.lodBuild.budgetExhausted)
             model.warnings.push_back("level of detail: the " + std::to_string(static_cast<long long>(options.lod.budgetMs)) +
                                      " ms build budget ran out; some primitives draw at full detail only");
+        if (model.lodBuild.normalMapsSkipped)
+            model.warnings.push_back("level of detail: the build budget ran out before every normal map was baked; "
+                                     "those levels draw with their vertex normals");
     }
     const auto edgesStart = std::chrono::steady_clock::now();
     for (Primitive& p : model.primitives) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <system_error>
 #include <thread>
 
 #include "surface_bvh.h"
@@ -43,9 +44,11 @@ glm::dvec3 barycentric(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec
     return glm::dvec3(1.0 - v - w, v, w);
 }
 
-// The full surface's normal at the point nearest q, among triangles facing `facing`; `fallback` if none.
-glm::vec3 fullNormalNear(const BakeSource& source, const glm::dvec3& q, const glm::dvec3& facing, const glm::vec3& fallback) {
-    const SurfaceBvh::Closest hit = source.bvh->closest(q, facing);
+// The full surface's normal at the point nearest q within `radius`, among
+// triangles facing `facing`; `fallback` if none.
+glm::vec3 fullNormalNear(const BakeSource& source, const glm::dvec3& q, const glm::dvec3& facing, double radius,
+                         const glm::vec3& fallback) {
+    const SurfaceBvh::Closest hit = source.bvh->closest(q, facing, radius, source.sides);
     if (!std::isfinite(hit.distance)) return fallback;
     const std::uint32_t* corner = &source.indices[3 * std::size_t(hit.triangle)];
     const glm::dvec3 w = barycentric(hit.point, source.positions[corner[0]], source.positions[corner[1]],
@@ -80,7 +83,8 @@ struct Deviation {
 
 // Bakes triangle t's cell of `map` (its size and coordinates already set).
 Deviation bakeCell(const BakeSource& source, std::span<const std::uint32_t> levelIndices,
-                   std::span<const glm::vec3> levelNormals, std::size_t t, std::size_t columns, NormalMap& map) {
+                   std::span<const glm::vec3> levelNormals, double radius, std::size_t t, std::size_t columns,
+                   NormalMap& map) {
     const int s = map.cellTexels;
     const double legTexels = s - 2.0;  // corners at 1 and s - 1 texels into the cell
     const std::size_t cellX = (t % columns) * std::size_t(s), cellY = (t / columns) * std::size_t(s);
@@ -101,11 +105,13 @@ Deviation bakeCell(const BakeSource& source, std::span<const std::uint32_t> leve
             // triangle the simplifier folded over still looks outward.
             const glm::dvec3 own = na + (nb - na) * on.x + (nc - na) * on.y;
             const glm::dvec3 facing = own != glm::dvec3(0.0) ? own : face;
-            const glm::vec3 n = fullNormalNear(source, a + (b - a) * on.x + (c - a) * on.y, facing, fallback);
+            const double ownLength = glm::length(own);
+            const glm::vec3 n = fullNormalNear(source, a + (b - a) * on.x + (c - a) * on.y, facing, radius,
+                                               ownLength > 0.0 ? glm::vec3(own / ownLength) : fallback);
             map.texels[(cellY + std::size_t(j)) * std::size_t(map.width) + cellX + std::size_t(i)] = encodeNormal(n);
             if (on != local) continue;  // a gutter texel
-            const double length = glm::length(own);
-            const double angle = length > 0.0 ? std::acos(std::clamp(glm::dot(own / length, glm::dvec3(n)), -1.0, 1.0)) : kPi;
+            const double angle =
+                ownLength > 0.0 ? std::acos(std::clamp(glm::dot(own / ownLength, glm::dvec3(n)), -1.0, 1.0)) : kPi;
             deviation.squaredAngles += angle * angle;
             ++deviation.texels;
         }
@@ -114,8 +120,15 @@ Deviation bakeCell(const BakeSource& source, std::span<const std::uint32_t> leve
 
 }  // namespace
 
+std::vector<glm::vec3> triangleSides(std::span<const glm::vec3> normals, std::span<const std::uint32_t> indices) {
+    std::vector<glm::vec3> sides(indices.size() / 3);
+    for (std::size_t t = 0; t < sides.size(); ++t)
+        sides[t] = normals[indices[3 * t]] + normals[indices[3 * t + 1]] + normals[indices[3 * t + 2]];
+    return sides;
+}
+
 NormalMap bakeNormalMap(const BakeSource& source, std::span<const std::uint32_t> levelIndices,
-                        std::span<const glm::vec3> levelNormals, int cellTexels) {
+                        std::span<const glm::vec3> levelNormals, int cellTexels, double searchRadius) {
     const auto start = std::chrono::steady_clock::now();
     NormalMap map;
     const std::size_t triangles = levelIndices.size() / 3;
@@ -143,15 +156,21 @@ NormalMap bakeNormalMap(const BakeSource& source, std::span<const std::uint32_t>
     auto work = [&](std::size_t first) {
         for (std::size_t run = first; run < runs; run += threads)
             for (std::size_t t = run * kRun; t < std::min(triangles, (run + 1) * kRun); ++t) {
-                const Deviation d = bakeCell(source, levelIndices, levelNormals, t, columns, map);
+                const Deviation d = bakeCell(source, levelIndices, levelNormals, searchRadius, t, columns, map);
                 byRun[run].squaredAngles += d.squaredAngles;
                 byRun[run].texels += d.texels;
             }
     };
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < std::min(threads, runs); ++i) pool.emplace_back(work, i);
+    // Where a thread cannot start (EAGAIN, no memory), this one does its share.
+    std::vector<std::jthread> pool;
+    std::size_t started = 1;
+    try {
+        for (; started < std::min(threads, runs); ++started) pool.emplace_back(work, started);
+    } catch (const std::exception&) {  // std::system_error, std::bad_alloc
+    }
     work(0);
-    for (std::thread& thread : pool) thread.join();
+    for (std::jthread& thread : pool) thread.join();
+    for (std::size_t i = started; i < std::min(threads, runs); ++i) work(i);
     Deviation total;
     for (const Deviation& d : byRun) {
         total.squaredAngles += d.squaredAngles;

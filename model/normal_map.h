@@ -38,17 +38,26 @@ struct BakeSource {
     std::span<const glm::vec3> normals;
     std::span<const std::uint32_t> indices;
     const SurfaceBvh* bvh = nullptr;  // over those triangles, named by their index (SurfaceBvh::build with ids)
+    // By full triangle: the side it faces, the sum of its vertex normals
+    // (triangleSides); empty: its winding.
+    std::span<const glm::vec3> sides;
 };
+
+// The side each triangle of `indices` faces by its vertex normals, for BakeSource::sides.
+std::vector<glm::vec3> triangleSides(std::span<const glm::vec3> normals, std::span<const std::uint32_t> indices);
 
 // Bakes the map of the triangles `levelIndices` (into source.positions):
 // each texel takes the interpolated normal at the point of the full surface
 // nearest its point on the coarse triangle, among full triangles facing the
 // way the level's interpolated normal there does (so that a thin part's far
 // side is never taken, and a triangle the simplifier folded over still bakes
-// the outside). Deterministic; about cellTexels^2 / 2 nearest-point queries a triangle.
-// `levelNormals`: the level's vertex normals (by position, as source.normals), for rmsDeviationDegrees.
+// the outside), within searchRadius of it (a few times the level's
+// geometric error: what bounds the bake's cost; where nothing qualifies the
+// level's own normal is kept). Deterministic; about three quarters of
+// cellTexels^2 nearest-point queries a triangle (the triangle and its gutter).
+// `levelNormals`: the level's vertex normals (by position, as source.normals).
 NormalMap bakeNormalMap(const BakeSource& source, std::span<const std::uint32_t> levelIndices,
-                        std::span<const glm::vec3> levelNormals, int cellTexels);
+                        std::span<const glm::vec3> levelNormals, int cellTexels, double searchRadius);
 
 // The texel value of unit normal n (and back): R, G, B = n * 127.5 + 127.5, A = 255.
 std::uint32_t encodeNormal(const glm::vec3& n);

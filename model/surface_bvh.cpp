@@ -291,20 +291,37 @@ double SurfaceBvh::nearest(const glm::dvec3& p, double slack, std::size_t maxNod
     return std::sqrt(best2);
 }
 
-SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& facing) const {
+SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& facing, double maxDistance,
+                                        std::span<const glm::vec3> sides) const {
     Closest best;
-    if (nodes_.empty()) return best;
+    if (nodes_.empty() || !(maxDistance >= 0.0)) return best;
     const bool filtered = facing != glm::dvec3(0.0);
-    double best2 = kInfinity;
+    // Nothing farther than maxDistance is looked at: the box test prunes it from the start.
+    double best2 = std::isinf(maxDistance) ? kInfinity : std::nextafter(maxDistance * maxDistance, kInfinity);
+    bool found = false;
+    double bestAlignment = -kInfinity;
+    const glm::dvec3 towards = filtered ? glm::normalize(facing) : glm::dvec3(0.0);
     auto consider = [&](std::uint32_t i) {
         const glm::dvec3 a(triangles_[i][0]), b(triangles_[i][1]), c(triangles_[i][2]);
-        if (filtered && !(glm::dot(glm::cross(b - a, c - a), facing) > 0.0)) return;
+        double alignment = 0.0;
+        if (filtered) {
+            const glm::dvec3 side = ids_[i] < sides.size() ? glm::dvec3(sides[ids_[i]]) : glm::cross(b - a, c - a);
+            const double length = glm::length(side);
+            alignment = length > 0.0 ? glm::dot(side, towards) / length : 0.0;
+            if (!(alignment > 0.0)) return;
+        }
         const glm::dvec3 q = closestPointOnTriangle(p, a, b, c);
         const double d2 = glm::dot(p - q, p - q);
-        if (d2 < best2) {
-            best2 = d2;
+        // A tie (a point on an edge two triangles share, the crease of a
+        // flat-shaded part) goes to the triangle that faces most like `facing`.
+        const double tie = 1e-9 * best2 + 1e-300;
+        if (d2 < best2 - tie || (found && std::abs(d2 - best2) <= tie && alignment > bestAlignment) ||
+            (!found && d2 <= best2)) {
+            best2 = std::min(best2, d2);
             best.point = q;
             best.triangle = ids_[i];
+            bestAlignment = alignment;
+            found = true;
         }
     };
     std::uint32_t stack[128];
@@ -312,7 +329,7 @@ SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& f
     stack[top++] = 0;
     while (top > 0) {
         const Node& node = nodes_[stack[--top]];
-        if (squaredDistanceToBox(p, node.min, node.max) >= best2) continue;
+        if (squaredDistanceToBox(p, node.min, node.max) > best2 + 1e-9 * best2) continue;  // ties stay in: see consider
         if (node.count > 0) {
             for (std::uint32_t i = node.first; i < node.first + node.count; ++i) consider(i);
             continue;
@@ -329,7 +346,7 @@ SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& f
             stack[top++] = right;
         }
     }
-    best.distance = std::sqrt(best2);
+    if (found) best.distance = std::sqrt(best2);
     return best;
 }
 

@@ -39,17 +39,24 @@ public:
     // The distance from p to the nearest triangle (exact, in double), +infinity when empty.
     double distance(const glm::dvec3& p) const;
     // The nearest point of the surface to p and the triangle it lies on, as
-    // `triangle`: its index among the triangles given to build (for
-    // build(Model): among every primitive's level-0 triangles, in order,
-    // degenerate ones counted). `facing` non-zero: only triangles whose
-    // winding normal has a positive dot product with it (the side a baked
-    // normal map looks from). distance is +infinity when nothing qualifies.
+    // `triangle`: ids[i] of the build that took ids, else the triangle's index
+    // among those given (for build(Model): among every primitive's level-0
+    // triangles, in order, degenerate ones counted). `facing` non-zero: only
+    // triangles whose side has a positive dot product with it (the side a
+    // baked normal map looks from), a triangle's side being sides[id] where
+    // `sides` is given (its vertex normals' sum: the winding of a file may
+    // disagree with its normals), else its winding normal. Only triangles
+    // within maxDistance count, which also bounds the search's cost; distance
+    // is +infinity when nothing qualifies. Of triangles equally near (within
+    // 1e-9 relative), the one whose side is nearest `facing` is taken.
     struct Closest {
         double distance = std::numeric_limits<double>::infinity();
         glm::dvec3 point{0.0};
         std::uint32_t triangle = 0;
     };
-    Closest closest(const glm::dvec3& p, const glm::dvec3& facing = glm::dvec3(0.0)) const;
+    Closest closest(const glm::dvec3& p, const glm::dvec3& facing = glm::dvec3(0.0),
+                    double maxDistance = std::numeric_limits<double>::infinity(),
+                    std::span<const glm::vec3> sides = {}) const;
 
     // A lower bound of distance(p) for what needs no more (the near plane):
     // at least (1 - slack)^2 of it, unless the search has visited maxNodes

@@ -33,8 +33,8 @@ mutant "back-face flip" phong.frag \
   '    vec3 n = gl_FrontFacing ? normal : -normal;' '    vec3 n = normal;'
 mutant "normal map decoded from [0, 1] to [-1, 1]" phong.frag \
   'texture(u_normalMap, v_normalCoord).xyz * 2.0 - 1.0' 'texture(u_normalMap, v_normalCoord).xyz'
-mutant "normal map in model space, turned by the normal matrix" phong.frag \
-  'vec3 normal = u_normalMatrix * (texture' 'vec3 normal = (texture'
+mutant "normal map in model space, turned by the normal matrix (not its inverse)" phong.frag \
+  'vec3 normal = u_normalMatrix * (texture' 'vec3 normal = transpose(u_normalMatrix) * (texture'
 mutant "final clamp" phong.frag \
   '    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);' '    o_color = vec4(lit, 1.0);'
 

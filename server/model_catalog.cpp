@@ -44,7 +44,10 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const M
                 std::to_string(m.primitives.size()) + " primitives, " + std::to_string(m.materials.size()) + " materials, " +
                 std::to_string(m.textures.size()) + " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, " +
                 std::to_string(m.lodBuild.levels) + " LOD levels in " + std::to_string(m.lodBuild.primitivesWithLevels) +
-                " primitives built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms, collision BVH of " +
+                " primitives built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms (" +
+                std::to_string(m.lodBuild.normalMaps) + " normal maps, " + std::to_string(m.lodBuild.normalMapTexels) +
+                " texels, baked in " + std::to_string(static_cast<long long>(m.lodBuild.normalMapMilliseconds)) +
+                " ms), collision BVH of " +
                 std::to_string(m.surface.nodeCount()) + " nodes in " + std::to_string(static_cast<long long>(m.surface.buildMilliseconds())) +
                 " ms, " + std::to_string(m.edgeBuild.edges) + " feature edges (gpaa) in " +
                 std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms, from " + path);

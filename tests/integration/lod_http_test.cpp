@@ -44,7 +44,7 @@ TEST_F(HttpLodTest, XLodSaysTheLevelsAndTriangles) {
     auto automatic = post(json::object());
     ASSERT_TRUE(automatic);
     const std::string header = automatic->get_header_value("X-LOD");
-    EXPECT_TRUE(std::regex_match(header, std::regex("levels=[1-9][0-9]*:1; triangles=[0-9]+; full=69666; culled=0; error=[01]\\.[0-9]{3}(; mapped=1)?")))
+    EXPECT_TRUE(std::regex_match(header, std::regex("levels=[1-9][0-9]*:1; triangles=[0-9]+; full=69666; culled=0; error=[01]\\.[0-9]{3}; mapped=1")))
         << header;
     EXPECT_LT(triangles(automatic), 69666 / 2);
     auto coarse = post({{"lod", {{"max_pixel_error", 8}}}});

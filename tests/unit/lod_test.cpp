@@ -105,7 +105,10 @@ TEST(LodChain, BunnyAtLoad) {
     EXPECT_GE(p.lods.size(), 6u);
     expectChainIsSound(p, LodOptions{});
     EXPECT_GT(m.lodBuild.milliseconds, 0.0);
-    EXPECT_LT(m.lodBuild.milliseconds, 5000.0) << "the chain is a few simplifications of 70k triangles";
+    // The bake of its normal maps aside (measured in bench/lod; under ASan it takes seconds).
+    EXPECT_LT(m.lodBuild.milliseconds - m.lodBuild.normalMapMilliseconds, 5000.0)
+        << "the chain is a few simplifications of 70k triangles";
+    EXPECT_GT(m.lodBuild.normalMaps, 0u);
     EXPECT_LE(m.lodBuild.milliseconds, ms);
     ModelLoadOptions without;
     without.buildLod = false;

@@ -46,6 +46,12 @@ glm::dvec3 sample(const NormalMap& map, glm::dvec2 uv) {
     return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) + (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
 }
 
+// The angle between the map's normal at its first triangle's centre and n.
+double map_centre_angle(const NormalMap& map, const glm::vec3& n) {
+    const glm::dvec2 centre = (glm::dvec2(map.coords[0]) + glm::dvec2(map.coords[1]) + glm::dvec2(map.coords[2])) / 3.0;
+    return degreesBetween(sample(map, centre), glm::dvec3(n));
+}
+
 TEST(SurfaceBvhClosest, FindsTheBruteForceNearestTriangleAndPoint) {
     const Model sphere = sphereModel(4);
     const Primitive& p = sphere.primitives[0];
@@ -79,6 +85,11 @@ TEST(SurfaceBvhClosest, FacingSkipsTrianglesTurnedAway) {
     EXPECT_EQ(bvh.closest(below, {0, 0, 1}).triangle, 7u);
     EXPECT_EQ(bvh.closest(below, {0, 0, -1}).triangle, 9u);
     EXPECT_TRUE(std::isinf(bvh.closest(below, {1, 0, 0}).distance));  // none faces +x
+    // Within a radius only; sides given by id override the winding.
+    EXPECT_TRUE(std::isinf(bvh.closest(below, {0, 0, 1}, 1e-3).distance));
+    EXPECT_EQ(bvh.closest(below, {0, 0, 1}, 3.5e-3).triangle, 7u);
+    std::vector<glm::vec3> sides(10, glm::vec3(0, 0, 1));  // both face +z by their normals
+    EXPECT_EQ(bvh.closest(below, {0, 0, 1}, 1.0, sides).triangle, 9u);
 }
 
 TEST(NormalMap, EncodingRoundTripsWithinHalfAStep) {
@@ -93,7 +104,7 @@ TEST(NormalMap, CellsHoldTheirTriangleAndAGutter) {
     const Model sphere = sphereModel(2);
     const Primitive& p = sphere.primitives[0];
     const SurfaceBvh bvh = bvhOf(p);
-    const NormalMap map = bakeNormalMap({p.positions, p.normals, p.indices, &bvh}, p.indices, p.normals, 8);
+    const NormalMap map = bakeNormalMap({p.positions, p.normals, p.indices, &bvh, {}}, p.indices, p.normals, 8, 1.0);
     const std::size_t triangles = p.indices.size() / 3;
     ASSERT_EQ(map.coords.size(), 3 * triangles);
     ASSERT_EQ(map.texels.size(), std::size_t(map.width) * std::size_t(map.height));
@@ -128,7 +139,7 @@ TEST(NormalMap, ACoarseSphereLevelBakesTheFineSpheresNormals) {
     std::vector<std::uint32_t> level;
     for (std::uint32_t i : c.indices) level.push_back(i + offset);
     const SurfaceBvh bvh = bvhOf(f);
-    const NormalMap map = bakeNormalMap({positions, normals, f.indices, &bvh}, level, normals, 8);
+    const NormalMap map = bakeNormalMap({positions, normals, f.indices, &bvh, {}}, level, normals, 8, 0.1);
     double worst = 0.0;
     for (std::size_t t = 0; t < c.indices.size() / 3; ++t)
         for (const glm::dvec3 w : {glm::dvec3(1, 1, 1) / 3.0, glm::dvec3(0.6, 0.3, 0.1), glm::dvec3(0.1, 0.1, 0.8)}) {
@@ -144,31 +155,64 @@ TEST(NormalMap, ACoarseSphereLevelBakesTheFineSpheresNormals) {
     EXPECT_LT(map.rmsDeviationDegrees, 1.0);
 }
 
-TEST(NormalMap, FlatShadedFacetsKeepTheirFaceNormals) {
-    // A square of two triangles, the full mesh the same two with a crease:
-    // each face's texels decode to its own plane's normal, not the other's.
-    const std::vector<glm::vec3> positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0.5f}, {0, 1, 0.5f}};
-    const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 3};
-    const std::vector<glm::vec3> normals(4, glm::normalize(glm::vec3(0, -0.5f, 1)));
-    std::vector<SurfaceBvh::Triangle> triangles = {{positions[0], positions[1], positions[2]}, {positions[0], positions[2], positions[3]}};
-    const SurfaceBvh bvh = SurfaceBvh::build(triangles, {0, 1});
-    const NormalMap map = bakeNormalMap({positions, normals, indices, &bvh}, indices, normals, 8);
+TEST(NormalMap, FlatShadedFacetsKeepTheirFaceNormalsAcrossACrease) {
+    // Two faces meeting at a crease along the diagonal, flat shaded (their own
+    // vertices and normals): each face's texels, its gutter included, decode
+    // to its own plane's normal; bilinear reads anywhere inside a triangle never see the other's.
+    const glm::vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0.5f), d(0, 1, 0);
+    const glm::vec3 n0 = glm::normalize(glm::cross(b - a, c - a)), n1 = glm::normalize(glm::cross(c - a, d - a));
+    ASSERT_GT(degreesBetween(n0, n1), 30.0);
+    const std::vector<glm::vec3> positions = {a, b, c, a, c, d};
+    const std::vector<glm::vec3> normals = {n0, n0, n0, n1, n1, n1};
+    const std::vector<std::uint32_t> indices = {0, 1, 2, 3, 4, 5};
+    const SurfaceBvh bvh = SurfaceBvh::build({{a, b, c}, {a, c, d}}, {0, 1});
+    const NormalMap map = bakeNormalMap({positions, normals, indices, &bvh, {}}, indices, normals, 8, 1.0);
     for (std::size_t t = 0; t < 2; ++t) {
-        const glm::dvec2 centre = (glm::dvec2(map.coords[3 * t]) + glm::dvec2(map.coords[3 * t + 1]) + glm::dvec2(map.coords[3 * t + 2])) / 3.0;
-        EXPECT_LT(degreesBetween(sample(map, centre), glm::dvec3(normals[0])), 0.6);
+        const glm::dvec3 own = t == 0 ? glm::dvec3(n0) : glm::dvec3(n1);
+        const glm::dvec2 c0(map.coords[3 * t]), c1(map.coords[3 * t + 1]), c2(map.coords[3 * t + 2]);
+        for (const glm::dvec3 w : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(0.5, 0.5, 0),
+                                   glm::dvec3(0, 0.5, 0.5), glm::dvec3(0.5, 0, 0.5), glm::dvec3(1, 1, 1) / 3.0})
+            EXPECT_LT(degreesBetween(sample(map, c0 * w.x + c1 * w.y + c2 * w.z), own), 0.6) << "triangle " << t;
     }
     EXPECT_LT(map.rmsDeviationDegrees, 0.6);  // the level's own normals are right: nothing to add
+}
+
+// A file wound against its normals (inward), and a sheet seen from the side
+// its winding turns away from: the bake follows the normals, and a search
+// that finds nothing stops at its radius and keeps the level's own normal.
+TEST(NormalMap, WindingAgainstTheNormalsAndNothingNearby) {
+    const glm::vec3 up(0, 0, 1);
+    const std::vector<glm::vec3> positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}};  // wound clockwise seen from +z
+    const std::vector<glm::vec3> normals(3, up);
+    const std::vector<std::uint32_t> indices = {0, 1, 2};
+    const SurfaceBvh bvh = SurfaceBvh::build({{positions[0], positions[1], positions[2]}}, {0});
+    const std::vector<glm::vec3> sides = triangleSides(normals, indices);
+    const NormalMap bySides = bakeNormalMap({positions, normals, indices, &bvh, sides}, indices, normals, 8, 1.0);
+    EXPECT_LT(map_centre_angle(bySides, up), 0.6);
+    // By winding alone nothing faces +z: the own normal is kept, not a far triangle's.
+    const NormalMap byWinding = bakeNormalMap({positions, normals, indices, &bvh, {}}, indices, normals, 8, 1.0);
+    EXPECT_LT(map_centre_angle(byWinding, up), 0.6);
+    // A level 10 units above a tiny full surface, a radius of 1: nothing is near.
+    const std::vector<glm::vec3> far = {{0, 0, 10}, {1, 0, 10}, {0, 1, 10}};
+    const std::vector<glm::vec3> tilted(3, glm::normalize(glm::vec3(1, 0, 1)));
+    std::vector<glm::vec3> all = positions, allNormals = normals;
+    all.insert(all.end(), far.begin(), far.end());
+    allNormals.insert(allNormals.end(), tilted.begin(), tilted.end());
+    const std::vector<std::uint32_t> level = {3, 4, 5};
+    const NormalMap alone = bakeNormalMap({all, allNormals, indices, &bvh, sides}, level, allNormals, 8, 1.0);
+    EXPECT_LT(map_centre_angle(alone, tilted[0]), 0.6);
+    EXPECT_LT(alone.rmsDeviationDegrees, 0.6);
 }
 
 TEST(NormalMap, BadInputGivesAnEmptyMap) {
     const Model sphere = sphereModel(1);
     const Primitive& p = sphere.primitives[0];
     const SurfaceBvh bvh = bvhOf(p);
-    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh}, {}, p.normals, 8).texels.empty());
-    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, nullptr}, p.indices, p.normals, 8).texels.empty());
-    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh}, p.indices, p.normals, 2).texels.empty());
+    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh, {}}, {}, p.normals, 8, 1.0).texels.empty());
+    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, nullptr, {}}, p.indices, p.normals, 8, 1.0).texels.empty());
+    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh, {}}, p.indices, p.normals, 2, 1.0).texels.empty());
     const std::vector<glm::vec3> tooFew(3);
-    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh}, p.indices, tooFew, 8).texels.empty());
+    EXPECT_TRUE(bakeNormalMap({p.positions, p.normals, p.indices, &bvh, {}}, p.indices, tooFew, 8, 1.0).texels.empty());
 }
 
 TEST(NormalMapLevels, ASmoothSphereNeedsNoMapsTheBunnyDoes) {
