@@ -207,12 +207,19 @@ int run(int argc, char** argv) {
         sphereBuildMs.push_back(buildLodChains(models.back()).milliseconds);
         names.push_back("sphere " + std::to_string(models.back().triangleCount()));
     }
-    // The engine with clusters (LodOptions::clusters, off by default), for the culling section.
-    ModelLoadOptions withClusters = load;
-    withClusters.lod.clusters = true;
-    models.push_back(loadModel(kEngine, withClusters));
-    names.push_back("engine-clusters");
-    const int engineWithClusters = int(models.size()) - 1;
+    // For the culling section: the engine without clusters, and with meshlets
+    // (reordered, up to 512 triangles) instead of the default runs of 128 in the file's order.
+    ModelLoadOptions withoutClusters = load;
+    withoutClusters.lod.clusters = false;
+    models.push_back(loadModel(kEngine, withoutClusters));
+    names.push_back("engine-without-clusters");
+    const int engineWithoutClusters = int(models.size()) - 1;
+    ModelLoadOptions meshlets = load;
+    meshlets.lod.clusterOrder = ClusterOrder::Meshlets;
+    meshlets.lod.clusterTriangles = 512;
+    models.push_back(loadModel(kEngine, meshlets));
+    names.push_back("engine-meshlets");
+    const int engineWithMeshlets = int(models.size()) - 1;
     std::vector<const Model*> pointers;
     for (const Model& m : models) pointers.push_back(&m);
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), pointers);
@@ -349,8 +356,10 @@ int run(int argc, char** argv) {
         off.lod.backFaceCull = false;
         FrameSpec frustumOnly = f;
         frustumOnly.lod.backFaceCull = false;
-        FrameSpec clustered = f;  // the same engine loaded with clusters
-        clustered.model = engineWithClusters;
+        FrameSpec unclustered = f;  // the same engine loaded without clusters
+        unclustered.model = engineWithoutClusters;
+        FrameSpec clustered = f;  // and with meshlets
+        clustered.model = engineWithMeshlets;
         FrameSpec autoLod = f;
         autoLod.lod.level = -1;
         struct Variant {
@@ -360,10 +369,11 @@ int run(int argc, char** argv) {
             std::vector<double> ms;
         };
         std::vector<Variant> variants = {{"none", &off, {}, {}},
-                                         {"frustum", &frustumOnly, {}, {}},
-                                         {"frustum + back faces (the default)", &f, {}, {}},
-                                         {"frustum + back faces, and clusters by sphere and cone", &clustered, {}, {}},
-                                         {"the default + automatic LOD", &autoLod, {}, {}}};
+                                         {"frustum (primitives and clusters)", &frustumOnly, {}, {}},
+                                         {"frustum + back faces, clusters of 128 in the file's order (the default)", &f, {}, {}},
+                                         {"frustum + back faces, meshlets of 512 by sphere and cone", &clustered, {}, {}},
+                                         {"the default + automatic LOD", &autoLod, {}, {}},
+                                         {"frustum + back faces, no clusters", &unclustered, {}, {}}};
         for (Variant& v : variants) v.first = renderer.render(*v.frame);
         for (int round = 0; round < 3; ++round)
             for (Variant& v : variants) v.ms.push_back(timed(renderer, *v.frame, o.reps).ms);
@@ -372,19 +382,20 @@ int run(int argc, char** argv) {
         md << "## Culling: a close-up of the engine\n\n"
            << "A fifth of the framing distance, offset by (0.6, 0.25) radius: " << fa.draw.primitivesDrawn << " of " << all
            << " primitives in view (" << fmt("%.0f%%", 100 * inView / all) << "), full detail; "
-           << "with clusters (LodOptions::clusters, off by default), primitives of 2,048 triangles or more are split into "
-              "clusters of up to 512 (model/clusters.h), each culled by its bounding sphere and, where back faces are culled, "
-              "its normal cone; medians of 3 alternated rounds.\n\n"
+           << "with clusters (LodOptions::clusters), primitives of 2,048 triangles or more are split into clusters "
+              "(model/clusters.h: by default runs of 128 triangles in the file's order; meshlets reorder them), each culled "
+              "by its bounding sphere and, where back faces are culled, its normal cone; medians of 3 alternated rounds.\n\n"
            << "| culling | primitives drawn | clusters culled | triangles | ms |\n|---|---|---|---|---|\n";
         for (const Variant& v : variants)
             md << "| " << v.name << " | " << v.first.draw.primitivesDrawn << " | " << v.first.draw.clustersCulled << " | "
                << v.first.draw.triangles << " | " << fmt("%.2f", median(v.ms)) << " |\n";
         const double none = median(variants[0].ms);
-        md << "\nCulling against none: **" << fmt("%.1f", none / median(variants[2].ms)) << "x faster** (with clusters "
-           << fmt("%.1f", none / median(variants[3].ms)) << "x). Frames equal to none: frustum "
+        md << "\nCulling against none: **" << fmt("%.2f", none / median(variants[2].ms)) << "x faster** (without clusters "
+           << fmt("%.2f", none / median(variants[5].ms)) << "x, with meshlets " << fmt("%.2f", none / median(variants[3].ms))
+           << "x). Frames equal to none: frustum "
            << (variants[1].first.image == variants[0].first.image ? "yes" : "no") << ", the default "
            << (fa.image == variants[0].first.image ? "yes" : "no") << ", with and without clusters "
-           << (fa.image == variants[3].first.image ? "yes" : "no");
+           << (fa.image == variants[3].first.image && fa.image == variants[5].first.image ? "yes" : "no");
         if (fa.image != variants[0].first.image) {
             const ImageDiff e = diffImages(fa.image, variants[0].first.image);
             md << " (against none: " << fmt("%.2f%%", e.over2 * 100) << " of pixels over 2/255: faces of parts that are not closed)";

@@ -23,11 +23,21 @@ struct Cluster {
     float coneCutoff = 1.0f;  // 1: never culled by its cone
 };
 
-// Reorders a primitive of at least minTriangles triangles into clusters of up
-// to maxTriangles (meshopt_buildMeshlets, weighted toward tight normal
-// cones), filling p.clusters; smaller primitives keep their order and none.
-// The triangles stay the same set, each wound as before. Deterministic.
-void buildClusters(Primitive& p, std::size_t minTriangles = 2048, std::size_t maxTriangles = 512);
+// How clusters are cut.
+enum class ClusterOrder {
+    // Runs of maxTriangles consecutive triangles of the file's order, which
+    // stays as it is: on llvmpipe the meshlet order drew the engine's
+    // close-up about 1 ms slower than its own (NOTES.md, "Clusters").
+    FileOrder,
+    // meshopt_buildMeshlets, weighted toward tight normal cones: the primitive is reordered.
+    Meshlets,
+};
+
+// Splits a primitive of at least minTriangles triangles into clusters of up
+// to maxTriangles (1 to 512, meshoptimizer's limit), filling p.clusters; smaller primitives keep none. The
+// triangles stay the same set, each wound as before. Deterministic.
+void buildClusters(Primitive& p, std::size_t minTriangles = 2048, std::size_t maxTriangles = 512,
+                   ClusterOrder order = ClusterOrder::Meshlets);
 
 // Whether no triangle of `cluster` can face an eye at `eye` (model space).
 bool facesAway(const Cluster& cluster, const glm::dvec3& eye);

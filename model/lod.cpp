@@ -215,7 +215,7 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
         buildChain(p, options, deadline, stats.budgetExhausted);
         // After the chain, which is simplified from the file's order: the
         // clusters reorder level 0 alone.
-        if (options.clusters) buildClusters(p);
+        if (options.clusters) buildClusters(p, 2048, options.clusterTriangles, options.clusterOrder);
     }
     // Every chain first: maps are a refinement, and must not take the time
     // that a later primitive's levels need.

@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "clusters.h"
+
 namespace glserve {
 
 struct Model;
@@ -29,11 +31,14 @@ struct LodOptions {
     // surface's mean shading, not its noise (bench/lod measures both).
     bool prefilterNormals = true;
     // Split each large primitive's level 0 into clusters the renderer culls
-    // one by one against the frustum and by their normal cones (model/clusters.h).
-    // Off: on llvmpipe the cluster order made the engine's close-up slower
-    // (6.3 against 5.8 ms with the same triangles) and culling a quarter of
-    // the triangles won nothing back (bench/results/lod.md, "Culling").
-    bool clusters = false;
+    // one by one against the frustum and by their normal cones (model/clusters.h):
+    // runs of 128 triangles in the file's own order. Meshlets (reordered,
+    // tighter cones) culled more triangles yet drew the engine's close-up
+    // slower on llvmpipe than no clusters at all; runs of the file's order
+    // keep its speed and cull a quarter (bench/results/lod.md, "Culling").
+    bool clusters = true;
+    ClusterOrder clusterOrder = ClusterOrder::FileOrder;
+    std::size_t clusterTriangles = 128;  // the most a cluster holds
     // Bake each level's normal map of the full surface (model/normal_map.h)
     // where the level's own vertex normals stray from it: a coarse level then
     // shades like full detail (the bunny's level 3: 35.7 -> 44.5 dB against

@@ -41,6 +41,43 @@ TEST(Clusters, KeepEveryTriangleAndItsWindingInContiguousBoundedRuns) {
     EXPECT_EQ(next, p.indices.size());
 }
 
+TEST(Clusters, FileOrderRunsKeepTheIndicesAsTheyAre) {
+    Primitive p = subdividedSphere(5);  // 20,480 triangles
+    const std::vector<std::uint32_t> before = p.indices;
+    buildClusters(p, 2048, 128, ClusterOrder::FileOrder);
+    EXPECT_EQ(p.indices, before);
+    ASSERT_EQ(p.clusters.size(), 20480u / 128);
+    std::uint32_t next = 0;
+    for (const Cluster& c : p.clusters) {
+        EXPECT_EQ(c.firstIndex, next);
+        EXPECT_EQ(c.indexCount, 128u * 3);
+        next += c.indexCount;
+        for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
+            EXPECT_LE(glm::length(p.positions[p.indices[i]] - c.center), c.radius * 1.0001f + 1e-6f);
+    }
+    EXPECT_EQ(next, p.indices.size());
+    // A last run shorter than the rest; past meshoptimizer's 512, runs of 512.
+    Primitive q = subdividedSphere(5);
+    buildClusters(q, 2048, 500, ClusterOrder::FileOrder);
+    ASSERT_EQ(q.clusters.size(), 41u);
+    EXPECT_EQ(q.clusters.back().indexCount, (20480u - 40 * 500) * 3);
+    buildClusters(q, 2048, 100'000, ClusterOrder::FileOrder);
+    EXPECT_EQ(q.clusters.size(), 40u);
+    for (const std::size_t odd : {std::size_t{100'000}, std::size_t{130}, std::size_t{1}}) {
+        buildClusters(q, 2048, odd, ClusterOrder::Meshlets);  // meshoptimizer's limits kept, no assert
+        EXPECT_FALSE(q.clusters.empty());
+    }
+    // What the renderer relies on: a cluster that faces away holds no triangle facing the eye.
+    for (const glm::dvec3 eye : {glm::dvec3(0, 0, 100), glm::dvec3(3, -2, 1.5), glm::dvec3(-1.2, 0.1, 0)})
+        for (const Cluster& c : p.clusters) {
+            if (!facesAway(c, eye)) continue;
+            for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; i += 3) {
+                const glm::dvec3 a(p.positions[p.indices[i]]), b(p.positions[p.indices[i + 1]]), d(p.positions[p.indices[i + 2]]);
+                EXPECT_LE(glm::dot(glm::cross(b - a, d - a), eye - a), 0.0);
+            }
+        }
+}
+
 TEST(Clusters, SmallPrimitivesKeepTheirOrder) {
     Primitive p = subdividedSphere(2);  // 320 triangles
     const std::vector<std::uint32_t> before = p.indices;
