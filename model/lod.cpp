@@ -166,41 +166,56 @@ SurfaceBvh fullSurface(const Primitive& p) {
     return SurfaceBvh::build(std::move(triangles), std::move(ids));
 }
 
-// Normal maps for the levels that need one (LodOptions::normalMaps), coarsest
-// first: they are the cheapest and the ones drawn over the widest range of distances.
-void bakeNormalMaps(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline,
+// Normal maps for the levels that need one (LodOptions::normalMaps), the
+// model's coarsest levels first, whatever their primitive: they are the
+// cheapest, and the ones drawn over the widest range of distances, so a
+// budget that runs out leaves the finest levels plain.
+void bakeNormalMaps(Model& model, const LodOptions& options, std::chrono::steady_clock::time_point deadline,
                     LodBuildStats& stats) {
-    if (!options.normalMaps || p.lods.empty()) return;
-    std::optional<SurfaceBvh> bvh;
-    std::vector<glm::vec3> sides;
+    if (!options.normalMaps) return;
+    struct Candidate {
+        std::size_t primitive, level, triangles;
+    };
+    std::vector<Candidate> candidates;
+    for (std::size_t i = 0; i < model.primitives.size(); ++i)
+        for (std::size_t k = 0; k < model.primitives[i].lods.size(); ++k) {
+            const std::size_t triangles = model.primitives[i].lods[k].indices.size() / 3;
+            if (triangles > 0 && triangles <= options.normalMapMaxTriangles) candidates.push_back({i, k, triangles});
+        }
+    // Stable: equal sizes keep the file's order, so the choice is deterministic.
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.triangles < b.triangles; });
+    // Each primitive's full surface as a BVH and its triangles' sides, built when first needed.
+    std::vector<std::optional<SurfaceBvh>> bvhs(model.primitives.size());
+    std::vector<std::vector<glm::vec3>> sides(model.primitives.size());
     const auto cell = static_cast<std::size_t>(options.normalMapCellTexels);
-    // Where the simplifier reports no error at all, the full surface is still
-    // a rounding away: a floor relative to the primitive's size.
-    const double floor = 1e-4 * static_cast<double>(boundingSphere(p.positions).radius);
-    for (auto lod = p.lods.rbegin(); lod != p.lods.rend(); ++lod) {
-        const std::size_t triangles = lod->indices.size() / 3;
-        if (triangles > options.normalMapMaxTriangles) break;  // finer levels only grow
-        const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(double(triangles))));
-        const std::size_t texels = columns * ((triangles + columns - 1) / columns) * cell * cell;  // the atlas, as baked
-        if (stats.normalMapTexels + texels > options.normalMapBudgetTexels) break;
+    for (const Candidate& candidate : candidates) {
+        Primitive& p = model.primitives[candidate.primitive];
+        LodLevel& lod = p.lods[candidate.level];
+        const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(double(candidate.triangles))));
+        const std::size_t texels = columns * ((candidate.triangles + columns - 1) / columns) * cell * cell;  // as baked
+        if (stats.normalMapTexels + texels > options.normalMapBudgetTexels) break;  // the rest are larger still
         if (std::chrono::steady_clock::now() > deadline) {
             stats.normalMapsSkipped = true;
             break;
         }
-        if (!bvh) {
-            bvh = fullSurface(p);
-            sides = triangleSides(p.normals, p.indices);
+        if (!bvhs[candidate.primitive]) {
+            bvhs[candidate.primitive] = fullSurface(p);
+            sides[candidate.primitive] = triangleSides(p.normals, p.indices);
         }
-        const BakeSource source{p.positions, p.normals, p.indices, &*bvh, sides};
+        const BakeSource source{p.positions, p.normals, p.indices, &*bvhs[candidate.primitive], sides[candidate.primitive]};
         // Four times the level's error: its surface strays at most about that
-        // far from the full one, and the search stops there.
-        auto map = std::make_shared<NormalMap>(bakeNormalMap(source, lod->indices, lod->normals.empty() ? p.normals : lod->normals,
-                                                             options.normalMapCellTexels, std::max(4.0 * lod->error, floor)));
+        // far from the full one, and the search stops there. Where the
+        // simplifier reports no error at all, the full surface is still a
+        // rounding away: a floor relative to the primitive's size.
+        const double floor = 1e-4 * static_cast<double>(boundingSphere(p.positions).radius);
+        auto map = std::make_shared<NormalMap>(bakeNormalMap(source, lod.indices, lod.normals.empty() ? p.normals : lod.normals,
+                                                             options.normalMapCellTexels, std::max(4.0 * lod.error, floor)));
         stats.normalMapMilliseconds += map->bakeMilliseconds;
         if (map->texels.empty() || map->rmsDeviationDegrees < options.normalMapMinDeviationDegrees) continue;
         stats.normalMapTexels += map->texels.size();
         ++stats.normalMaps;
-        lod->normalMap = std::move(map);
+        lod.normalMap = std::move(map);
     }
 }
 
@@ -219,10 +234,10 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
     }
     // Every chain first: maps are a refinement, and must not take the time
     // that a later primitive's levels need.
-    for (Primitive& p : model.primitives) bakeNormalMaps(p, options, deadline, stats);
+    bakeNormalMaps(model, options, deadline, stats);
     for (Primitive& p : model.primitives) {
         stats.clusters += p.clusters.size();
-        // Level 0 is in the hash already; only a reordering adds to it.
+        // With clusters level 0 goes in again: meshlets reorder it, and the hash must follow.
         if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
         stats.levels += p.lods.size();
         if (!p.lods.empty()) ++stats.primitivesWithLevels;

@@ -33,15 +33,16 @@ struct LodOptions {
     // Split each large primitive's level 0 into clusters the renderer culls
     // one by one against the frustum and by their normal cones (model/clusters.h):
     // runs of 128 triangles in the file's own order. Meshlets (reordered,
-    // tighter cones) culled more triangles yet drew the engine's close-up
-    // slower on llvmpipe than no clusters at all; runs of the file's order
-    // keep its speed and cull a quarter (bench/results/lod.md, "Culling").
+    // up to 512) culled as many of the engine close-up's triangles yet drew
+    // it slower on llvmpipe than no clusters at all; runs of the file's order
+    // keep its speed and cull a quarter, mostly outside the frustum
+    // (bench/results/lod.md, "Culling").
     bool clusters = true;
     ClusterOrder clusterOrder = ClusterOrder::FileOrder;
     std::size_t clusterTriangles = 128;  // the most a cluster holds
     // Bake each level's normal map of the full surface (model/normal_map.h)
     // where the level's own vertex normals stray from it: a coarse level then
-    // shades like full detail (the bunny's level 3: 35.7 -> 44.5 dB against
+    // shades like full detail (the bunny's level 3: 35.7 -> 44.4 dB against
     // full detail, bench/results/lod.md). A level gets one if it has at most
     // normalMapMaxTriangles triangles, the model's maps stay within
     // normalMapBudgetTexels, and the RMS angle between the level's

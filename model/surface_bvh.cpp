@@ -301,6 +301,14 @@ SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& f
     bool found = false;
     double bestAlignment = -kInfinity;
     const glm::dvec3 towards = filtered ? glm::normalize(facing) : glm::dvec3(0.0);
+    const double tieFloor = 1e-14 * (glm::dot(p, p) + (std::isinf(maxDistance) ? 0.0 : maxDistance * maxDistance)) + 1e-300;
+    auto take = [&](std::uint32_t i, const glm::dvec3& q, double d2, double alignment) {
+        best2 = d2;
+        best.point = q;
+        best.triangle = ids_[i];
+        bestAlignment = alignment;
+        found = true;
+    };
     auto consider = [&](std::uint32_t i) {
         const glm::dvec3 a(triangles_[i][0]), b(triangles_[i][1]), c(triangles_[i][2]);
         double alignment = 0.0;
@@ -312,24 +320,24 @@ SurfaceBvh::Closest SurfaceBvh::closest(const glm::dvec3& p, const glm::dvec3& f
         }
         const glm::dvec3 q = closestPointOnTriangle(p, a, b, c);
         const double d2 = glm::dot(p - q, p - q);
-        // A tie (a point on an edge two triangles share, the crease of a
-        // flat-shaded part) goes to the triangle that faces most like `facing`.
-        const double tie = 1e-9 * best2 + 1e-300;
-        if (d2 < best2 - tie || (found && std::abs(d2 - best2) <= tie && alignment > bestAlignment) ||
-            (!found && d2 <= best2)) {
-            best2 = std::min(best2, d2);
-            best.point = q;
-            best.triangle = ids_[i];
-            bestAlignment = alignment;
-            found = true;
+        if (!filtered) {
+            if (d2 < best2) take(i, q, d2, 0.0);
+            return;
         }
+        // A tie (a point on an edge two triangles share, the crease of a
+        // flat-shaded part) goes to the triangle that faces most like
+        // `facing`. Ties are decided within rounding: relative to the
+        // distance, and, where the point lies on the surface, to its size.
+        const double tie = 1e-9 * best2 + tieFloor;
+        if (!found ? d2 <= best2 : (d2 < best2 - tie || (d2 <= best2 + tie && alignment > bestAlignment)))
+            take(i, q, d2, alignment);
     };
     std::uint32_t stack[128];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
         const Node& node = nodes_[stack[--top]];
-        if (squaredDistanceToBox(p, node.min, node.max) > best2 + 1e-9 * best2) continue;  // ties stay in: see consider
+        if (squaredDistanceToBox(p, node.min, node.max) > best2 + 1e-9 * best2 + tieFloor) continue;  // ties stay in: see consider
         if (node.count > 0) {
             for (std::uint32_t i = node.first; i < node.first + node.count; ++i) consider(i);
             continue;

@@ -78,6 +78,7 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
         FrameSpec mapped;
         mapped.model = static_cast<int>(i);
         mapped.lod.level = level;
+        mapped.lod.frustumCull = false;  // the house's camera: the model may lie outside its view
         mapped.camera = warmUp.camera;
         render(mapped);
         break;

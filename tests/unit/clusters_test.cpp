@@ -68,14 +68,17 @@ TEST(Clusters, FileOrderRunsKeepTheIndicesAsTheyAre) {
         EXPECT_FALSE(q.clusters.empty());
     }
     // What the renderer relies on: a cluster that faces away holds no triangle facing the eye.
+    std::size_t culled = 0;
     for (const glm::dvec3 eye : {glm::dvec3(0, 0, 100), glm::dvec3(3, -2, 1.5), glm::dvec3(-1.2, 0.1, 0)})
         for (const Cluster& c : p.clusters) {
             if (!facesAway(c, eye)) continue;
+            ++culled;
             for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; i += 3) {
                 const glm::dvec3 a(p.positions[p.indices[i]]), b(p.positions[p.indices[i + 1]]), d(p.positions[p.indices[i + 2]]);
                 EXPECT_LE(glm::dot(glm::cross(b - a, d - a), eye - a), 0.0);
             }
         }
+    EXPECT_GT(culled, 20u) << "the sphere's far side: runs of its order face away";
 }
 
 TEST(Clusters, SmallPrimitivesKeepTheirOrder) {
