@@ -489,6 +489,39 @@ int run(int argc, char** argv) {
         md << "\n";
     }
 
+    // What a request gets by default: a model's aa auto is MSAA 4 (issue 12).
+    {
+        md << "## The default request: MSAA 4\n\n"
+           << "The bunny at the default framing with MSAA 4, what `aa: auto` draws a model with: render + resolve ms, "
+              "median of 3 alternated rounds; PSNR against full detail with MSAA 4.\n\n"
+              "| lod | level | triangles | ms | PSNR dB |\n|---|---|---|---|---|\n";
+        FrameSpec full = frameAt(0, models[0], 1.0, o.side);
+        full.msaaSamples = 4;
+        full.lod.level = 0;
+        FrameSpec automatic = full, plain = full;
+        automatic.lod.level = plain.lod.level = -1;
+        plain.lod.normalMaps = false;
+        const std::vector<std::pair<const char*, const FrameSpec*>> cases = {
+            {"full detail", &full}, {"automatic", &automatic}, {"automatic, no normal maps", &plain}};
+        std::vector<std::vector<double>> ms(cases.size());
+        std::vector<RenderedFrame> frames(cases.size());
+        for (int round = 0; round < 3; ++round)
+            for (std::size_t i = 0; i < cases.size(); ++i) {
+                std::vector<double> each;
+                for (int rep = 0; rep < o.reps; ++rep) {
+                    frames[i] = renderer.render(*cases[i].second);
+                    each.push_back(frames[i].drawMs + frames[i].resolveMs);
+                }
+                ms[i].push_back(median(each));
+            }
+        for (std::size_t i = 0; i < cases.size(); ++i)
+            md << "| " << cases[i].first << " | " << levelsText(frames[i].draw) << " | " << frames[i].draw.triangles << " | "
+               << fmt("%.2f", median(ms[i])) << " | "
+               << (i == 0 ? std::string("equal") : fmt("%.1f", diffImages(frames[i].image, frames[0].image).psnrDb)) << " |\n";
+        md << "\nAutomatic against full detail: **" << fmt("%.1f", median(ms[0]) / median(ms[1])) << "x faster** (without "
+           << "normal maps " << fmt("%.1f", median(ms[0]) / median(ms[2])) << "x).\n\n";
+    }
+
     // The sphere: a fixed coverage (the default framing), 1k .. 1M source triangles.
     {
         md << "## Subdivided sphere: render time against source triangles\n\n"

@@ -24,21 +24,26 @@ std::vector<std::array<std::uint32_t, 3>> canonicalTriangles(const std::vector<s
     return out;
 }
 
+// The clusters are contiguous runs of p.indices, in order, none over maxTriangles, each within its sphere.
+void expectContiguousBoundedRuns(const Primitive& p, std::uint32_t maxTriangles) {
+    std::uint32_t next = 0;
+    for (const Cluster& c : p.clusters) {
+        EXPECT_EQ(c.firstIndex, next);
+        EXPECT_LE(c.indexCount, maxTriangles * 3);
+        next += c.indexCount;
+        for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
+            EXPECT_LE(glm::length(p.positions[p.indices[i]] - c.center), c.radius * 1.0001f + 1e-6f);
+    }
+    EXPECT_EQ(next, p.indices.size());
+}
+
 TEST(Clusters, KeepEveryTriangleAndItsWindingInContiguousBoundedRuns) {
     Primitive p = subdividedSphere(5);  // 20,480 triangles
     const auto before = canonicalTriangles(p.indices);
     buildClusters(p);
     ASSERT_GT(p.clusters.size(), 40u);
     EXPECT_EQ(canonicalTriangles(p.indices), before);
-    std::uint32_t next = 0;
-    for (const Cluster& c : p.clusters) {
-        EXPECT_EQ(c.firstIndex, next);
-        EXPECT_LE(c.indexCount, 512u * 3);
-        next += c.indexCount;
-        for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
-            EXPECT_LE(glm::length(p.positions[p.indices[i]] - c.center), c.radius * 1.0001f + 1e-6f);
-    }
-    EXPECT_EQ(next, p.indices.size());
+    expectContiguousBoundedRuns(p, 512);
 }
 
 TEST(Clusters, FileOrderRunsKeepTheIndicesAsTheyAre) {
@@ -47,15 +52,8 @@ TEST(Clusters, FileOrderRunsKeepTheIndicesAsTheyAre) {
     buildClusters(p, 2048, 128, ClusterOrder::FileOrder);
     EXPECT_EQ(p.indices, before);
     ASSERT_EQ(p.clusters.size(), 20480u / 128);
-    std::uint32_t next = 0;
-    for (const Cluster& c : p.clusters) {
-        EXPECT_EQ(c.firstIndex, next);
-        EXPECT_EQ(c.indexCount, 128u * 3);
-        next += c.indexCount;
-        for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
-            EXPECT_LE(glm::length(p.positions[p.indices[i]] - c.center), c.radius * 1.0001f + 1e-6f);
-    }
-    EXPECT_EQ(next, p.indices.size());
+    expectContiguousBoundedRuns(p, 128);
+    for (const Cluster& c : p.clusters) EXPECT_EQ(c.indexCount, 128u * 3);
     // A last run shorter than the rest; past meshoptimizer's 512, runs of 512.
     Primitive q = subdividedSphere(5);
     buildClusters(q, 2048, 500, ClusterOrder::FileOrder);
