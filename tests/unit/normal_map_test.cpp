@@ -177,9 +177,9 @@ TEST(NormalMap, FlatShadedFacetsKeepTheirFaceNormalsAcrossACrease) {
     EXPECT_LT(map.rmsDeviationDegrees, 0.6);  // the level's own normals are right: nothing to add
 }
 
-// A file wound against its normals (inward), and a sheet seen from the side
-// its winding turns away from: the bake follows the normals, and a search
-// that finds nothing stops at its radius and keeps the level's own normal.
+// A file wound against its normals (inward), and a level far from the full
+// surface: the bake goes by the full triangles' normals, not their winding,
+// and a search that finds nothing within its radius keeps the level's own normal.
 TEST(NormalMap, WindingAgainstTheNormalsAndNothingNearby) {
     const glm::vec3 up(0, 0, 1);
     const std::vector<glm::vec3> positions = {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}};  // wound clockwise seen from +z
@@ -187,21 +187,26 @@ TEST(NormalMap, WindingAgainstTheNormalsAndNothingNearby) {
     const std::vector<std::uint32_t> indices = {0, 1, 2};
     const SurfaceBvh bvh = SurfaceBvh::build({{positions[0], positions[1], positions[2]}}, {0});
     const std::vector<glm::vec3> sides = triangleSides(normals, indices);
-    const NormalMap bySides = bakeNormalMap({positions, normals, indices, &bvh, sides}, indices, normals, 8, 1.0);
-    EXPECT_LT(map_centre_angle(bySides, up), 0.6);
-    // By winding alone nothing faces +z: the own normal is kept, not a far triangle's.
-    const NormalMap byWinding = bakeNormalMap({positions, normals, indices, &bvh, {}}, indices, normals, 8, 1.0);
-    EXPECT_LT(map_centre_angle(byWinding, up), 0.6);
-    // A level 10 units above a tiny full surface, a radius of 1: nothing is near.
-    const std::vector<glm::vec3> far = {{0, 0, 10}, {1, 0, 10}, {0, 1, 10}};
-    const std::vector<glm::vec3> tilted(3, glm::normalize(glm::vec3(1, 0, 1)));
+    // The level: the same triangle with its own normals tilted 30 degrees, so
+    // that what the bake found (up) and what it fell back to (tilted) differ.
+    const glm::vec3 tilted = glm::normalize(glm::vec3(0.577f, 0, 1));
+    const std::vector<glm::vec3> own(3, tilted);
+    const NormalMap bySides = bakeNormalMap({positions, normals, indices, &bvh, sides}, indices, own, 8, 1.0);
+    EXPECT_LT(map_centre_angle(bySides, up), 0.6) << "the full surface's normal, found by its vertex normals' side";
+    // By winding alone the full triangle faces -z, away from the level: nothing qualifies.
+    const NormalMap byWinding = bakeNormalMap({positions, normals, indices, &bvh, {}}, indices, own, 8, 1.0);
+    EXPECT_LT(map_centre_angle(byWinding, tilted), 0.6) << "nothing qualifies: the level's own normal";
+    // A level 10 units above the full surface: a radius of 1 finds nothing, one of 20 finds it.
     std::vector<glm::vec3> all = positions, allNormals = normals;
-    all.insert(all.end(), far.begin(), far.end());
-    allNormals.insert(allNormals.end(), tilted.begin(), tilted.end());
+    for (const glm::vec3& p : positions) all.push_back(p + glm::vec3(0, 0, 10));
+    allNormals.insert(allNormals.end(), 3, tilted);
     const std::vector<std::uint32_t> level = {3, 4, 5};
-    const NormalMap alone = bakeNormalMap({all, allNormals, indices, &bvh, sides}, level, allNormals, 8, 1.0);
-    EXPECT_LT(map_centre_angle(alone, tilted[0]), 0.6);
-    EXPECT_LT(alone.rmsDeviationDegrees, 0.6);
+    const NormalMap near = bakeNormalMap({all, allNormals, indices, &bvh, sides}, level, allNormals, 8, 1.0);
+    EXPECT_LT(map_centre_angle(near, tilted), 0.6);
+    EXPECT_LT(near.rmsDeviationDegrees, 0.6);
+    const NormalMap wide = bakeNormalMap({all, allNormals, indices, &bvh, sides}, level, allNormals, 8, 20.0);
+    EXPECT_LT(map_centre_angle(wide, up), 0.6);
+    EXPECT_NEAR(wide.rmsDeviationDegrees, 30.0, 1.0);
 }
 
 TEST(NormalMap, BadInputGivesAnEmptyMap) {
