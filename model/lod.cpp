@@ -188,6 +188,9 @@ void bakeNormalMaps(Model& model, const LodOptions& options, std::chrono::steady
     // Each primitive's full surface as a BVH and its triangles' sides, built when first needed.
     std::vector<std::optional<SurfaceBvh>> bvhs(model.primitives.size());
     std::vector<std::vector<glm::vec3>> sides(model.primitives.size());
+    // Where the simplifier reports no error at all, the full surface is still
+    // a rounding away: a search radius of at least this, relative to the primitive's size.
+    std::vector<double> floors(model.primitives.size(), 0.0);
     const auto cell = static_cast<std::size_t>(options.normalMapCellTexels);
     for (const Candidate& candidate : candidates) {
         Primitive& p = model.primitives[candidate.primitive];
@@ -202,13 +205,12 @@ void bakeNormalMaps(Model& model, const LodOptions& options, std::chrono::steady
         if (!bvhs[candidate.primitive]) {
             bvhs[candidate.primitive] = fullSurface(p);
             sides[candidate.primitive] = triangleSides(p.normals, p.indices);
+            floors[candidate.primitive] = 1e-4 * static_cast<double>(boundingSphere(p.positions).radius);
         }
         const BakeSource source{p.positions, p.normals, p.indices, &*bvhs[candidate.primitive], sides[candidate.primitive]};
         // Four times the level's error: its surface strays at most about that
-        // far from the full one, and the search stops there. Where the
-        // simplifier reports no error at all, the full surface is still a
-        // rounding away: a floor relative to the primitive's size.
-        const double floor = 1e-4 * static_cast<double>(boundingSphere(p.positions).radius);
+        // far from the full one, and the search stops there.
+        const double floor = floors[candidate.primitive];
         auto map = std::make_shared<NormalMap>(bakeNormalMap(source, lod.indices, lod.normals.empty() ? p.normals : lod.normals,
                                                              options.normalMapCellTexels, std::max(4.0 * lod.error, floor)));
         stats.normalMapMilliseconds += map->bakeMilliseconds;

@@ -181,12 +181,13 @@ std::vector<const GpuModel::GpuPrimitive*> GpuModel::nearestFirst(const glm::dve
     return order;
 }
 
-std::vector<double> GpuModel::selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram) {
-    std::vector<double> errors = p.errors;
-    if (!mappedProgram || !lod.normalMaps || !(lod.mappedErrorScale > 0.0)) return errors;
-    for (std::size_t k = 0; k < errors.size(); ++k)
-        if (p.levels[k].mapped) errors[k] /= lod.mappedErrorScale;
-    return errors;
+std::span<const double> GpuModel::selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram,
+                                                  std::vector<double>& scratch) {
+    if (!mappedProgram || !lod.normalMaps || !(lod.mappedErrorScale > 0.0)) return p.errors;
+    scratch.assign(p.errors.begin(), p.errors.end());
+    for (std::size_t k = 0; k < scratch.size(); ++k)
+        if (p.levels[k].mapped) scratch[k] /= lod.mappedErrorScale;
+    return scratch;
 }
 
 int GpuModel::coarsestMappedLevel() const {
@@ -209,6 +210,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
     glFrontFace(GL_CCW);
     bool culling = false;
     const ShadingProgram* inUse = &program;
+    std::vector<double> errorScratch;  // selectionErrors' when it scales, reused across primitives
     for (const GpuPrimitive* primitive : nearestFirst(eye)) {
         const GpuPrimitive& p = *primitive;
         stats.fullTriangles += static_cast<std::size_t>(p.levels[0].indexCount) / 3;
@@ -220,7 +222,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         const double distance = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
         const std::size_t level =
             frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
-                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr), distance, p.sphere.radius,
+                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr, errorScratch), distance, p.sphere.radius,
                                                lodView, frame.lod.maxPixelError);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];

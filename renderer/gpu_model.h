@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "gl_objects.h"
@@ -95,7 +96,9 @@ private:
     static std::shared_ptr<Level::Mapped> uploadMapped(const Primitive& p, const LodLevel& lod);
     // The errors the selector compares, by level: a level drawn with its
     // normal map divided by lod.mappedErrorScale (FrameSpec), the rest as built.
-    static std::vector<double> selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram);
+    // `scratch` holds the scaled copy when one is needed; else p.errors itself.
+    static std::span<const double> selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram,
+                                                   std::vector<double>& scratch);
     // By the nearest point of each bounding sphere to the eye (model space):
     // drawn in this order, nearer parts fill depth first and the rasterizer's
     // early depth test skips the shading of what they hide.

@@ -28,6 +28,14 @@ std::string withDefines(std::string_view source, std::string_view defines) {
     return out;
 }
 
+std::string definesFor(std::string_view testDefines, NormalSource normals) {
+    return (normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : "") + std::string(testDefines);
+}
+
+std::string nameFor(Shading shading, NormalSource normals) {
+    return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "");
+}
+
 void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(v.x), float(v.y), float(v.z)); }
 
 }  // namespace
@@ -38,18 +46,6 @@ std::string expandIncludes(std::string_view source) {
     if (at != std::string::npos) out.replace(at, kIncludeLine.size(), shaders::lighting_glsl);
     return out;
 }
-
-namespace {
-
-std::string definesFor(std::string_view testDefines, NormalSource normals) {
-    return (normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : "") + std::string(testDefines);
-}
-
-std::string nameFor(Shading shading, NormalSource normals) {
-    return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "");
-}
-
-}  // namespace
 
 ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines, NormalSource normals)
     : ShadingProgram(nameFor(shading, normals),
