@@ -6,21 +6,22 @@ add_library(server
   access_control.cpp
   api_json.cpp
   cli.cpp
-  connection_pool.cpp
-  connection_stream.cpp
+  connection_loop.cpp
   encode_gate.cpp
   frame_encoding.cpp
   frame_etag.cpp
   http_service.cpp
+  httplib_bridge.cpp
   log.cpp
   metrics.cpp
   model_catalog.cpp
   render_command.cpp
   render_pool.cpp
   render_request.cpp
+  request_body.cpp
+  request_head.cpp
   scene_setup.cpp
   serve_command.cpp
-  wire_screen.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h")
 target_include_directories(server
   PUBLIC "${PROJECT_SOURCE_DIR}"

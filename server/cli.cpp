@@ -110,8 +110,11 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         command.readTimeoutMs = parseInt("--read-timeout-ms", v, 10, 600000);
     };
     handlers["--keep-alive-s"] = [&](const std::string& v) { command.keepAliveSeconds = parseInt("--keep-alive-s", v, 1, 3600); };
-    handlers["--max-waiting-connections"] = [&](const std::string& v) {
-        command.maxWaitingConnections = parseInt("--max-waiting-connections", v, 1, 100000);
+    handlers["--max-connections"] = [&](const std::string& v) {
+        command.maxConnections = parseInt("--max-connections", v, 1, 1000000);
+    };
+    handlers["--min-client-kib-s"] = [&](const std::string& v) {
+        command.minClientKiBPerSecond = parseInt("--min-client-kib-s", v, 1, 1 << 20);
     };
     handlers["--auth-token"] = [&](const std::string& v) {
         if (v.empty()) throw UsageError("--auth-token must not be empty");
@@ -190,15 +193,18 @@ Flags for serve:
                        more are answered 503 + Retry-After before they render
   --heavy-encode-ms N  what makes an encode heavy (default 100: level 9 at 2048x2048 is ~2 s, the
                        default 512x512 frame ~0.5 ms)
-  --http-threads N     HTTP connection threads (default max(128, queue + workers + 32))
+  --http-threads N     threads that handle whole requests (default queue + workers + 16); reading
+                       and writing are one event loop's, so idle and slow clients hold none
   --keep-alive-s N     close idle connections, and new ones that send nothing, after N s (default 5)
   --llvmpipe-threads N Mesa llvmpipe rasterizer threads (default 0: rasterize on the GL worker, encode
                        on the other cores; LP_NUM_THREADS in the environment wins); no effect on a GPU
   --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
-  --read-timeout-ms N  disconnect a client silent this long (default 5000; slow clients, idle keep-alives)
-  --max-waiting-connections N
-                       accepted connections that may wait for a thread (default 256); beyond, the
-                       kernel's backlog holds them, then refuses
+  --read-timeout-ms N  a request head must arrive within N ms of its first byte, a body within N ms
+                       plus its length at --min-client-kib-s; else 408 and close (default 5000)
+  --min-client-kib-s N the slowest pace a body or an answer may move at (default 64 KiB/s; an answer
+                       has 5 s plus its length at this pace, then the connection closes)
+  --max-connections N  open connections at once (default 1024); beyond, the kernel's backlog holds
+                       new ones; each holds at most ~112 KiB while its request is read
   --auth-token T       /render and /metrics require "Authorization: Bearer T" (or set GLSERVE_TOKEN);
                        the page takes it from its address: http://host:port/#token=T
   --cors-origin O      let pages from origin O (https://example.org) call the API; default: none

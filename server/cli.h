@@ -41,7 +41,7 @@ struct ServeCommand {
     // (about 0.2 s of work here); a small queue turns a hammering client into a
     // storm of 503s that leaves little CPU for frames (80 frames/s at queue 16).
     int queue = 64;
-    int httpThreads = 0;      // 0: derived from workers and the keep-alive budget
+    int httpThreads = 0;      // handler threads; 0: the queue plus the workers plus 16
     int deadlineMs = 5000;    // a request that waited longer is answered 503, not rendered late
     // Encodes estimated above heavyEncodeMs (level 9 at 2048x2048: seconds)
     // hold one of heavyEncodes slots from render to encode, or are 503 at once:
@@ -53,9 +53,14 @@ struct ServeCommand {
     // 16% more frames/s at 8 connections than one thread per core (bench/results/load.md).
     int llvmpipeThreads = 0;
     RequestPolicy policy;     // pixel limits and the PNG defaults
-    int readTimeoutMs = 5000;     // a client that sends nothing for this long is disconnected
+    // A request head must arrive within this from its first byte; a body
+    // within this plus its length at minClientKiBPerSecond (408 and close).
+    int readTimeoutMs = 5000;
+    int minClientKiBPerSecond = 64;  // the slowest pace a body or an answer may move at
     int keepAliveSeconds = 5;     // an idle connection (or a new one that sends nothing) is closed after this
-    int maxWaitingConnections = 256;  // accepted connections waiting for a thread; then the backlog
+    // Open connections at once (idle, reading, answering); past it new ones
+    // wait in the kernel's backlog. Each holds at most ~112 KiB while read.
+    int maxConnections = 1024;
     std::string authToken;    // non-empty: /render and /metrics need "Authorization: Bearer <token>"
     std::string corsOrigin;   // non-empty: the one origin that may call from a browser
     // GET /render answers may be reused this long without asking again

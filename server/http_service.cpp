@@ -2,8 +2,6 @@
 
 #include <httplib.h>
 
-#include <sys/socket.h>
-
 #include <chrono>
 #include <ctime>
 #include <random>
@@ -13,76 +11,19 @@
 
 #include "access_control.h"
 #include "api_json.h"
-#include "connection_pool.h"
-#include "connection_stream.h"
+#include "connection_loop.h"
 #include "embedded_web.h"
 #include "frame_encoding.h"
 #include "frame_etag.h"
+#include "httplib_bridge.h"
 #include "log.h"
-#include "wire_screen.h"
 
 namespace glserve {
 
 using nlohmann::json;
 
-// cpp-httplib's server with two repairs: a larger listen backlog, and its
-// own loop over a connection's requests (ConnectionStream, screenRequestHead).
-class BacklogServer : public httplib::Server {
-public:
-    // cpp-httplib listens with a backlog of 5: a burst of 16 connects
-    // overflows it, and the dropped SYNs are retried only after a second.
-    // Linux lets a second listen() on the bound socket raise the backlog.
-    void raiseBacklog(int backlog) {
-        if (::listen(svr_sock_, backlog) != 0) logWarning("cannot raise the listen backlog; bursts may stall");
-    }
-
-    // Called for each request refused on the wire, before routing.
-    std::function<void(const WireRefusal&)> onRefusal;
-
-private:
-    // Replaces cpp-httplib's keep-alive loop: one stream for the whole
-    // connection (pipelined requests are answered in order), and each head
-    // screened before cpp-httplib parses it.
-    bool process_and_close_socket(socket_t socket) override {
-        using std::chrono::milliseconds;
-        ConnectionStream stream(socket, milliseconds(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000),
-                                milliseconds(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000));
-        const auto stopping = [this] { return svr_sock_ == INVALID_SOCKET; };
-        for (std::size_t left = keep_alive_max_count_; left > 0 && !stopping(); --left) {
-            if (!stream.awaitRequest(milliseconds(keep_alive_timeout_sec_ * 1000), stopping)) break;
-            std::string_view head;
-            const auto buffered = stream.bufferHead(kMaxRequestHeadBytes, head);
-            if (buffered == ConnectionStream::Head::Cut) break;
-            const auto refusal = buffered == ConnectionStream::Head::TooLarge
-                                     ? WireRefusal{431, "request line and headers over the " +
-                                                            std::to_string(kMaxRequestHeadBytes / 1024) + " KiB limit"}
-                                     : screenRequestHead(head, payload_max_length_);
-            if (refusal) {
-                refuse(stream, *refusal);
-                lingeringClose(socket);
-                return true;
-            }
-            bool closed = false;
-            if (!process_request(stream, left == 1, closed, nullptr) || closed) break;
-        }
-        ::shutdown(socket, SHUT_RDWR);
-        ::close(socket);
-        return true;
-    }
-
-    void refuse(ConnectionStream& stream, const WireRefusal& refusal) {
-        if (onRefusal) onRefusal(refusal);
-        const std::string body = json{{"error", refusal.error}}.dump();
-        const std::string answer = "HTTP/1.1 " + std::to_string(refusal.status) + " " + reasonPhrase(refusal.status) +
-                                   "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-                                   "\r\nConnection: close\r\n\r\n" + body;
-        for (std::size_t sent = 0; sent < answer.size();) {
-            const ssize_t n = stream.write(answer.data() + sent, answer.size() - sent);
-            if (n <= 0) return;
-            sent += static_cast<std::size_t>(n);
-        }
-    }
-};
+// Every body the routes take is a render request: JSON of a few hundred bytes.
+constexpr std::size_t kMaxRenderBodyBytes = 64 * 1024;
 
 namespace {
 
@@ -207,45 +148,53 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, const Mo
       pool_(pool),
       encodeGate_(options.heavyEncodes, options.heavyEncodeMs),
       requestIdPrefix_(std::random_device{}()),
-      server_(std::make_unique<BacklogServer>()) {
-    // A connection holds a pool thread for its whole life (keep-alive
-    // included), so size the pool for idle browser tabs and slow clients on
-    // top of the renders in flight, and bound how long each may idle.
-    const int threads = options_.httpThreads > 0 ? options_.httpThreads : std::max(128, options_.queue + options_.workers + 32);
-    const auto waiting = static_cast<std::size_t>(options_.maxWaitingConnections);
-    server_->new_task_queue = [threads, waiting] { return new ConnectionPool(static_cast<std::size_t>(threads), waiting); };
-    server_->set_tcp_nodelay(true);  // else each keep-alive response stalls ~40 ms (Nagle + delayed ACK)
-    server_->set_keep_alive_max_count(1000);
-    // It also bounds how long a new, silent connection holds its thread:
-    // cpp-httplib waits this long for the first request too.
+      server_(std::make_unique<RouterServer>()) {
+    EdgeLimits limits;
+    limits.maxConnections = static_cast<std::size_t>(options_.maxConnections);
+    limits.idleTimeout = std::chrono::seconds(options_.keepAliveSeconds);
+    limits.headTimeout = limits.bodyTimeout = std::chrono::milliseconds(options_.readTimeoutMs);
+    limits.minBytesPerSecond = static_cast<std::size_t>(options_.minClientKiBPerSecond) * 1024;
+    limits.maxBody = kMaxRenderBodyBytes;
+    // A handler thread holds a request from its read to its answer (a render
+    // waits for its worker there): enough for a full queue and every worker,
+    // plus the cheap routes beside them. Idle and slow clients hold none.
+    limits.handlerThreads = options_.httpThreads > 0 ? options_.httpThreads : options_.queue + options_.workers + 16;
+    server_->set_payload_max_length(limits.maxBody);  // the edge has bounded the body already
+    // Only for the Keep-Alive header cpp-httplib writes: the edge enforces both.
     server_->set_keep_alive_timeout(options_.keepAliveSeconds);
-    server_->set_read_timeout(options_.readTimeoutMs / 1000, (options_.readTimeoutMs % 1000) * 1000);
-    server_->set_write_timeout(5, 0);
-    server_->set_payload_max_length(64 * 1024);  // larger bodies: 413
-    server_->onRefusal = [this](const WireRefusal& refusal) {
+    server_->set_keep_alive_max_count(limits.maxRequestsPerConnection);
+    EdgeEvents events;
+    events.refused = [this](const WireRefusal& refusal) {
         metrics_.countRequest("other", refusal.status);
+        metrics_.countConnectionClosed(edgeCloseName(EdgeClose::Refused));
         logWarning("refused on the wire (" + std::to_string(refusal.status) + "): " + refusal.error);
     };
+    events.closed = [this](EdgeClose reason) {
+        metrics_.countConnectionClosed(edgeCloseName(reason));
+        if (reason == EdgeClose::HeadTimeout || reason == EdgeClose::BodyTimeout || reason == EdgeClose::WriteTimeout)
+            logWarning(std::string("closed a connection: ") + edgeCloseName(reason));
+    };
+    edge_ = std::make_unique<ConnectionLoop>(limits, [this](EdgeRequest& request) { return server_->answer(request); }, events);
     installRoutes();
 }
 
 HttpService::~HttpService() = default;
 
 int HttpService::bind() {
-    const int port = options_.port == 0 ? server_->bind_to_any_port(options_.host)
-                                        : (server_->bind_to_port(options_.host, options_.port) ? options_.port : -1);
-    if (port < 0)
-        throw std::runtime_error("cannot listen on " + options_.host + ":" + std::to_string(options_.port) +
-                                 " (in use, or not an address of this machine); pick another with --port");
-    server_->raiseBacklog(1024);
+    const int port = edge_->bind(options_.host, options_.port);
+    const EdgeLimits& limits = edge_->limits();
+    logInfo("edge: at most " + std::to_string(limits.maxConnections) + " connections, " + std::to_string(limits.handlerThreads) +
+            " handler threads; head within " + std::to_string(limits.headTimeout.count()) + " ms, body within " +
+            std::to_string(limits.bodyTimeout.count()) + " ms plus its length at " + std::to_string(limits.minBytesPerSecond / 1024) +
+            " KiB/s, idle " + std::to_string(limits.idleTimeout.count() / 1000) + " s");
     return port;
 }
 
-void HttpService::serve() { server_->listen_after_bind(); }
+void HttpService::serve() { edge_->run(); }
 
-void HttpService::stop() { server_->stop(); }
+void HttpService::stop() { edge_->stop(); }
 
-bool HttpService::listening() const { return server_->is_running(); }
+bool HttpService::listening() const { return edge_->running(); }
 
 std::string HttpService::nextRequestId() {
     char text[32];
@@ -331,7 +280,7 @@ void HttpService::installRoutes() {
     s.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
         if (!response.body.empty()) return;  // a handler already explained itself
         if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /models, /healthz, /metrics)");
-        else if (response.status == 413) sendError(response, 413, "request body over the 64 KiB limit");
+        else if (response.status == 413) sendError(response, 413, "request body over the " + std::to_string(kMaxRenderBodyBytes / 1024) + " KiB limit");
         else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
     });
     s.set_exception_handler([this](const httplib::Request& request, httplib::Response& response, std::exception_ptr error) {

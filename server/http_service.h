@@ -20,7 +20,8 @@ struct Response;
 
 namespace glserve {
 
-class BacklogServer;
+class ConnectionLoop;
+class RouterServer;
 
 class HttpService {
 public:
@@ -55,7 +56,8 @@ private:
     Metrics metrics_;
     const unsigned requestIdPrefix_;
     std::atomic<std::uint64_t> requestCount_{0};
-    std::unique_ptr<BacklogServer> server_;
+    std::unique_ptr<RouterServer> server_;
+    std::unique_ptr<ConnectionLoop> edge_;
 };
 
 }  // namespace glserve

@@ -32,6 +32,11 @@ void Metrics::countFrame() {
     ++frames_;
 }
 
+void Metrics::countConnectionClosed(const std::string& reason) {
+    const std::lock_guard lock(mutex_);
+    ++connectionsClosed_[reason];
+}
+
 void Metrics::countDraw(std::size_t triangles, int culled, const std::vector<int>& primitivesByLevel) {
     const std::lock_guard lock(mutex_);
     triangles_ += triangles;
@@ -48,6 +53,11 @@ std::string Metrics::render(std::size_t queueDepth, int queueCapacity, int worke
         << "# TYPE glserve_requests_total counter\n";
     for (const auto& [key, count] : requests_)
         out << "glserve_requests_total{route=\"" << key.first << "\",status=\"" << key.second << "\"} " << count << "\n";
+    out << "# HELP glserve_connections_closed_total Connections the server closed on its own, by reason "
+           "(idle_timeout, head_timeout, body_timeout, write_timeout, refused, client_gone).\n"
+        << "# TYPE glserve_connections_closed_total counter\n";
+    for (const auto& [reason, count] : connectionsClosed_)
+        out << "glserve_connections_closed_total{reason=\"" << reason << "\"} " << count << "\n";
     out << "# HELP glserve_stage_seconds Time per render stage (queue, render, resolve, readback, encode, total).\n"
         << "# TYPE glserve_stage_seconds histogram\n";
     for (std::size_t s = 0; s < stages_.size(); ++s) {

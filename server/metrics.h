@@ -18,6 +18,8 @@ public:
     void countRequest(const std::string& route, int status);
     void observe(Stage stage, double milliseconds);
     void countFrame();
+    // A connection the edge closed on its own (a deadline passed, a refusal, the client gone mid-request).
+    void countConnectionClosed(const std::string& reason);
     // A model frame's draw (renderer's DrawStats): triangles submitted,
     // primitives culled, and primitives drawn at each level of detail.
     void countDraw(std::size_t triangles, int culled, const std::vector<int>& primitivesByLevel);
@@ -36,6 +38,7 @@ private:
     mutable std::mutex mutex_;
     std::map<std::pair<std::string, int>, std::uint64_t> requests_;
     std::array<Histogram, 6> stages_;
+    std::map<std::string, std::uint64_t> connectionsClosed_;
     std::uint64_t frames_ = 0;
     std::uint64_t triangles_ = 0, culled_ = 0;
     std::vector<std::uint64_t> lodPrimitives_;  // by level

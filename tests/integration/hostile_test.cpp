@@ -66,7 +66,7 @@ class HostileTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         server_ = new ServerProcess(
-            {"--read-timeout-ms", "500", "--keep-alive-s", "1", "--http-threads", "128", "--max-waiting-connections", "64"});
+            {"--read-timeout-ms", "500", "--keep-alive-s", "1", "--http-threads", "128", "--max-connections", "1024"});
         const auto res = server_->client().Post("/render", kNormal, "application/json");
         ASSERT_TRUE(res && res->status == 200) << describe(res);
         normalPng_ = res->body;
