@@ -66,9 +66,12 @@ std::string canonicalRequest(const EdgeRequest& request) {
 EdgeAnswer RouterServer::answer(const EdgeRequest& request) {
     const std::string input = canonicalRequest(request);
     ReplayStream stream(input, request);
+    // cpp-httplib's own verdict on keep-alive (`closed`) is not asked: it
+    // would read HTTP/1.0 without the Connection field the edge removed. The
+    // edge decided (closeAfter), and cpp-httplib wrote its answer by that.
     bool closed = false;
     const bool answered = process_request(stream, request.closeAfter, closed, nullptr);
-    return {stream.takeOutput(), request.closeAfter || closed || !answered};
+    return {stream.takeOutput(), request.closeAfter || !answered};
 }
 
 }  // namespace glserve

@@ -126,7 +126,9 @@ glserve_test(http_tests
   integration/issue9_test.cpp
   integration/lod_http_test.cpp
   integration/models_http_test.cpp
-  integration/server_process.cpp)
+  integration/raw_client.cpp
+  integration/server_process.cpp
+  integration/wire_test.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)
 target_compile_definitions(http_tests PRIVATE GLSERVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -32,7 +32,9 @@ std::string nextLogPath() {
 
 int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<std::string>& environment,
                  const std::string& logPath) {
-    std::vector<std::string> args = {GLSERVE_BINARY};
+    // GLSERVE_TEST_BINARY runs the suites against another build (an older one, to see a test go red).
+    const char* other = std::getenv("GLSERVE_TEST_BINARY");
+    std::vector<std::string> args = {other && *other ? other : GLSERVE_BINARY};
     args.insert(args.end(), arguments.begin(), arguments.end());
     std::vector<std::string> env = environment;
     ::mkdir(GLSERVE_TEST_OUTPUT_DIR, 0755);
