@@ -63,7 +63,7 @@ std::string encodeJpeg(const Image& image, const JpegOptions& options) {
     return out;
 }
 
-Image decodeJpeg(std::string_view bytes, int maxSide) {
+Image decodeJpeg(std::string_view bytes, int maxSide, std::uint64_t maxPixels) {
     TjHandle handle{tjInitDecompress()};
     if (!handle) throw JpegError(std::string("jpeg: cannot create a decompressor: ") + tjGetErrorStr2(nullptr));
     if (!looksLikeJpeg(bytes)) throw JpegError("jpeg: not a JPEG file (no SOI marker)");
@@ -74,6 +74,9 @@ Image decodeJpeg(std::string_view bytes, int maxSide) {
     if (width <= 0 || height <= 0 || width > maxSide || height > maxSide)
         throw JpegError("jpeg: " + std::to_string(width) + "x" + std::to_string(height) +
                         " is larger than the limit of " + std::to_string(maxSide) + " per side");
+    if (std::uint64_t(width) * std::uint64_t(height) > maxPixels)
+        throw JpegError("jpeg: " + std::to_string(width) + "x" + std::to_string(height) + " pixels, over the " +
+                        std::to_string(maxPixels) + " the memory limit leaves");
     Image image(width, height, 4);
     // LIMITSCANS refuses progressive files with hundreds of scans, a known
     // way to make a small file cost minutes of decoding.

@@ -34,7 +34,7 @@ std::string encodeJpeg(const Image& image, const JpegOptions& options = {});
 // Decodes a baseline or progressive JPEG (gray, YCbCr or CMYK) into RGBA8;
 // refuses images larger than maxSide before allocating their pixels, and
 // progressive files with absurd scan counts.
-Image decodeJpeg(std::string_view bytes, int maxSide = 8192);
+Image decodeJpeg(std::string_view bytes, int maxSide = 8192, std::uint64_t maxPixels = UINT64_MAX);
 
 // True when the bytes start with the JPEG SOI marker.
 bool looksLikeJpeg(std::string_view bytes);

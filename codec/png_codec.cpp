@@ -191,9 +191,24 @@ std::string encodePng(const Image& image, const PngOptions& options) {
     return out;
 }
 
-Image decodePng(std::string_view bytes, int maxSide) {
+Image decodePng(std::string_view bytes, int maxSide, std::uint64_t maxPixels) {
     if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
         throw PngError("decodePng(): not a PNG file (bad signature)");
+    // The size as the header claims it, refused with the limit it passes
+    // before libpng reads on (its own user limits stay as a second guard).
+    if (bytes.size() >= 24 && bytes.substr(12, 4) == "IHDR") {
+        auto be32 = [&](std::size_t at) {
+            std::uint32_t v = 0;
+            for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(bytes[at + i]);
+            return v;
+        };
+        const std::uint32_t width = be32(16), height = be32(20);
+        const std::string size = std::to_string(width) + "x" + std::to_string(height);
+        if (width > static_cast<std::uint32_t>(maxSide) || height > static_cast<std::uint32_t>(maxSide))
+            throw PngError("decodePng(): " + size + ", over the limit of " + std::to_string(maxSide) + " a side");
+        if (std::uint64_t(width) * height > maxPixels)
+            throw PngError("decodePng(): " + size + " pixels, over the " + std::to_string(maxPixels) + " the memory limit leaves");
+    }
 
     ErrorState error;
     ReadStructs s;
@@ -210,6 +225,14 @@ Image decodePng(std::string_view bytes, int maxSide) {
     png_set_user_limits(s.png, static_cast<png_uint_32>(maxSide), static_cast<png_uint_32>(maxSide));
     png_set_chunk_malloc_max(s.png, 8u << 20);
     png_read_info(s.png, s.info);
+    const std::uint64_t pixels = std::uint64_t(png_get_image_width(s.png, s.info)) * png_get_image_height(s.png, s.info);
+    if (pixels > maxPixels) {
+        // A plain buffer: png_error jumps back to the setjmp above, past any destructor.
+        char why[160];
+        std::snprintf(why, sizeof why, "%ux%u pixels, over the %llu the memory limit leaves", png_get_image_width(s.png, s.info),
+                      png_get_image_height(s.png, s.info), static_cast<unsigned long long>(maxPixels));
+        png_error(s.png, why);
+    }
 
     const int colorType = png_get_color_type(s.png, s.info);
     const int bitDepth = png_get_bit_depth(s.png, s.info);

@@ -53,7 +53,8 @@ PngWarningSink setPngWarningSink(PngWarningSink sink);
 std::string encodePng(const Image& image, const PngOptions& options = {});
 
 // Decodes any PNG libpng reads (palette, gray, 16-bit, interlaced) into RGBA8.
-// Throws PngError naming what is wrong; refuses images larger than maxSide.
-Image decodePng(std::string_view bytes, int maxSide = 8192);
+// Throws PngError naming what is wrong; refuses, from the header, images
+// with a side over maxSide or more than maxPixels pixels.
+Image decodePng(std::string_view bytes, int maxSide = 8192, std::uint64_t maxPixels = UINT64_MAX);
 
 }  // namespace glserve

@@ -36,7 +36,8 @@ constexpr std::string_view kBase = "\x01model-folder";
 
 struct FileAccess {
     const ModelFolder* folder;
-    std::uint64_t maxBytes;
+    std::uint64_t maxBytes;  // for every file the model names, together: a thousand buffers naming one file read it a thousand times
+    std::uint64_t read = 0;
     std::string failure;  // the first refusal, reported by parseGltf even where tinygltf only warns
 };
 
@@ -53,7 +54,7 @@ std::string expandFilePath(const std::string& path, void*) { return path; }  // 
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
     auto& access = *static_cast<FileAccess*>(user);
     try {
-        *out = access.folder->read(relativeName(path), access.maxBytes, "file");
+        *out = readWithin(*access.folder, relativeName(path), access.maxBytes, access.read, "file");
         return true;
     } catch (const ModelError& e) {
         if (access.failure.empty()) access.failure = e.what();
@@ -299,8 +300,8 @@ PhongMaterial phongFromGltf(const tinygltf::Material& m, const GltfReader& reade
 
 class TextureTable {
 public:
-    TextureTable(const GltfReader& reader, const ModelLoadOptions& options, Model& model)
-        : reader_(reader), options_(options), model_(model) {}
+    TextureTable(const GltfReader& reader, const ModelLoadOptions& options, Model& model, detail::LoadBudget& budget)
+        : reader_(reader), options_(options), model_(model), budget_(budget) {}
 
     // The Model texture for glTF texture `index`, decoded on first use; -1 without a decoder.
     int texture(int index, const std::string& where) {
@@ -325,7 +326,7 @@ public:
                                                                     : std::span<const std::uint8_t>(image.image);
         if (bytes.empty()) throw reader_.error(shown + " has no data");
         try {
-            model_.textures.push_back(detail::decodeTexture(bytes, shown, options_, textureBytes_));
+            model_.textures.push_back(detail::decodeTexture(bytes, shown, options_, budget_));
         } catch (const ModelError& e) {
             throw reader_.error(e.what());
         }
@@ -337,7 +338,7 @@ private:
     const ModelLoadOptions& options_;
     Model& model_;
     std::map<int, int> decoded_;
-    std::uint64_t textureBytes_ = 0;
+    detail::LoadBudget& budget_;
 };
 
 // ---------------------------------------------------------------- [SECTION] the node tree, flattened
@@ -419,7 +420,7 @@ std::vector<int> sceneRoots(const GltfReader& reader, Model& model) {
 class Flattener {
 public:
     Flattener(const GltfReader& reader, const ModelLoadOptions& options, Model& model)
-        : reader_(reader), options_(options), model_(model), textures_(reader, options, model) {}
+        : reader_(reader), options_(options), model_(model), budget_(options.limits.maxGpuBytes), textures_(reader, options, model, budget_) {}
 
     void run() {
         const auto& gltf = reader_.gltf();
@@ -518,6 +519,14 @@ private:
             throw reader_.error("over the limit of " + std::to_string(options_.limits.maxPrimitives) +
                                 " primitives (at " + where + ")");
         triangles_ += triangles;
+        // From the counts, before a vertex is copied: a mesh instanced by a
+        // thousand nodes is a thousand copies (Model::gpuBytes' 32 bytes a
+        // vertex, 4 an index).
+        try {
+            budget_.charge(std::uint64_t(count) * 32 + std::uint64_t(triangles) * 12, where);
+        } catch (const ModelError& e) {
+            throw reader_.error(e.what());
+        }
 
         const glm::dmat3 linear(world);
         const double det = glm::determinant(linear);
@@ -612,6 +621,7 @@ private:
     const GltfReader& reader_;
     const ModelLoadOptions& options_;
     Model& model_;
+    detail::LoadBudget budget_;  // vertices and indices of every instance, and textures, before they are allocated
     TextureTable textures_;
     std::vector<int> materialIndex_;  // glTF material -> Model material, -1 until used
     int defaultMaterial_ = -1;
@@ -646,7 +656,7 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     checkJsonDepth(json, name);
 
     const ModelFolder modelFolder(folder);
-    FileAccess access{&modelFolder, options.limits.maxFileBytes, {}};
+    FileAccess access{&modelFolder, options.limits.maxFileBytes, 0, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &access});
     loader.SetImageLoader(&keepImageBytes, nullptr);

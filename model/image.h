@@ -8,6 +8,12 @@
 
 namespace glserve {
 
+// What an image decoder may allocate: refused from the file's header, before any pixel.
+struct ImageLimits {
+    int maxSide = 8192;                      // texels, either side
+    std::uint64_t maxPixels = UINT64_MAX;    // width * height
+};
+
 struct Image {
     int width = 0;
     int height = 0;

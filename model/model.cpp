@@ -204,11 +204,19 @@ void finishModel(Model& model, const ModelLimits& limits) {
     model.contentHash = contentHash(model);
 }
 
+void LoadBudget::charge(std::uint64_t bytes, const std::string& what) {
+    if (bytes > left())
+        throw ModelError(what + " needs " + std::to_string(bytes) + " bytes of GPU memory on top of the " + std::to_string(used_) +
+                         " before it, over the limit of " + std::to_string(limit_) + " (max-gpu-bytes)");
+    used_ += bytes;
+}
+
 ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::string& source,
-                           const ModelLoadOptions& options, std::uint64_t& textureBytes) {
+                           const ModelLoadOptions& options, LoadBudget& budget) {
     ModelTexture texture{source, {}};
     try {
-        texture.image = options.decodeImage(bytes, options.limits.maxTextureSide);
+        // textureGpuBytes is at most 16 * 4/3 bytes a texel.
+        texture.image = options.decodeImage(bytes, ImageLimits{options.limits.maxTextureSide, budget.left() * 3 / 64});
     } catch (const std::exception& e) {
         throw ModelError("texture " + source + " cannot be decoded: " + e.what());
     }
@@ -219,10 +227,7 @@ ModelTexture decodeTexture(std::span<const std::uint8_t> bytes, const std::strin
                          ", outside 1.." + std::to_string(options.limits.maxTextureSide) + " a side");
     if (image.pixels.size() != image.rowBytes() * static_cast<std::size_t>(image.height))
         throw ModelError("texture " + source + ": the decoder returned a short image");
-    textureBytes += textureGpuBytes(image.width, image.height);
-    if (textureBytes > options.limits.maxGpuBytes)
-        throw ModelError("texture " + source + ": the textures so far need " + std::to_string(textureBytes) +
-                         " bytes of GPU memory, over the limit of " + std::to_string(options.limits.maxGpuBytes));
+    budget.charge(textureGpuBytes(image.width, image.height), "texture " + source);
     // The picture's top row is t = 1 in GL: store bottom-up, as makeTexture does.
     Image flipped(image.width, image.height, image.channels);
     for (int y = 0; y < image.height; ++y)

@@ -109,10 +109,10 @@ struct ModelError : std::runtime_error {
 };
 
 // Turns an image file's bytes (PNG, JPEG) into RGBA8, row 0 at the top of the
-// picture, refusing a side over maxSide; throws a std::exception with the
-// reason. Supplied by a layer that has codecs (codec/image_decode.h), so that
-// model/ depends on no image library.
-using ImageDecoder = std::function<Image(std::span<const std::uint8_t> bytes, int maxSide)>;
+// picture, refusing from its header a size past `limits`; throws a
+// std::exception with the reason. Supplied by a layer that has codecs
+// (codec/image_decode.h), so that model/ depends on no image library.
+using ImageDecoder = std::function<Image(std::span<const std::uint8_t> bytes, const ImageLimits& limits)>;
 
 // The feature edges of every level of `primitive` (level 0, then its lods), for Primitive::edges.
 FeatureEdges featureEdges(const Primitive& primitive);

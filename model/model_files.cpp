@@ -87,6 +87,22 @@ std::vector<std::uint8_t> ModelFolder::read(std::string_view name, std::uint64_t
     return readOpen(file.fd, shown, maxBytes);
 }
 
+std::vector<std::uint8_t> readWithin(const ModelFolder& folder, std::string_view name, std::uint64_t maxBytes,
+                                     std::uint64_t& readSoFar, std::string_view what) {
+    const std::uint64_t left = maxBytes > readSoFar ? maxBytes - readSoFar : 0;
+    const std::string together = " (the files a model names may hold " + std::to_string(maxBytes) +
+                                 " bytes all together; " + std::to_string(readSoFar) + " are read)";
+    if (left == 0) throw ModelError(std::string(what) + " \"" + std::string(name) + "\" is refused" + together);
+    try {
+        auto bytes = folder.read(name, left, what);
+        readSoFar += bytes.size();
+        return bytes;
+    } catch (const ModelError& e) {
+        if (left < maxBytes) throw ModelError(e.what() + together);
+        throw;
+    }
+}
+
 std::vector<std::uint8_t> readModelFile(const std::string& path, std::uint64_t maxBytes) {
     // O_NONBLOCK: a FIFO named as a model must not hang start-up; fstat refuses it.
     Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};

@@ -30,6 +30,12 @@ private:
     std::string real_;    // realpath of the folder, "" when it has none
 };
 
+// Reads `name` from `folder` as one of the files a model names, which may
+// hold `maxBytes` all together: `readSoFar` counts what the others took (a
+// thousand references to one file would read it a thousand times).
+std::vector<std::uint8_t> readWithin(const ModelFolder& folder, std::string_view name, std::uint64_t maxBytes,
+                                     std::uint64_t& readSoFar, std::string_view what);
+
 // Reads a whole regular file of at most maxBytes; ModelError otherwise.
 std::vector<std::uint8_t> readModelFile(const std::string& path, std::uint64_t maxBytes);
 

@@ -208,7 +208,7 @@ struct Group {  // the faces of one material, as they become one Primitive
 class ObjParser {
 public:
     ObjParser(const std::string& folder, const std::string& name, const ModelLoadOptions& options)
-        : folder_(folder), src_(name), options_(options) {
+        : folder_(folder), src_(name), options_(options), budget_(options.limits.maxGpuBytes) {
         model_.name = name;
     }
 
@@ -262,10 +262,24 @@ private:
         }
     }
 
+    template <class T>
+    void charge(std::vector<T>& v, std::size_t extra, const char* what, std::size_t line) {
+        try {
+            detail::reserveCharged(v, extra, budget_, what);
+        } catch (const ModelError& e) {
+            throw src_.error(line, e.what());
+        }
+    }
+
+    // A file the OBJ names: together they may hold what one model file may (limits.maxFileBytes).
+    std::vector<std::uint8_t> readNamed(const std::string& file, const char* what) {
+        return readWithin(ModelFolder(folder_), file, options_.limits.maxFileBytes, namedBytes_, what);
+    }
+
     bool tryMtl(const std::string& file, std::size_t line, bool required) {
         std::vector<std::uint8_t> bytes;
         try {
-            bytes = ModelFolder(folder_).read(file, options_.limits.maxFileBytes, "mtllib");
+            bytes = readNamed(file, "mtllib");
         } catch (const ModelError& e) {
             if (!required) return false;
             throw src_.error(line, e.what());
@@ -304,8 +318,8 @@ private:
             return textureOf_[file] = -1;
         }
         try {
-            const auto bytes = ModelFolder(folder_).read(file, options_.limits.maxFileBytes, "map_Kd");
-            model_.textures.push_back(detail::decodeTexture(bytes, "\"" + file + "\"", options_, textureBytes_));
+            const auto bytes = readNamed(file, "map_Kd");
+            model_.textures.push_back(detail::decodeTexture(bytes, "\"" + file + "\"", options_, budget_));
         } catch (const ModelError& e) {
             throw src_.error(line, e.what());
         }
@@ -340,7 +354,7 @@ private:
         }
         std::vector<std::uint32_t> vertices;
         vertices.reserve(corners.size());
-        for (const Corner& c : corners) vertices.push_back(vertex(group, c));
+        for (const Corner& c : corners) vertices.push_back(vertex(group, c, line));
         // A fan from the first corner: right for convex polygons, which is
         // what exporters write, and linear in the corners (tinyobjloader's
         // ear clipping is quadratic: 0.84 s for one 20,000-corner face, 4x per doubling).
@@ -352,16 +366,27 @@ private:
             }
             if (++triangles_ > options_.limits.maxTriangles)
                 throw src_.error(line, "over the limit of " + std::to_string(options_.limits.maxTriangles) + " triangles");
+            charge(group.primitive.indices, 3, "the faces' indices", line);
             group.primitive.indices.insert(group.primitive.indices.end(), {vertices[0], vertices[i], vertices[i + 1]});
         }
     }
 
-    std::uint32_t vertex(Group& g, const Corner& c) {
+    std::uint32_t vertex(Group& g, const Corner& c, std::size_t line) {
         const std::uint64_t key = static_cast<std::uint64_t>(c.v) << 42 | static_cast<std::uint64_t>(c.vt + 1) << 21 |
                                   static_cast<std::uint64_t>(c.vn + 1);
         Primitive& p = g.primitive;
         auto [it, inserted] = g.vertexOf.try_emplace(key, static_cast<std::uint32_t>(p.positions.size()));
         if (!inserted) return it->second;
+        // The position as it is held, and the normal and texture coordinate
+        // that every vertex gets by the end (Model::gpuBytes' 32 bytes). The
+        // corner table's entry beside it (about 40 bytes) is not charged: it
+        // is gone once the file is read.
+        charge(p.positions, 1, "the faces' vertices", line);
+        try {
+            budget_.charge(20, "the faces' vertices");
+        } catch (const ModelError& e) {
+            throw src_.error(line, e.what());
+        }
         p.positions.push_back(glm::vec3(positions_[static_cast<std::size_t>(c.v)]));
         // Texture coordinates and normals are kept once a corner has them; the
         // corners before (and any after without) get (0, 0) and a zero normal,
@@ -431,7 +456,11 @@ private:
     std::map<std::string, int> textureOf_;
     std::size_t current_ = 0;
     std::size_t triangles_ = 0, degenerate_ = 0, skippedElements_ = 0;
-    std::uint64_t textureBytes_ = 0;
+    // The primitives' vertices and indices and the textures, charged as they
+    // grow. The v, vt and vn lists are not: each is bounded by kMaxElements
+    // and holds at most three times the bytes of its lines in the file.
+    detail::LoadBudget budget_;
+    std::uint64_t namedBytes_ = 0;  // read so far from the files it names (MTL, textures)
     bool mixedTexCoords_ = false, mixedNormals_ = false;
     std::set<std::string> unknownMaterials_, ignored_;
 };

@@ -199,10 +199,11 @@ Flags for serve:
   --llvmpipe-threads N Mesa llvmpipe rasterizer threads (default 0: rasterize on the GL worker, encode
                        on the other cores; LP_NUM_THREADS in the environment wins); no effect on a GPU
   --max-pixels N       largest width*height accepted (default 4194304; each side at most 4096)
-  --read-timeout-ms N  a request head must arrive within N ms of its first byte, a body within N ms
-                       plus its length at --min-client-kib-s; else 408 and close (default 5000)
-  --min-client-kib-s N the slowest pace a body or an answer may move at (default 64 KiB/s; an answer
-                       has 5 s plus its length at this pace, then the connection closes)
+  --read-timeout-ms N  a request head must arrive within N ms of its first byte; a body within N ms
+                       plus the time its bytes so far take at --min-client-kib-s; else 408 and
+                       close (default 5000)
+  --min-client-kib-s N the slowest pace a body or an answer may keep after its first N ms (default
+                       64 KiB/s; an answer has 5 s plus its bytes so far at this pace, then closes)
   --max-connections N  open connections at once (default 1024); beyond, the kernel's backlog holds
                        new ones; each holds at most ~112 KiB while its request is read
   --auth-token T       /render and /metrics require "Authorization: Bearer T" (or set GLSERVE_TOKEN);

@@ -54,9 +54,10 @@ struct ServeCommand {
     int llvmpipeThreads = 0;
     RequestPolicy policy;     // pixel limits and the PNG defaults
     // A request head must arrive within this from its first byte; a body
-    // within this plus its length at minClientKiBPerSecond (408 and close).
+    // within this plus the time its bytes take at minClientKiBPerSecond (408
+    // and close); an answer within 5 s plus its bytes at that pace.
     int readTimeoutMs = 5000;
-    int minClientKiBPerSecond = 64;  // the slowest pace a body or an answer may move at
+    int minClientKiBPerSecond = 64;  // the slowest pace a body or an answer may keep
     int keepAliveSeconds = 5;     // an idle connection (or a new one that sends nothing) is closed after this
     // Open connections at once (idle, reading, answering); past it new ones
     // wait in the kernel's backlog. Each holds at most ~112 KiB while read.

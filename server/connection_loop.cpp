@@ -160,6 +160,8 @@ struct ConnectionLoop::Impl {
         enum class Phase { Idle, Head, Body, Handling, Writing, Draining } phase = Phase::Idle;
         int fd = -1;
         Clock::time_point deadline;
+        Clock::time_point phaseStart;  // Body, Writing: when the phase began; its deadline moves with its progress
+        std::uint64_t progress = 0;    // Body: bytes read of it; Writing: bytes written
         std::string in;              // read ahead, not yet parsed (the start of a pipelined request)
         RequestHeadParser head;
         RequestHead parsedHead;
@@ -280,15 +282,19 @@ struct ConnectionLoop::Impl {
                 const BodyFraming f = std::get<BodyFraming>(framing);
                 c.body.emplace(f, limits.maxBody);
                 c.phase = Phase::Body;
-                const std::uint64_t expected = f.kind == BodyFraming::Kind::Length ? f.length : limits.maxBody;
-                c.deadline = now + limits.bodyTimeout + atRate(expected, limits.minBytesPerSecond);
+                c.phaseStart = now;
+                c.progress = 0;
+                c.deadline = now + limits.bodyTimeout;
                 // The client waits for this before it sends the body (curl does past 1 KiB).
                 if (expectsContinue(c.parsedHead) && c.body->state() == RequestBodyReader::State::NeedMore && pending.empty())
                     sendInterim(c, "HTTP/1.1 100 Continue\r\n\r\n");
             }
         }
         if (c.phase == Phase::Body) {
+            const std::size_t before = pending.size();
             const auto state = c.body->feed(pending);
+            c.progress += before - pending.size();
+            c.deadline = c.phaseStart + limits.bodyTimeout + atRate(c.progress, limits.minBytesPerSecond);
             if (state == RequestBodyReader::State::Refused) return refuse(id, c, c.body->refusal());
             if (state == RequestBodyReader::State::Complete) {
                 c.in.erase(0, c.in.size() - pending.size());
@@ -332,7 +338,8 @@ struct ConnectionLoop::Impl {
         c.sent = 0;
         c.closeAfterWrite = closeAfter || stopping;
         c.phase = Phase::Writing;
-        c.deadline = Clock::now() + limits.writeTimeout + atRate(c.out.size(), limits.minBytesPerSecond);
+        c.phaseStart = Clock::now();
+        c.deadline = c.phaseStart + limits.writeTimeout;
         writeSome(id, c);
     }
 
@@ -345,6 +352,7 @@ struct ConnectionLoop::Impl {
                 return close(id, EdgeClose::ClientGone);
             }
             c.sent += static_cast<std::size_t>(n);
+            c.deadline = c.phaseStart + limits.writeTimeout + atRate(c.sent, limits.minBytesPerSecond);
         }
         std::string().swap(c.out);
         ++c.served;
@@ -410,7 +418,7 @@ struct ConnectionLoop::Impl {
                     startWriting(id, c,
                                  edgeAnswer(408, std::string(head ? "the request head" : "the request body") +
                                                      " did not arrive in time (" + std::to_string(limit.count()) + " ms" +
-                                                     (head ? "" : " plus its length at " + std::to_string(limits.minBytesPerSecond / 1024) + " KiB/s") +
+                                                     (head ? "" : ", then at least " + std::to_string(limits.minBytesPerSecond / 1024) + " KiB/s") +
                                                      " from its first byte)"),
                                  true);
                     break;

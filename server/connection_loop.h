@@ -14,14 +14,15 @@
 namespace glserve {
 
 // The limits of the edge. Every phase of a connection has a deadline from
-// its first byte, so a client's pace cannot hold anything for longer.
+// its first byte, so a client's pace cannot hold anything for longer: a head
+// must be whole within headTimeout; a body and an answer get their base
+// timeout plus the time their bytes so far take at minBytesPerSecond, so
+// they must keep moving at that pace (a body's whole deadline is then at
+// most its base plus its declared length at that pace).
 struct EdgeLimits {
     std::size_t maxConnections = 1024;              // past it, new connections wait in the kernel's backlog
     std::chrono::milliseconds idleTimeout{5000};    // a new or keep-alive connection's wait for a request's first byte
     std::chrono::milliseconds headTimeout{5000};    // first byte of a head to its blank line
-    // A body has bodyTimeout plus its length at minBytesPerSecond (a chunked
-    // body: maxBody at that rate); an answer has writeTimeout plus its
-    // length at the same rate, from its first byte to its last.
     std::chrono::milliseconds bodyTimeout{5000};
     std::chrono::milliseconds writeTimeout{5000};
     std::size_t minBytesPerSecond = 64 * 1024;

@@ -60,6 +60,7 @@ glserve_test(unit_tests
   unit/frame_format_test.cpp
   unit/mesh_test.cpp
   unit/jpeg_codec_test.cpp
+  unit/loader_memory_test.cpp
   unit/lod_test.cpp
   unit/mip_chain_test.cpp
   unit/model_catalog_test.cpp

@@ -367,7 +367,7 @@ TEST(GltfLoader, NodeDepthTrianglesTextureSideAndGpuBytesHaveLimits) {
     EXPECT_HAS(loadError(path, o), "over the limit of 0 triangles");
     o = withCodecs();
     o.limits.maxGpuBytes = 100;  // 3 vertices * 32 + 3 indices * 4 = 108
-    EXPECT_HAS(loadError(path, o), "needs 108 bytes of GPU memory, over the limit of 100");
+    EXPECT_HAS(loadError(path, o), "needs 108 bytes of GPU memory on top of the 0 before it, over the limit of 100");
 
     dir.write("big.png", encodePng(Image(65, 2)));
     g.doc["meshes"][0]["primitives"][0]["material"] = 0;
@@ -398,7 +398,7 @@ TEST(GltfLoader, AMillionInstancesAreRefusedQuicklyByThePrimitiveLimit) {
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60)) << "linear in the instances";
 }
 
-TEST(GltfLoader, TexturesAreChargedToTheGpuBudgetAsTheyAreDecoded) {
+TEST(GltfLoader, TexturesPastTheGpuBudgetAreRefusedFromTheirHeader) {
     TempDir dir;
     dir.write("a.png", encodePng(Image(64, 64)));
     Gltf g;
@@ -408,8 +408,10 @@ TEST(GltfLoader, TexturesAreChargedToTheGpuBudgetAsTheyAreDecoded) {
     g.doc["textures"] = {{{"source", 0}}};
     g.doc["images"] = {{{"uri", "a.png"}}};
     ModelLoadOptions o = withCodecs();
-    o.limits.maxGpuBytes = 64 * 64 * 16;  // level 0 fits, the mip chain does not
-    EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"a.png\": the textures so far need 87376 bytes");
+    o.limits.maxGpuBytes = 64 * 64 * 16;  // level 0 fits, the mip chain does not: refused before decoding
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text()), o), "texture image 0 \"a.png\" cannot be decoded: decodePng(): 64x64 pixels, over the");
+    o.limits.maxGpuBytes = 64 * 64 * 22;  // the whole chain and the triangle fit
+    EXPECT_NO_THROW(loadModel(dir.write("t.gltf", g.text()), o));
 }
 
 TEST(GltfLoader, RefusesDeeplyNestedJsonBeforeTinygltfRecursesIntoIt) {
