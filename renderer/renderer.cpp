@@ -234,7 +234,8 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     gl::checkError("Renderer::render(): resolving");
     out.resolveMs = millisecondsSince(resolveStart);
     out.samples = target.method() == Antialiasing::Ssaa2 ? 4 : std::max(target.actualSamples(), 1);
-    out.antialiasing = {target.method(), target.samples()};
+    // The samples GL allocated, not those asked (llvmpipe gives 4 for 2): what the frame was drawn with.
+    out.antialiasing = {target.method(), target.samples() > 1 ? target.actualSamples() : target.samples()};
     const auto readStart = std::chrono::steady_clock::now();
     if (frame.floatColor)
         target.readPixels(out.floatPixels, out.unclampedPixels);

@@ -37,7 +37,7 @@ struct RenderedFrame {
     double drawMs = 0.0;      // clear + draw, until the GPU finished
     double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
-    AntialiasingChoice antialiasing;  // the method drawn (Antialiasing::Auto resolved: gpaa or MSAA 4)
+    AntialiasingChoice antialiasing;  // the method drawn (Auto resolved: gpaa or MSAA 4), with the samples GL gave
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
     DrawStats draw;           // levels and triangles drawn, primitives culled
 };

@@ -342,7 +342,9 @@ std::string viewToJson(const View& view) {
         {"fov", view.fovDegrees},
         {"offset", {view.offset.x, view.offset.y}},
     };
-    return out.dump();
+    return jsonText(out);
 }
+
+std::string jsonText(const json& value) { return value.dump(-1, ' ', false, json::error_handler_t::replace); }
 
 }  // namespace glserve

@@ -30,4 +30,8 @@ nlohmann::json jsonFromQuery(const std::multimap<std::string, std::string>& para
 // The view as the client sends it back: {"orientation", "distance", "fov", "offset"}.
 std::string viewToJson(const View& view);
 
+// Every JSON text the server writes: bytes that are not UTF-8 (a file name,
+// a client's quoted input) are replaced by U+FFFD, never thrown over.
+std::string jsonText(const nlohmann::json& value);
+
 }  // namespace glserve

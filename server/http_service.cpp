@@ -37,19 +37,21 @@ void sendError(httplib::Response& response, int status, const std::string& messa
     response.status = status;
     json body = {{"error", message}};
     if (!field.empty()) body["field"] = field;
-    // Replace, not throw: a message may quote the client's invalid UTF-8.
-    response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+    // jsonText replaces, not throws: a message may quote the client's invalid UTF-8.
+    response.set_content(jsonText(body), "application/json");
 }
 
 constexpr const char* kRequestIdHeader = "X-Request-Id";
 
 // A 500 tells the client only that it happened and which request it was; the
 // reason, which may name internals, goes to the log under the same id.
-void sendInternalError(httplib::Response& response, const std::string& requestId, std::string_view reason) {
+// `doing` says what failed in the client's terms ("rendering", "GET /models").
+void sendInternalError(httplib::Response& response, const std::string& requestId, std::string_view doing, std::string_view reason) {
     logError("request " + requestId + ": " + std::string(reason));
     response.status = 500;
-    const json body = {{"error", "internal error while rendering"}, {"request_id", requestId}};
-    response.set_content(body.dump(), "application/json");
+    const json body = {{"error", "internal error while " + std::string(doing)},
+                       {"request_id", requestId}};
+    response.set_content(jsonText(body), "application/json");
 }
 
 // The route label for metrics: the known paths, and one bucket for the rest,
@@ -103,6 +105,12 @@ std::string accessLogLine(const httplib::Request& request, const httplib::Respon
 std::string renderCacheControl(const std::string& method, int maxAgeSeconds, bool tokenGuarded) {
     if (method != "GET" || maxAgeSeconds <= 0) return "no-cache";
     return std::string(tokenGuarded ? "private" : "public") + ", max-age=" + std::to_string(maxAgeSeconds);
+}
+
+std::string antialiasingHeader(const AntialiasingChoice& drawn) {
+    if (const std::string_view name = antialiasingName(drawn); !name.empty()) return std::string(name);
+    // A sample count the request names cannot have (8 from a GPU asked for 4).
+    return "msaa" + std::to_string(drawn.msaaSamples) + (drawn.method == Antialiasing::MsaaShader ? "-shader" : "");
 }
 
 std::string serverTiming(double queueMs, const RenderedFrame& frame, double encodeMs) {
@@ -224,7 +232,9 @@ bool HttpService::screen(const httplib::Request& request, httplib::Response& res
         response.set_header("Access-Control-Max-Age", "600");
         return true;
     }
-    const bool guarded = request.path == "/render" || request.path == "/metrics";
+    // Everything but the page, its script and style, and /healthz (for load balancers): the model
+    // list tells what the server holds, which is the token holder's to know.
+    const bool guarded = request.path == "/render" || request.path == "/metrics" || request.path == "/models";
     if (guarded && !bearerAuthorized(request.get_header_value("Authorization"), options_.authToken)) {
         response.set_header("WWW-Authenticate", "Bearer realm=\"glserve\"");
         sendError(response, 401, "this server needs \"Authorization: Bearer <token>\" (its --auth-token) for " + request.path);
@@ -296,7 +306,8 @@ void HttpService::installRoutes() {
             id = nextRequestId();
             response.set_header(kRequestIdHeader, id);
         }
-        sendInternalError(response, id, "unhandled exception on " + printable(request.method) + " " + printable(request.path) + ": " + what);
+        sendInternalError(response, id, "answering " + printable(request.method) + " " + printable(request.path),
+                          "unhandled exception on " + printable(request.method) + " " + printable(request.path) + ": " + what);
     });
     s.set_logger([this](const httplib::Request& request, const httplib::Response& response) {
         metrics_.countRequest(routeLabel(request.path), response.status);
@@ -307,7 +318,10 @@ void HttpService::installRoutes() {
 void HttpService::handleHealth(httplib::Response& response) const {
     const int alive = pool_.aliveWorkers();
     const char* status = alive == pool_.workers() ? "ok" : alive > 0 ? "degraded" : "down";
-    if (alive == 0) response.status = 503;
+    if (alive == 0) {
+        response.status = 503;
+        response.set_header("Retry-After", "5");
+    }
     const json body = {{"status", status},
                        {"workers_alive", alive},
                        {"gl_renderer", pool_.glRenderer()},
@@ -318,7 +332,7 @@ void HttpService::handleHealth(httplib::Response& response) const {
                        {"queue_capacity", pool_.capacity()},
                        {"heavy_encodes", encodeGate_.heavyInUse()},
                        {"heavy_encode_slots", encodeGate_.heavySlots()}};
-    response.set_content(body.dump(), "application/json");
+    response.set_content(jsonText(body), "application/json");
 }
 
 void HttpService::handleRender(const httplib::Request& request, httplib::Response& response) {
@@ -385,8 +399,10 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
             return sendError(response, 503, outcome.error);
         case RenderOutcome::Status::Invalid: return sendError(response, 400, outcome.error, outcome.field);
         case RenderOutcome::Status::Failed:
-            return sendInternalError(response, response.get_header_value(kRequestIdHeader), outcome.error);
-        case RenderOutcome::Status::Unavailable: return sendError(response, 503, outcome.error);
+            return sendInternalError(response, response.get_header_value(kRequestIdHeader), "rendering", outcome.error);
+        case RenderOutcome::Status::Unavailable:
+            response.set_header("Retry-After", "5");  // a worker is being rebuilt, or none is left
+            return sendError(response, 503, outcome.error);
     }
 
     // Encoding runs here, on the HTTP thread: the GL worker is already drawing the next frame.
@@ -406,8 +422,9 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
     response.set_header("X-LOD", lodHeader(outcome.frame.draw));
-    // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for a model).
-    response.set_header("X-Antialiasing", std::string(antialiasingName(outcome.frame.antialiasing)));
+    // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for a model),
+    // and MSAA by the samples GL allocated (msaa2 is drawn with 4 on llvmpipe).
+    response.set_header("X-Antialiasing", antialiasingHeader(outcome.frame.antialiasing));
     response.set_header("Cache-Control", cacheControl);
     response.set_content(std::move(encoded.bytes), std::string(encoded.contentType));
 }

@@ -19,21 +19,59 @@ bool isModelFile(const fs::path& p) {
     return ext == ".gltf" || ext == ".glb" || ext == ".obj";
 }
 
+// The length of the UTF-8 sequence at s[i] if it is a valid one (shortest
+// form, no surrogate, at most U+10FFFF), else 0.
+std::size_t utf8Sequence(std::string_view s, std::size_t i) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    if (c < 0x80) return 1;
+    const std::size_t n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return 0;
+    for (std::size_t k = 1; k < n; ++k)
+        if ((byte(i + k) & 0xc0) != 0x80) return 0;
+    if ((c == 0xe0 && byte(i + 1) < 0xa0) || (c == 0xed && byte(i + 1) > 0x9f) || (c == 0xf0 && byte(i + 1) < 0x90) ||
+        (c == 0xf4 && byte(i + 1) > 0x8f))
+        return 0;
+    return n;
+}
+
 nlohmann::json boundsJson(const Bounds& b) {
     return {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}};
 }
 
 }  // namespace
 
-void ModelCatalog::add(const std::string& name, const std::string& path, const ModelLoadOptions& options,
-                       std::uint64_t& gpuBytes) {
+std::string printableName(std::string_view raw) {
+    std::string out;
+    for (std::size_t i = 0; i < raw.size();) {
+        const std::size_t n = utf8Sequence(raw, i);
+        const auto c = static_cast<unsigned char>(raw[i]);
+        if (n == 0 || c < 0x20 || c == 0x7f) {
+            char escaped[5];
+            std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+            out += escaped;
+            ++i;
+        } else {
+            out.append(raw, i, n);
+            i += n;
+        }
+    }
+    return out;
+}
+
+void ModelCatalog::add(const std::string& name, const std::string& path, const std::string& shownPath,
+                       const ModelLoadOptions& options, std::uint64_t& gpuBytes) {
+    // What GET /models says names the file by `shownPath` only: the server's own folders are not the client's to know.
     auto refuse = [&](const std::string& reason) {
-        refused_.push_back({path, reason});
-        logWarning("model refused: " + reason);
+        std::string shown = reason;
+        for (std::size_t at = shown.find(path); !path.empty() && at != std::string::npos; at = shown.find(path, at + shownPath.size()))
+            shown.replace(at, path.size(), shownPath);
+        refused_.push_back({shownPath, printableName(shown)});
+        logWarning("model refused: " + printableName(reason));
     };
     if (name == "house" || find(name)) return refuse(path + ": the name \"" + name + "\" is taken; rename the file");
     try {
-        auto entry = std::make_unique<CatalogEntry>(CatalogEntry{name, path, loadModel(path, options)});
+        auto entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, loadModel(path, options)});
         const Model& m = entry->model;
         if (gpuBytes + m.gpuBytes() > options.limits.maxGpuBytes)
             return refuse(path + ": needs " + std::to_string(m.gpuBytes()) + " bytes of GPU memory; with the models before it " +
@@ -68,14 +106,20 @@ ModelCatalog ModelCatalog::load(const std::vector<std::string>& paths, const Mod
             for (auto it = fs::recursive_directory_iterator(root, fs::directory_options::skip_permission_denied, ec);
                  !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
                 if (it->is_regular_file(ec) && isModelFile(it->path())) files.push_back(it->path());
-            if (ec) catalog.refused_.push_back({root, root + ": cannot list the folder: " + ec.message()});
+            const std::string folder = printableName(fs::path(root).lexically_normal().filename().string().empty()
+                                                         ? fs::path(root).lexically_normal().parent_path().filename().string()
+                                                         : fs::path(root).lexically_normal().filename().string());
+            if (ec) catalog.refused_.push_back({folder, folder + ": cannot list the folder: " + ec.message()});
             std::sort(files.begin(), files.end());
             for (const fs::path& file : files) {
-                const std::string name = fs::relative(file, root).replace_extension().generic_string();
-                catalog.add(name, file.string(), options, gpuBytes);
+                const fs::path relative = fs::relative(file, root);
+                // Named by its path below the folder, made printable (a Latin-1 "caf\xE9.obj" is "caf\\xE9").
+                const std::string name = printableName(fs::path(relative).replace_extension().generic_string());
+                catalog.add(name, file.string(), printableName(relative.generic_string()), options, gpuBytes);
             }
         } else {
-            catalog.add(fs::path(root).stem().string(), root, options, gpuBytes);
+            catalog.add(printableName(fs::path(root).stem().string()), root, printableName(fs::path(root).filename().string()), options,
+                        gpuBytes);
         }
     }
     return catalog;
@@ -116,7 +160,8 @@ std::string ModelCatalog::toJson(const Mesh& house) const {
     }
     json refused = json::array();
     for (const auto& r : refused_) refused.push_back({{"path", r.path}, {"reason", r.reason}});
-    return json{{"models", models}, {"refused", refused}}.dump();
+    // A name or a reason may hold a file name's invalid UTF-8: replaced, never thrown over.
+    return json{{"models", models}, {"refused", refused}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace glserve

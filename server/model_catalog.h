@@ -12,15 +12,20 @@
 
 namespace glserve {
 
+// A file name as a model's name: valid UTF-8 kept, every other byte and
+// every control character written as \xNN, so that the name is printable,
+// fits in JSON and still tells two files apart.
+std::string printableName(std::string_view raw);
+
 struct CatalogEntry {
     std::string name;  // what a request's "model" says
-    std::string path;  // the file it came from
+    std::string path;  // the file it came from, relative to its --models argument
     Model model;
 };
 
 struct RefusedModel {
-    std::string path;
-    std::string reason;  // ModelError's line
+    std::string path;    // relative to its --models argument, as CatalogEntry::path
+    std::string reason;  // ModelError's line, naming the file by that path
 };
 
 class ModelCatalog {
@@ -46,7 +51,8 @@ public:
     std::string toJson(const Mesh& house) const;
 
 private:
-    void add(const std::string& name, const std::string& path, const ModelLoadOptions& options, std::uint64_t& gpuBytes);
+    void add(const std::string& name, const std::string& path, const std::string& shownPath, const ModelLoadOptions& options,
+             std::uint64_t& gpuBytes);
 
     std::vector<std::unique_ptr<CatalogEntry>> entries_;  // stable addresses: renderers hold Model pointers
     std::vector<RefusedModel> refused_;

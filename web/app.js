@@ -464,7 +464,10 @@
   });
 
   // The catalog (GET /models): the house is always there; the rest fill the picker.
-  fetch("/models").then((r) => r.json()).then((catalog) => {
+  // A failure is said, not swallowed: the picker would silently hold the house alone.
+  fetch("/models", { headers: authHeaders }).then(async (r) => {
+    const catalog = await r.json().catch(() => ({ error: r.statusText }));
+    if (!r.ok) throw new Error(`${r.status}: ${catalog.error || r.statusText}`);
     for (const m of catalog.models || []) {
       if (m.name === "house") continue;
       const option = document.createElement("option");
@@ -472,7 +475,7 @@
       option.textContent = `${m.name} (${m.triangles} triangles)`;
       $("model").append(option);
     }
-  }).catch(() => {});
+  }).catch((e) => showMessage(`the model list could not be loaded (error ${e.message}); the house is still here`));
 
   // The frame follows its CSS box and the screen's pixel ratio, asked anew once a resize stops.
   let resizeTimer = 0;

@@ -55,6 +55,21 @@ TEST_F(HttpAntialiasingTest, EveryMethodRendersAFrameOfItsOwn) {
             }
 }
 
+TEST_F(HttpAntialiasingTest, XAntialiasingSaysTheSamplesGlGave) {
+    auto client = server_->client();
+    const auto res = client.Get("/render?width=32&height=32&aa=msaa2");
+    ASSERT_TRUE(res && res->status == 200) << describe(res);
+    const std::string drawn = res->get_header_value("X-Antialiasing");
+    ASSERT_EQ(drawn.rfind("msaa", 0), 0u) << drawn;
+    EXPECT_GE(std::stoi(drawn.substr(4)), 2) << drawn;
+    const auto health = client.Get("/healthz");
+    ASSERT_TRUE(health);
+    // llvmpipe allocates 4 samples when 2 are asked: the header says 4.
+    if (health->body.find("llvmpipe") != std::string::npos) {
+        EXPECT_EQ(drawn, "msaa4");
+    }
+}
+
 TEST_F(HttpAntialiasingTest, AaInTheBodyIsTheQuerysAa) {
     auto client = server_->client();
     const auto get = client.Get("/render?width=64&height=64&aa=fxaa");

@@ -236,10 +236,12 @@ TEST(HttpFaults, WhenNoWorkerCanBeRebuiltRequestsFailAtOnce) {
     ASSERT_TRUE(after) << describe(after);
     EXPECT_EQ(after->status, 503);
     EXPECT_NE(after->body.find("no GL worker is left"), std::string::npos) << after->body;
+    EXPECT_FALSE(after->get_header_value("Retry-After").empty()) << "every 503 says when to come back";
     EXPECT_LT(Clock::now() - start, std::chrono::seconds(1));
     const auto health = client.Get("/healthz");
     ASSERT_TRUE(health);
     EXPECT_EQ(health->status, 503);
+    EXPECT_FALSE(health->get_header_value("Retry-After").empty());
     EXPECT_EQ(json::parse(health->body)["status"], "down");
     EXPECT_EQ(server.terminate(), 0);
 }
@@ -297,10 +299,10 @@ TEST(HttpAccess, BindsLoopbackByDefault) {
     EXPECT_EQ(server.client().Get("/healthz")->status, 200) << "it does serve loopback";
 }
 
-TEST(HttpAccess, ATokenGuardsRenderAndMetrics) {
+TEST(HttpAccess, ATokenGuardsRenderMetricsAndModels) {
     ServerProcess server({"--auth-token", "s3cret-token"});
     auto client = server.client();
-    for (const char* path : {"/render", "/metrics"}) {
+    for (const char* path : {"/render", "/metrics", "/models"}) {
         const auto none = client.Get(path);
         ASSERT_TRUE(none);
         EXPECT_EQ(none->status, 401) << path;
@@ -314,6 +316,8 @@ TEST(HttpAccess, ATokenGuardsRenderAndMetrics) {
     }
     const auto ok = client.Post("/render", {{"Authorization", "Bearer s3cret-token"}}, kNormal, "application/json");
     ASSERT_TRUE(ok && ok->status == 200) << describe(ok);
+    const auto models = client.Get("/models", {{"Authorization", "Bearer s3cret-token"}});
+    ASSERT_TRUE(models && models->status == 200) << describe(models);
     for (const char* open : {"/", "/healthz", "/app.js"}) {
         const auto res = client.Get(open);
         ASSERT_TRUE(res);

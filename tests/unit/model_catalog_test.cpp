@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "server/model_catalog.h"
 
@@ -56,6 +59,35 @@ TEST(ModelCatalog, TheGpuBudgetCoversAllModelsTogether) {
     ASSERT_EQ(c.entries().size(), 1u);
     ASSERT_EQ(c.refused().size(), 1u);
     EXPECT_NE(c.refused()[0].reason.find("over the limit of 200 (--max-gpu-bytes)"), std::string::npos) << c.refused()[0].reason;
+}
+
+TEST(ModelCatalog, AFileNameIsDataMadePrintable) {
+    Folder f;
+    f.write("caf\xe9.obj", kTriangle);  // Latin-1, not UTF-8
+    f.write("caf\xe8.obj", kTriangle);
+    f.write("tab\there.obj", kTriangle);
+    f.write("gr\xc3\xbc\xc3\x9f.obj", kTriangle);  // UTF-8 stays as it is
+    f.write("bad\xff.obj", "v 0 0 0\nf 1 2 3\n");
+    const ModelCatalog c = ModelCatalog::load({f.path.string()}, {});
+    std::set<std::string> names;
+    for (const auto& e : c.entries()) names.insert(e->name);
+    EXPECT_EQ(names, (std::set<std::string>{"caf\\xE9", "caf\\xE8", "tab\\x09here", "gr\xc3\xbc\xc3\x9f"}));
+    // The list is JSON whatever the names were, and names no folder of the server's.
+    const std::string text = c.toJson(builtinHouse());
+    ASSERT_TRUE(nlohmann::json::accept(text)) << text;
+    const auto body = nlohmann::json::parse(text);
+    ASSERT_EQ(body.at("refused").size(), 1u);
+    EXPECT_EQ(body["refused"][0].at("path"), "bad\\xFF.obj");
+    EXPECT_EQ(text.find(f.path.string()), std::string::npos) << "an absolute path of the server's: " << text;
+    EXPECT_EQ(c.entries()[0]->path.find('/'), std::string::npos) << c.entries()[0]->path;
+}
+
+TEST(ModelCatalog, PrintableNameEscapesWhatIsNotPrintableUtf8) {
+    EXPECT_EQ(printableName("plain/name"), "plain/name");
+    EXPECT_EQ(printableName("\x1b[31mred"), "\\x1B[31mred");
+    EXPECT_EQ(printableName("\xed\xa0\x80"), "\\xED\\xA0\\x80");  // a UTF-16 surrogate is not UTF-8
+    EXPECT_EQ(printableName("\xc0\xaf"), "\\xC0\\xAF");              // nor an overlong '/'
+    EXPECT_EQ(printableName("\xe2\x82\xac"), "\xe2\x82\xac");         // the euro sign is
 }
 
 }  // namespace
