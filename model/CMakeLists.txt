@@ -6,6 +6,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve:
 
 add_library(model
   camera.cpp
+  closed_surface.cpp
   clusters.cpp
   draw_order.cpp
   feature_edges.cpp

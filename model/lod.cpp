@@ -10,6 +10,7 @@
 
 #include <meshoptimizer.h>
 
+#include "closed_surface.h"
 #include "model.h"
 
 namespace glserve {
@@ -41,12 +42,6 @@ std::vector<float> cornerAreas(const Primitive& p) {
 std::uint64_t cellKey(const glm::vec3& v, float cell, int dx = 0, int dy = 0, int dz = 0) {
     auto axis = [cell](float x, int d) { return std::uint64_t(std::int64_t(std::floor(x / cell)) + d) & 0x1fffff; };
     return axis(v.x, dx) << 42 | axis(v.y, dy) << 21 | axis(v.z, dz);
-}
-
-std::uint64_t positionKey(const glm::vec3& v) {
-    std::uint32_t bits[3];
-    std::memcpy(bits, &v, sizeof bits);
-    return (std::uint64_t(bits[0]) * 0x9e3779b97f4a7c15ull) ^ (std::uint64_t(bits[1]) * 0xc2b2ae3d27d4eb4full) ^ bits[2];
 }
 
 // The level's vertex normals: every full-mesh vertex gives its area-weighted
@@ -257,30 +252,6 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
     model.contentHash = hash;
     stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return stats;
-}
-
-bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
-    if (indices.empty()) return false;
-    std::unordered_map<std::uint64_t, std::uint32_t> welded;  // positionKey -> first vertex there
-    std::vector<std::uint32_t> id(positions.size());
-    for (std::uint32_t i = 0; i < positions.size(); ++i) {
-        const auto [it, added] = welded.try_emplace(positionKey(positions[i]), i);
-        // A hash collision between different positions would weld them: compare, and keep them apart.
-        id[i] = positions[it->second] == positions[i] ? it->second : i;
-    }
-    std::unordered_map<std::uint64_t, int> edges;  // directed (a, b): +1; its reverse: -1
-    edges.reserve(indices.size());
-    for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = id[indices[t + std::size_t(k)]], b = id[indices[t + std::size_t((k + 1) % 3)]];
-            if (a == b) return false;  // a degenerate triangle: not a surface we can reason about
-            const bool forward = a < b;
-            int& count = edges[forward ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a];
-            count += forward ? 1 : 16;  // once each way: 17
-        }
-    for (const auto& [edge, count] : edges)
-        if (count != 17) return false;
-    return true;
 }
 
 BoundingSphere boundingSphere(std::span<const glm::vec3> positions) {

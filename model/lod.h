@@ -78,11 +78,6 @@ struct LodBuildStats {
 // the levels' normal maps (LodOptions::normalMaps) with the time left. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 
-// Whether the triangles form closed surfaces, consistently wound: every
-// edge (vertices welded by exact position, so texture seams do not open
-// it) is met once in each direction. Then no back face shows from outside.
-bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices);
-
 // The smallest sphere about the bounding box's centre that holds every position.
 struct BoundingSphere {
     glm::vec3 center{0.0f};

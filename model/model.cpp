@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "closed_surface.h"
 #include "model_build.h"
 #include "model_files.h"
 
@@ -250,7 +251,7 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
     Model model = extension == "obj"
                       ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options)
                       : parseGltf(bytes, folder, path, options);
-    for (Primitive& p : model.primitives) p.closed = isClosedSurface(p.positions, p.indices);
+    for (Primitive& p : model.primitives) p.closedOutward = isClosedOutward(p.positions, p.indices);
     model.surface = SurfaceBvh::build(model);
     if (options.buildLod) {
         model.lodBuild = buildLodChains(model, options.lod);

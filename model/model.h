@@ -48,9 +48,11 @@ struct Primitive {
     std::uint32_t material = 0;          // index into Model::materials
     std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
     std::vector<Cluster> clusters;       // runs of `indices` (level 0) in cluster order (buildClusters, by buildLodChains); empty: none
-    // Watertight and consistently wound (isClosedSurface, set by loadModel): from
-    // outside no back face can show, so culling them changes no pixel.
-    bool closed = false;
+    // Watertight, consistently wound and wound outward (isClosedOutward, set
+    // by loadModel): from outside no back face can show, so culling them
+    // changes no pixel. A closed surface wound inward is not: it is drawn
+    // two-sided, as its material would have it.
+    bool closedOutward = false;
     // Where colour can step, by level (0 = `indices`, then `lods`), for edge
     // anti-aliasing; built by loadModel once every level exists and shared by
     // every GL context's upload. Null: the upload builds its own.

@@ -32,7 +32,7 @@ Primitive subdividedSphere(int subdivisions) {
         p.indices = std::move(next);
     }
     p.normals = p.positions;
-    p.closed = true;
+    p.closedOutward = true;
     return p;
 }
 

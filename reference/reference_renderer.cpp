@@ -84,10 +84,12 @@ public:
           face_(depth_.size(), ReferenceFrame::kMixedFaces) {}
 
     // What the triangles that follow are drawn with (a model's primitive); the
-    // house keeps the frame's. `sampler` null: white.
-    void use(const Material& material, const TextureSampler* sampler) {
+    // house keeps the frame's. `sampler` null: white. `cullBackFaces`: a
+    // single-sided material's, whose triangles seen clockwise are not drawn, as GL culls them.
+    void use(const Material& material, const TextureSampler* sampler, bool cullBackFaces) {
         material_ = material;
         sampler_ = sampler;
+        cullBackFaces_ = cullBackFaces;
     }
     // Also treat depth discontinuities inside one surface as edges (a model
     // folding over itself): see resolve().
@@ -105,6 +107,14 @@ public:
             const glm::dvec3 ndc = glm::dvec3(v.clip) * invW;
             const glm::dvec2 xy((ndc.x + 1.0) * 0.5 * frame_.width, (ndc.y + 1.0) * 0.5 * frame_.height);
             screen.push_back({xy, (ndc.z + 1.0) * 0.5, invW, &v});
+        }
+        if (cullBackFaces_) {
+            double twiceArea = 0.0;  // counter-clockwise in window coordinates (y up) is positive: a front face
+            for (std::size_t i = 0; i < screen.size(); ++i) {
+                const glm::dvec2 &p = screen[i].xy, &q = screen[(i + 1) % screen.size()].xy;
+                twiceArea += p.x * q.y - q.x * p.y;
+            }
+            if (twiceArea <= 0.0) return;
         }
         for (std::size_t i = 1; i + 1 < screen.size(); ++i) rasterize(screen[0], screen[i], screen[i + 1]);
     }
@@ -264,6 +274,7 @@ private:
     const TextureSampler* sampler_;
     Material material_;
     bool markDepthEdges_ = false;
+    bool cullBackFaces_ = false;
     std::vector<double> depth_;
     std::vector<glm::dvec3> color_;
     std::vector<int> face_;
@@ -355,7 +366,7 @@ ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int s
             if (!frame.modelTextures) sampler = samplerFor(frame.texture);
             else if (pm.baseTexture >= 0) sampler = own.at(static_cast<std::size_t>(pm.baseTexture)).get();
         }
-        rasterizer.use(material, sampler);
+        rasterizer.use(material, sampler, frame.lod.backFaceCull && !pm.doubleSided);
         vertices.clear();
         vertices.reserve(p.positions.size());
         for (std::size_t i = 0; i < p.positions.size(); ++i) {

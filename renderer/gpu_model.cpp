@@ -78,7 +78,7 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
         gp.material = p.material;
         gp.sphere = boundingSphere(p.positions);
         gp.hasTexCoords = !p.texCoords.empty();
-        gp.closed = p.closed;
+        gp.closedOutward = p.closedOutward;
         gp.clusters = p.clusters;
         // Built at load for these levels; a primitive whose level count changed since gets its own
         // (the count is what is checked: loadModel builds both from the same lods, once).
@@ -230,9 +230,10 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         stats.maxProjectedError =
             std::max(stats.maxProjectedError, projectedErrorPixels(p.errors[level], distance, p.sphere.radius, lodView));
 
-        // A double-sided material shows its back faces (the house's inside);
-        // a closed surface has none in view from outside (the eye never enters a model).
-        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || p.closed);
+        // A single-sided material hides its back faces; a double-sided one shows
+        // them (the house's inside), except on a closed surface wound outward,
+        // which has none in view from outside (the eye never enters a model).
+        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || p.closedOutward);
         if (edges) p.edges->appendVisible(level, eye, cull, *edges);
         if (cull != culling) {
             if (cull) glEnable(GL_CULL_FACE);

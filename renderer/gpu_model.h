@@ -46,7 +46,7 @@ public:
     // bounding sphere is outside the frustum, else drawn at the level that
     // frame.lod selects (model/lod.h; a level with a normal map counts its
     // error divided by frame.lod.mappedErrorScale); back faces culled where its material
-    // is single-sided or the primitive is a closed surface. At level 0 a
+    // is single-sided or the primitive is closed and wound outward. At level 0 a
     // primitive with clusters (Primitive::clusters) draws only those in the
     // frustum and, where its back faces are culled, not facing away, as few
     // draws as runs of them. Primitives go nearest first. Leaves GL_CULL_FACE disabled.
@@ -89,7 +89,7 @@ private:
         BoundingSphere sphere;        // model space
         std::uint32_t material = 0;
         bool hasTexCoords = false;
-        bool closed = false;          // Primitive::closed: back faces never show
+        bool closedOutward = false;   // Primitive::closedOutward: back faces never show
         std::vector<Cluster> clusters;  // of level 0, offsets in indices
         std::shared_ptr<const FeatureEdges> edges;  // by level
     };

@@ -50,6 +50,7 @@ glserve_test(unit_tests
   unit/antialiasing_test.cpp
   unit/api_json_test.cpp
   unit/camera_test.cpp
+  unit/closed_surface_test.cpp
   unit/clusters_test.cpp
   unit/collision_test.cpp
   unit/draw_order_test.cpp
@@ -79,6 +80,7 @@ glserve_test(gl_tests
   gl/antialiasing_gl_test.cpp
   gl/collision_gl_test.cpp
   gl/context_gl_test.cpp
+  gl/culling_gl_test.cpp
   gl/hard_cases_gl_test.cpp
   gl/lod_gl_test.cpp
   gl/model_reference_gl_test.cpp

@@ -233,7 +233,7 @@ TEST_F(LodGLTest, BackFacesAreCulledOnlyForSingleSidedMaterials) {
     box.lod.backFaceCull = false;
     EXPECT_EQ(renderer_->render(box).image, culled);
     // The bunny: an OBJ (double-sided by default) but watertight, so its back faces are culled, all but invisibly.
-    ASSERT_TRUE(models_[0].primitives[0].closed);
+    ASSERT_TRUE(models_[0].primitives[0].closedOutward);
     for (int level : {0, -1}) {
         FrameSpec bunny = frame(0, 1.0, View{fromYawPitchRoll({-40, 25, 0})});
         bunny.lod.level = level;

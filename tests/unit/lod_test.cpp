@@ -179,29 +179,6 @@ TEST(LodChain, PrefilteringKeepsCreasesSharp) {
         for (std::uint32_t i : lod.indices) ASSERT_NEAR(glm::dot(lod.normals[i], p.normals[i]), 1.0f, 1e-5f) << "vertex " << i;
 }
 
-TEST(ClosedSurface, WatertightAndConsistentlyWoundOnly) {
-    Primitive p = subdividedSphere(3);
-    EXPECT_TRUE(isClosedSurface(p.positions, p.indices));
-    Primitive flipped = p;
-    std::swap(flipped.indices[4], flipped.indices[5]);  // one triangle wound the other way
-    EXPECT_FALSE(isClosedSurface(flipped.positions, flipped.indices));
-    Primitive holed = p;
-    holed.indices.resize(holed.indices.size() - 3);  // one triangle missing
-    EXPECT_FALSE(isClosedSurface(holed.positions, holed.indices));
-    Primitive doubled = p;  // a surface given twice: each edge met twice each way
-    doubled.indices.insert(doubled.indices.end(), p.indices.begin(), p.indices.end());
-    EXPECT_FALSE(isClosedSurface(doubled.positions, doubled.indices));
-    // A seam: the same position as two vertices still closes.
-    Primitive seamed = p;
-    seamed.positions.push_back(seamed.positions[seamed.indices[0]]);
-    seamed.normals.push_back(seamed.normals[seamed.indices[0]]);
-    seamed.indices[0] = static_cast<std::uint32_t>(seamed.positions.size() - 1);
-    EXPECT_TRUE(isClosedSurface(seamed.positions, seamed.indices));
-    if (std::filesystem::exists(kBunny)) {
-        EXPECT_TRUE(loadModel(kBunny).primitives[0].closed) << "the bunny is watertight";
-    }
-}
-
 TEST(LodSelect, ProjectedErrorFollowsTheFormula) {
     const LodView view{512.0, std::tan(M_PI / 8), 0.1};
     // e * H / (2 tan(fov/2) * (d - r))

@@ -1,0 +1,62 @@
+#include "closed_surface.h"
+
+#include <cstring>
+#include <unordered_map>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+namespace glserve {
+
+std::uint64_t positionKey(const glm::vec3& v) {
+    std::uint32_t bits[3];
+    std::memcpy(bits, &v, sizeof bits);
+    return (std::uint64_t(bits[0]) * 0x9e3779b97f4a7c15ull) ^ (std::uint64_t(bits[1]) * 0xc2b2ae3d27d4eb4full) ^ bits[2];
+}
+
+bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+    if (indices.empty()) return false;
+    std::unordered_map<std::uint64_t, std::uint32_t> welded;  // positionKey -> first vertex there
+    std::vector<std::uint32_t> id(positions.size());
+    for (std::uint32_t i = 0; i < positions.size(); ++i) {
+        const auto [it, added] = welded.try_emplace(positionKey(positions[i]), i);
+        // A hash collision between different positions would weld them: compare, and keep them apart.
+        id[i] = positions[it->second] == positions[i] ? it->second : i;
+    }
+    std::unordered_map<std::uint64_t, int> edges;  // directed (a, b): +1; its reverse: -1
+    edges.reserve(indices.size());
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = id[indices[t + std::size_t(k)]], b = id[indices[t + std::size_t((k + 1) % 3)]];
+            if (a == b) return false;  // a degenerate triangle: not a surface we can reason about
+            const bool forward = a < b;
+            int& count = edges[forward ? std::uint64_t(a) << 32 | b : std::uint64_t(b) << 32 | a];
+            count += forward ? 1 : 16;  // once each way: 17
+        }
+    for (const auto& [edge, count] : edges)
+        if (count != 17) return false;
+    return true;
+}
+
+double signedVolume(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+    if (positions.empty()) return 0.0;
+    glm::dvec3 lo(positions[0]), hi(positions[0]);
+    for (const glm::vec3& p : positions) {
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    const glm::dvec3 centre = (lo + hi) * 0.5;
+    double sixTimes = 0.0;  // each triangle's tetrahedron with the centre
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const glm::dvec3 a = glm::dvec3(positions[indices[t]]) - centre, b = glm::dvec3(positions[indices[t + 1]]) - centre,
+                         c = glm::dvec3(positions[indices[t + 2]]) - centre;
+        sixTimes += glm::dot(a, glm::cross(b, c));
+    }
+    return sixTimes / 6.0;
+}
+
+bool isClosedOutward(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+    return isClosedSurface(positions, indices) && signedVolume(positions, indices) > 0.0;
+}
+
+}  // namespace glserve
