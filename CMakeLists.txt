@@ -34,6 +34,7 @@ find_package(meshoptimizer 0.18 REQUIRED)  # Debian libmeshoptimizer-dev: LOD ch
 find_package(Threads REQUIRED)
 
 include(cmake/EmbedFiles.cmake)
+include(cmake/RenderVersion.cmake)
 
 add_subdirectory(model)
 add_subdirectory(renderer)

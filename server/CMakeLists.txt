@@ -2,6 +2,21 @@
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h" glserve::web
   web/index.html web/app.js web/style.css)
 
+# Every source of the rooms that decide a frame's bytes, by a glob on purpose:
+# a file left out of a hand-kept list would let its change keep an old ETag.
+# CONFIGURE_DEPENDS: a file added later is found at the next build.
+file(GLOB_RECURSE frame_sources CONFIGURE_DEPENDS
+  "${PROJECT_SOURCE_DIR}/model/*.cpp" "${PROJECT_SOURCE_DIR}/model/*.h"
+  "${PROJECT_SOURCE_DIR}/renderer/*.cpp" "${PROJECT_SOURCE_DIR}/renderer/*.h"
+  "${PROJECT_SOURCE_DIR}/codec/*.cpp" "${PROJECT_SOURCE_DIR}/codec/*.h")
+list(SORT frame_sources)
+glserve_render_version("${CMAKE_CURRENT_BINARY_DIR}/generated/render_version.h"
+  ${frame_sources} ${GLSERVE_SHADER_FILES} "${PROJECT_SOURCE_DIR}/assets/house.json"
+  # The request's road to a FrameSpec and its encoding.
+  "${CMAKE_CURRENT_SOURCE_DIR}/render_request.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/render_request.h"
+  "${CMAKE_CURRENT_SOURCE_DIR}/api_json.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/frame_encoding.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/scene_setup.cpp")
+
 add_library(server
   access_control.cpp
   api_json.cpp
@@ -22,7 +37,8 @@ add_library(server
   request_head.cpp
   scene_setup.cpp
   serve_command.cpp
-  "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h")
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h"
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/render_version.h")
 target_include_directories(server
   PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "render_version.h"
+
 namespace glserve {
 namespace {
 
@@ -30,13 +32,13 @@ private:
     std::uint64_t hash_ = 0xcbf29ce484222325ull;
 };
 
-constexpr long long kFormatVersion = 2;  // 2: models draw levels of detail and cull  // bump when the renderer's output changes for the same inputs
 
 }  // namespace
 
 std::string frameETag(const RenderRequest& r, const View& view, std::string_view rendererIdentity, std::uint64_t modelHash) {
     Hasher h;
-    h.integer(kFormatVersion);
+    // What draws and encodes the frame: every source that decides its bytes (kRenderVersion), hashed at build time.
+    h.bytes(kRenderVersion.data(), kRenderVersion.size());
     h.bytes(rendererIdentity.data(), rendererIdentity.size());
     h.bytes(&modelHash, sizeof modelHash);
     h.integer(r.width);

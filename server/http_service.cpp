@@ -17,6 +17,7 @@
 #include "frame_etag.h"
 #include "httplib_bridge.h"
 #include "log.h"
+#include "render_version.h"
 
 namespace glserve {
 
@@ -326,6 +327,7 @@ void HttpService::handleHealth(httplib::Response& response) const {
                        {"workers_alive", alive},
                        {"gl_renderer", pool_.glRenderer()},
                        {"gl_version", pool_.glVersion()},
+                       {"render_version", std::string(kRenderVersion)},  // replicas that answer alike show the same
                        {"workers", pool_.workers()},
                        {"gl_displays", pool_.displaysInUse()},
                        {"queue_depth", pool_.queueDepth()},

@@ -146,3 +146,10 @@ if(GLSERVE_BROWSER_TESTS)
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/browser")
   set_tests_properties(browser.viewer PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
 endif()
+
+# The ETag's render version follows every source that decides a frame's bytes.
+add_test(NAME etag.render_version_follows_the_sources
+  COMMAND "${CMAKE_COMMAND}" "-DSCRIPT=${PROJECT_SOURCE_DIR}/cmake/render_version_script.cmake"
+          "-DLIST=${PROJECT_BINARY_DIR}/server/generated/render_version.h.inputs" "-DROOT=${PROJECT_SOURCE_DIR}"
+          "-DHEADER=${PROJECT_BINARY_DIR}/server/generated/render_version.h"
+          "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/render-version-test" -P "${CMAKE_CURRENT_SOURCE_DIR}/render_version_test.cmake")

@@ -1,0 +1,48 @@
+# The render version (cmake/RenderVersion.cmake) follows the sources: the build's
+# header is what its inputs give, the same inputs give the same version, and one
+# byte changed in a copy of an embedded shader gives another (and so another ETag).
+# Run by ctest as: cmake -DSCRIPT= -DLIST= -DROOT= -DHEADER= -DWORK= -P render_version_test.cmake
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}/shaders")
+function(version_of list out)
+  execute_process(COMMAND "${CMAKE_COMMAND}" "-DHEADER=${WORK}/${out}.h" "-DINPUT_LIST=${list}" "-DROOT=${ROOT}" -P "${SCRIPT}"
+                  RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "the version script failed on ${list}")
+  endif()
+  file(READ "${WORK}/${out}.h" text)
+  string(REGEX MATCH "kRenderVersion = \"([0-9a-f]+)\"" _ "${text}")
+  set(${out} "${CMAKE_MATCH_1}" PARENT_SCOPE)
+endfunction()
+
+version_of("${LIST}" again)
+file(READ "${HEADER}" built)
+string(REGEX MATCH "kRenderVersion = \"([0-9a-f]+)\"" _ "${built}")
+if(NOT CMAKE_MATCH_1 STREQUAL again)
+  message(FATAL_ERROR "the build's render version ${CMAKE_MATCH_1} is not what its sources give (${again})")
+endif()
+
+file(STRINGS "${LIST}" inputs)
+set(mutated "")
+set(found FALSE)
+foreach(input IN LISTS inputs)
+  if(input MATCHES "/phong\\.frag$")
+    file(READ "${input}" shader)
+    set(changed "${shader}\n")  # one byte more, the same program
+    file(WRITE "${WORK}/shaders/phong.frag" "${changed}")
+    list(APPEND mutated "${WORK}/shaders/phong.frag")
+    set(found TRUE)
+  else()
+    list(APPEND mutated "${input}")
+  endif()
+endforeach()
+if(NOT found)
+  message(FATAL_ERROR "phong.frag is not among the render version's inputs")
+endif()
+string(REPLACE ";" "\n" lines "${mutated}")
+file(WRITE "${WORK}/mutated.inputs" "${lines}\n")
+version_of("${WORK}/mutated.inputs" changed)
+if(changed STREQUAL again)
+  message(FATAL_ERROR "a byte changed in phong.frag left the render version at ${again}")
+endif()
+message(STATUS "render version ${again}; with one byte of phong.frag changed ${changed}")
