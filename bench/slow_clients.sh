@@ -56,11 +56,11 @@ closed_by() {  # the server's count of connections it closed for a reason
   curl -sf "$url/metrics" | awk -v r="$1" -F'[{}" ]+' '$1 == "glserve_connections_closed_total" && $3 == r {print $4}' | head -n1
 }
 
-run_attack() {  # name, slowhttptest flags...
-  local name="$1"; shift
+run_attack() {  # name, the path attacked, slowhttptest flags...
+  local name="$1" target="$2"; shift 2
   local before_head before_body before_write
   before_head="$(closed_by head_timeout)"; before_body="$(closed_by body_timeout)"; before_write="$(closed_by write_timeout)"
-  slowhttptest -c 400 -r 200 -l "$attack_seconds" -p 3 "$@" -u "$url$frame" >"$logs/$name.txt" 2>&1 &
+  slowhttptest -c 400 -r 200 -l "$attack_seconds" -p 3 "$@" -u "$url$target" >"$logs/$name.txt" 2>&1 &
   local attack_pid=$!
   sleep 3  # let the attack reach its connections
   python3 bench/slow_probe.py "$url$frame" "$((attack_seconds - 5))" >"$logs/$name.probe"
@@ -76,12 +76,15 @@ run_attack() {  # name, slowhttptest flags...
   closed="head $(( $(closed_by head_timeout || echo 0) - ${before_head:-0} )), body $(( $(closed_by body_timeout || echo 0) - ${before_body:-0} )), write $(( $(closed_by write_timeout || echo 0) - ${before_write:-0} ))"
   read -r probes failed p50 p99 max <"$logs/$name.probe"
   echo "$name: $probes probes, $failed failed, p50 $p50 ms, p99 $p99 ms, max $max ms; closed $closed; recovered $recovered"
-  echo "| $name | \`$*\` | $probes | $failed | $p50 | $p99 | $max | $closed | $recovered |" >>"$out"
+  echo "| $name | \`$* -u $target\` | $probes | $failed | $p50 | $p99 | $max | $closed | $recovered |" >>"$out"
 }
 
-run_attack slowloris -H -i 2 -x 24
-run_attack "slow body" -B -i 2 -s 8192 -x 10
-run_attack "slow read" -X -k 3 -n 1 -w 16 -y 32 -z 32
+# Slow read asks for an answer far larger than the socket buffers (1024x1024 at PNG level 0:
+# 3.1 MB), so that the server must hold it while the reader crawls.
+big="/render?width=1024&height=1024&png.level=0&view.yaw=30"
+run_attack slowloris "$frame" -H -i 2 -x 24
+run_attack "slow body" "$frame" -B -i 2 -s 8192 -x 10
+run_attack "slow read" "$big" -X -k 3 -n 1 -w 16 -y 32 -z 32
 
 {
   echo

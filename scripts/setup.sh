@@ -26,7 +26,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtinygltf-dev libtinyobjloader-dev                  # model loaders (tinygltf's header only; see NOTES.md for tinyobjloader)
+  libtinygltf-dev                                       # the glTF loader (its header only; OBJ has our own parser)
   libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)
   glmark2-data assimp-testmodels                        # sample and hostile models for the tests (never committed)
   curl ca-certificates

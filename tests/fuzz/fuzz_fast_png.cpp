@@ -20,14 +20,18 @@ struct Input {
     std::uint32_t u16() { return byte() | std::uint32_t{byte()} << 8; }
 };
 
-// Mostly small sides (fast runs); one class in eight reaches 4096 wide or
-// high. Areas are capped (2^14 pixels, 2^18 for that class) to keep a
-// run in milliseconds under ASan (4096 x 4096 itself is a unit test).
+// Mostly small images: a run must take a few milliseconds under ASan, so that
+// the 30 s smoke pass covers tens of thousands of inputs (with large images
+// common it ran 286). Sides up to 64 (area at most 2^12) in six classes of
+// eight, up to 600 (area 2^14) in one, and up to 4096 (area 2^17) only where
+// a second byte also says so: one input in 64. 4096 x 4096 itself is a unit test.
 int side(Input& in, int sizeClass) {
     const std::uint32_t v = in.u16();
-    const std::uint32_t limit = sizeClass < 5 ? 64 : sizeClass < 7 ? 600 : 4096;
+    const std::uint32_t limit = sizeClass < 7 ? 64 : sizeClass == 7 ? 600 : 4096;
     return 1 + static_cast<int>(v % limit);
 }
+
+int maxArea(int sizeClass) { return sizeClass < 7 ? 1 << 12 : sizeClass == 7 ? 1 << 14 : 1 << 17; }
 
 void paint(Image& image, Input& in, int mode) {
     const std::uint8_t* material = in.data + in.at;
@@ -65,10 +69,10 @@ bool samePixels(const Image& input, const Image& decoded) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     Input in{data, size};
     const std::uint8_t flags = in.byte();
-    const int sizeClass = flags & 7;
+    // 0-6 small, 7 medium, 8 (7 again in the next byte's low bits) large.
+    const int sizeClass = (flags & 7) == 7 && (in.byte() & 7) == 7 ? 8 : flags & 7;
     const int width = side(in, sizeClass);
-    const int maxArea = sizeClass == 7 ? 1 << 18 : 1 << 14;
-    const int height = 1 + (side(in, sizeClass) - 1) % std::max(1, maxArea / width);
+    const int height = 1 + (side(in, sizeClass) - 1) % std::max(1, maxArea(sizeClass) / width);
     const int channels = flags & 8 ? 4 : 3;
     const bool bottomUp = flags & 16, dropAlpha = channels == 4 && (flags & 32);
     Image image(width, height, channels);
