@@ -35,9 +35,10 @@ enum class ClusterOrder {
 
 // Splits a primitive of at least minTriangles triangles into clusters of up
 // to maxTriangles (1 to 512, meshoptimizer's limit), filling p.clusters; smaller primitives keep none. The
-// triangles stay the same set, each wound as before. Deterministic.
-void buildClusters(Primitive& p, std::size_t minTriangles = 2048, std::size_t maxTriangles = 512,
-                   ClusterOrder order = ClusterOrder::Meshlets);
+// triangles stay the same set, each wound as before. Deterministic. The
+// defaults are what models get (LodOptions): runs of 128 in the file's order.
+void buildClusters(Primitive& p, std::size_t minTriangles = 2048, std::size_t maxTriangles = 128,
+                   ClusterOrder order = ClusterOrder::FileOrder);
 
 // Whether no triangle of `cluster` can face an eye at `eye` (model space).
 bool facesAway(const Cluster& cluster, const glm::dvec3& eye);

@@ -126,11 +126,11 @@ glserve_test(http_tests
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp
-  integration/issue9_test.cpp
   integration/lod_http_test.cpp
   integration/models_http_test.cpp
   integration/raw_client.cpp
   integration/server_process.cpp
+  integration/service_http_test.cpp
   integration/wire_test.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)

@@ -40,7 +40,7 @@ void expectContiguousBoundedRuns(const Primitive& p, std::uint32_t maxTriangles)
 TEST(Clusters, KeepEveryTriangleAndItsWindingInContiguousBoundedRuns) {
     Primitive p = subdividedSphere(5);  // 20,480 triangles
     const auto before = canonicalTriangles(p.indices);
-    buildClusters(p);
+    buildClusters(p, 2048, 512, ClusterOrder::Meshlets);
     ASSERT_GT(p.clusters.size(), 40u);
     EXPECT_EQ(canonicalTriangles(p.indices), before);
     expectContiguousBoundedRuns(p, 512);
@@ -96,7 +96,7 @@ TEST(Clusters, TheConeCullsOnlyWhatFacesAway) {
     EXPECT_FALSE(facesAway(c, {0, 0, 5}));   // from the front
     EXPECT_FALSE(facesAway(c, {5, 0, -0.1})); // almost edge-on: some face may show
     Primitive sphere = subdividedSphere(5);
-    buildClusters(sphere);
+    buildClusters(sphere, 2048, 512, ClusterOrder::Meshlets);
     // From far down +Z the far side of the sphere faces away, the near side does not.
     int away = 0, toward = 0;
     for (const Cluster& k : sphere.clusters) {

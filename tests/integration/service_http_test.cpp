@@ -1,5 +1,5 @@
-// Issue 9 against the real server: the mesh in the ETag, the resolve stage, bounded encoding,
-// 500s without internal text, an early SIGTERM, and the HTTP framing cases on raw sockets.
+// The service across its routes, against the real server: what the ETag is made of, the stages
+// Server-Timing and /metrics report, the encode gate, what a 500 says, a SIGTERM during start-up.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -50,7 +50,7 @@ std::string etagOf(ServerProcess& server) {
     return res ? res->get_header_value("ETag") : "";
 }
 
-TEST(Issue9ETag, TheMeshIsPartOfTheETag) {
+TEST(HttpETag, TheMeshIsPartOfTheETag) {
     const std::string house = writeFile("house-copy.json", readFile(GLSERVE_SOURCE_DIR "/assets/house.json"));
     const std::string triangle = writeFile("triangle.json", R"({"vertexPositions":[0,0,0, 1,0,0, 0,1,0],
         "vertexNormals":[0,0,1, 0,0,1, 0,0,1], "vertexTextureCoords":[0,0, 1,0, 0,1], "indices":[0,1,2]})");
@@ -62,7 +62,7 @@ TEST(Issue9ETag, TheMeshIsPartOfTheETag) {
     EXPECT_NE(a, c) << "a different mesh renders different bytes, so its ETag must differ";
 }
 
-TEST(Issue9Timing, ResolveIsItsOwnStage) {
+TEST(HttpTiming, ResolveIsItsOwnStage) {
     ServerProcess server;
     auto client = server.client();
     const auto res = client.Post("/render", R"({"width": 128, "height": 128, "msaa": 4})", "application/json");
@@ -79,7 +79,7 @@ TEST(Issue9Timing, ResolveIsItsOwnStage) {
     EXPECT_NE(body.find("glserve_stage_seconds_count{stage=\"resolve\"} 1"), std::string::npos) << body;
 }
 
-TEST(Issue9Encoding, ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
+TEST(HttpEncodeGate, ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
     ServerProcess server({"--deadline-ms", "3000"});
     const std::string expensive = R"({"width": 2048, "height": 2048, "msaa": 0, "png": {"level": 9, "filter": "all"}})";
     std::vector<std::future<httplib::Result>> burst;
@@ -115,7 +115,7 @@ TEST(Issue9Encoding, ABurstOfExpensiveEncodesDoesNotStarveANormalRequest) {
     EXPECT_EQ(server.terminate(), 0) << server.log();
 }
 
-TEST(Issue9Errors, A500NamesARequestIdNotTheInternalText) {
+TEST(HttpErrors, A500NamesARequestIdNotTheInternalText) {
     ServerProcess server({"--fault-every", "2"});
     auto client = server.client();
     const std::string request = R"({"width": 32, "height": 32})";
@@ -166,13 +166,11 @@ void expectAnEarlySigtermExitsCleanly(const std::string& logPath) {
     EXPECT_EQ(WEXITSTATUS(status), 0) << log;
 }
 
-TEST(Issue9Shutdown, ASigtermDuringStartUpExitsCleanly) {
+TEST(HttpShutdown, ASigtermDuringStartUpExitsCleanly) {
     // Three times: the signal lands at a different moment of start-up each time.
     for (int i = 0; i < 3; ++i)
         expectAnEarlySigtermExitsCleanly(std::string(GLSERVE_TEST_OUTPUT_DIR) + "/early-sigterm-" + std::to_string(i) + ".log");
 }
-
-// Raw sockets: what a client, a proxy, or a smuggler puts on the wire.
 
 }  // namespace
 }  // namespace glserve
