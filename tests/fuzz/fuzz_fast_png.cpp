@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "codec/fast_png.h"
@@ -20,18 +21,17 @@ struct Input {
     std::uint32_t u16() { return byte() | std::uint32_t{byte()} << 8; }
 };
 
-// Mostly small images: a run must take a few milliseconds under ASan, so that
-// the 30 s smoke pass covers tens of thousands of inputs (with large images
-// common it ran 286). Sides up to 64 (area at most 2^12) in six classes of
-// eight, up to 600 (area 2^14) in one, and up to 4096 (area 2^17) only where
-// a second byte also says so: one input in 64. 4096 x 4096 itself is a unit test.
-int side(Input& in, int sizeClass) {
-    const std::uint32_t v = in.u16();
-    const std::uint32_t limit = sizeClass < 7 ? 64 : sizeClass == 7 ? 600 : 4096;
-    return 1 + static_cast<int>(v % limit);
-}
+// Mostly tiny images: a run must take well under a millisecond under ASan
+// (the scalar path costs about 0.35 us a pixel there), so that the 30 s smoke
+// pass covers tens of thousands of inputs (with large images common it ran
+// 286). Each class is one in eight of the one before: sides up to 16 (the
+// row and run logic's edges are all within 16 pixels), then up to 64 (area
+// 2^11), up to 600 (area 2^13), and one input in 512 up to 4096 wide (area
+// 2^15: rows of every width, a few of them). 4096 x 4096 itself is a unit test.
+constexpr std::uint32_t kSideLimit[] = {16, 64, 600, 4096};
+constexpr int kMaxArea[] = {1 << 8, 1 << 11, 1 << 13, 1 << 15};
 
-int maxArea(int sizeClass) { return sizeClass < 7 ? 1 << 12 : sizeClass == 7 ? 1 << 14 : 1 << 17; }
+int side(Input& in, int sizeClass) { return 1 + static_cast<int>(in.u16() % kSideLimit[sizeClass]); }
 
 void paint(Image& image, Input& in, int mode) {
     const std::uint8_t* material = in.data + in.at;
@@ -55,12 +55,19 @@ void paint(Image& image, Input& in, int mode) {
     }
 }
 
+// Row by row through raw pointers: per-channel Image::at calls were a third of a run.
 bool samePixels(const Image& input, const Image& decoded) {
     if (decoded.width != input.width || decoded.height != input.height) return false;
-    for (int y = 0; y < input.height; ++y)
-        for (int x = 0; x < input.width; ++x)
-            for (int c = 0; c < 4; ++c)
-                if (decoded.at(x, y)[c] != (c < input.channels ? input.at(x, y)[c] : 255)) return false;
+    for (int y = 0; y < input.height; ++y) {
+        const std::uint8_t* in = input.row(y).data();
+        const std::uint8_t* out = decoded.row(y).data();
+        if (input.channels == 4) {
+            if (std::memcmp(in, out, input.rowBytes()) != 0) return false;
+            continue;
+        }
+        for (int x = 0; x < input.width; ++x, in += 3, out += 4)
+            if (in[0] != out[0] || in[1] != out[1] || in[2] != out[2] || out[3] != 255) return false;
+    }
     return true;
 }
 
@@ -69,10 +76,10 @@ bool samePixels(const Image& input, const Image& decoded) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     Input in{data, size};
     const std::uint8_t flags = in.byte();
-    // 0-6 small, 7 medium, 8 (7 again in the next byte's low bits) large.
-    const int sizeClass = (flags & 7) == 7 && (in.byte() & 7) == 7 ? 8 : flags & 7;
+    int sizeClass = 0;  // a larger class where the low bits of this byte, then of the next ones, are all 7
+    for (std::uint8_t bits = flags; sizeClass < 3 && (bits & 7) == 7; bits = in.byte()) ++sizeClass;
     const int width = side(in, sizeClass);
-    const int height = 1 + (side(in, sizeClass) - 1) % std::max(1, maxArea(sizeClass) / width);
+    const int height = 1 + (side(in, sizeClass) - 1) % std::max(1, kMaxArea[sizeClass] / width);
     const int channels = flags & 8 ? 4 : 3;
     const bool bottomUp = flags & 16, dropAlpha = channels == 4 && (flags & 32);
     Image image(width, height, channels);
