@@ -25,6 +25,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache   # ccache: build/mutants reuses the release objects
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
+  libyaml-cpp-dev                                       # docs/openapi.yaml, served as GET /openapi.json
   libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev                                       # the glTF loader (its header only; OBJ has our own parser)
   libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)
@@ -79,6 +80,13 @@ if ((browser)); then
   if [ "$installed" != "$pw_version" ]; then
     echo "setup: installing playwright-core $pw_version for the browser tests (npm ci${installed:+, replacing $installed})"
     (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+  # @redocly/cli for the contract's lint (tests/contract), pinned like playwright-core.
+  redocly_version="$(node -p 'require("./tests/contract/package-lock.json").packages["node_modules/@redocly/cli"].version')"
+  installed="$(node -p 'require("./tests/contract/node_modules/@redocly/cli/package.json").version' 2>/dev/null || true)"
+  if [ "$installed" != "$redocly_version" ]; then
+    echo "setup: installing @redocly/cli $redocly_version for the contract's lint (npm ci${installed:+, replacing $installed})"
+    (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
   fi
 fi
 

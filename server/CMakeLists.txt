@@ -1,6 +1,7 @@
 # server: HTTP routes, request schema, render pool, metrics, CLI; `glserve` is a thin main over it.
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h" glserve::web
   web/index.html web/app.js web/style.css)
+glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_docs.h" glserve::docs docs/openapi.yaml)
 
 # Every source of the rooms that decide a frame's bytes, by a glob on purpose:
 # a file left out of a hand-kept list would let its change keep an old ETag.
@@ -30,6 +31,7 @@ add_library(server
   log.cpp
   metrics.cpp
   model_catalog.cpp
+  openapi_document.cpp
   render_command.cpp
   render_pool.cpp
   render_request.cpp
@@ -38,13 +40,14 @@ add_library(server
   scene_setup.cpp
   serve_command.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_web.h"
+  "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_docs.h"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/render_version.h")
 target_include_directories(server
   PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(server
   PUBLIC renderer codec model nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::HTTPLIB)
+  PRIVATE PkgConfig::HTTPLIB PkgConfig::YAMLCPP)
 
 add_executable(glserve main.cpp)
 target_link_libraries(glserve PRIVATE server)

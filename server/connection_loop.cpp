@@ -462,13 +462,16 @@ struct ConnectionLoop::Impl {
     }
 
     void onEvent(const epoll_event& e) {
-        if (e.data.u64 == kWakeId) return collectAnswers();
-        if (e.data.u64 == kListenId) return acceptAll();
-        const auto it = connections.find(e.data.u64);
+        // Copies: epoll_event is packed, so its members may not be bound to references.
+        const std::uint64_t id = e.data.u64;
+        const std::uint32_t events = e.events;
+        if (id == kWakeId) return collectAnswers();
+        if (id == kListenId) return acceptAll();
+        const auto it = connections.find(id);
         if (it == connections.end()) return;
         Connection& c = *it->second;
-        if (c.phase == Phase::Writing && (e.events & (EPOLLOUT | EPOLLERR | EPOLLHUP))) return writeSome(e.data.u64, c);
-        if (e.events & (EPOLLIN | EPOLLRDHUP | EPOLLERR | EPOLLHUP)) onReadable(e.data.u64, c);
+        if (c.phase == Phase::Writing && (events & (EPOLLOUT | EPOLLERR | EPOLLHUP))) return writeSome(id, c);
+        if (events & (EPOLLIN | EPOLLRDHUP | EPOLLERR | EPOLLHUP)) onReadable(id, c);
     }
 
     EdgeLimits limits;

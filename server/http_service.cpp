@@ -17,6 +17,7 @@
 #include "frame_etag.h"
 #include "httplib_bridge.h"
 #include "log.h"
+#include "openapi_document.h"
 #include "render_version.h"
 
 namespace glserve {
@@ -58,7 +59,7 @@ void sendInternalError(httplib::Response& response, const std::string& requestId
 // The route label for metrics: the known paths, and one bucket for the rest,
 // so that a scan of random URLs cannot grow the metrics without bound.
 std::string routeLabel(const std::string& path) {
-    for (const char* known : {"/", "/render", "/models", "/healthz", "/metrics", "/app.js", "/style.css"})
+    for (const char* known : {"/", "/render", "/models", "/healthz", "/metrics", "/openapi.json", "/app.js", "/style.css"})
         if (path == known) return path;
     return "other";
 }
@@ -158,6 +159,7 @@ HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, const Mo
       encodeGate_(options.heavyEncodes, options.heavyEncodeMs),
       requestIdPrefix_(std::random_device{}()),
       server_(std::make_unique<RouterServer>()) {
+    openApiJson();  // converted once, now: a broken embedded contract fails the start, not a request
     EdgeLimits limits;
     limits.maxConnections = static_cast<std::size_t>(options_.maxConnections);
     limits.idleTimeout = std::chrono::seconds(options_.keepAliveSeconds);
@@ -194,8 +196,8 @@ int HttpService::bind() {
     const EdgeLimits& limits = edge_->limits();
     logInfo("edge: at most " + std::to_string(limits.maxConnections) + " connections, " + std::to_string(limits.handlerThreads) +
             " handler threads; head within " + std::to_string(limits.headTimeout.count()) + " ms, body within " +
-            std::to_string(limits.bodyTimeout.count()) + " ms plus its length at " + std::to_string(limits.minBytesPerSecond / 1024) +
-            " KiB/s, idle " + std::to_string(limits.idleTimeout.count() / 1000) + " s");
+            std::to_string(limits.bodyTimeout.count()) + " ms, then at least " + std::to_string(limits.minBytesPerSecond / 1024) +
+            " KiB/s (answers too), idle " + std::to_string(limits.idleTimeout.count() / 1000) + " s");
     return port;
 }
 
@@ -260,6 +262,10 @@ void HttpService::installRoutes() {
     s.Get("/app.js", page(web::app_js, "text/javascript; charset=utf-8"));
     s.Get("/style.css", page(web::style_css, "text/css; charset=utf-8"));
     s.Get("/healthz", [this](const httplib::Request&, httplib::Response& response) { handleHealth(response); });
+    s.Get("/openapi.json", [](const httplib::Request&, httplib::Response& response) {
+        response.set_content(openApiJson(), "application/json");
+        response.set_header("Cache-Control", "no-cache");
+    });
     s.Get("/models", [this](const httplib::Request&, httplib::Response& response) {
         response.set_content(catalog_.toJson(mesh_), "application/json");
     });
@@ -278,7 +284,7 @@ void HttpService::installRoutes() {
             sendError(response, 405, request.method + " is not allowed on " + request.path + " (allowed: " + allow + ")");
         };
     };
-    for (const char* path : {"/", "/app.js", "/style.css", "/models", "/healthz", "/metrics"}) {
+    for (const char* path : {"/", "/app.js", "/style.css", "/models", "/healthz", "/metrics", "/openapi.json"}) {
         s.Post(path, notAllowed("GET"));
         s.Put(path, notAllowed("GET"));
         s.Delete(path, notAllowed("GET"));
@@ -290,7 +296,7 @@ void HttpService::installRoutes() {
 
     s.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
         if (!response.body.empty()) return;  // a handler already explained itself
-        if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /models, /healthz, /metrics)");
+        if (response.status == 404) sendError(response, 404, "no route " + request.path + " (try /, /render, /models, /healthz, /metrics, /openapi.json)");
         else if (response.status == 413) sendError(response, 413, "request body over the " + std::to_string(kMaxRenderBodyBytes / 1024) + " KiB limit");
         else sendError(response, response.status, "request refused (" + std::to_string(response.status) + ")");
     });

@@ -123,6 +123,7 @@ set_tests_properties(cli.model_limit PROPERTIES PASS_REGULAR_EXPRESSION "over th
 glserve_test(http_tests
   integration/antialiasing_http_test.cpp
   integration/caching_http_test.cpp
+  integration/contract_http_test.cpp
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp
@@ -145,6 +146,13 @@ if(GLSERVE_BROWSER_TESTS)
            COMMAND "${NODE_EXECUTABLE}" viewer.test.mjs "$<TARGET_FILE:glserve>" "${GLSERVE_TEST_OUTPUT_DIR}"
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/browser")
   set_tests_properties(browser.viewer PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
+  # The contract: docs/openapi.yaml must pass @redocly/cli's lint (tests/contract, pinned) with no error or warning.
+  add_test(NAME contract.openapi_lint
+           COMMAND "${NODE_EXECUTABLE}" node_modules/@redocly/cli/bin/cli.js lint --config redocly.yaml
+                   "${PROJECT_SOURCE_DIR}/docs/openapi.yaml"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/contract")
+  set_tests_properties(contract.openapi_lint PROPERTIES TIMEOUT 120 ENVIRONMENT "REDOCLY_TELEMETRY=off;REDOCLY_SUPPRESS_UPDATE_NOTICE=true"
+                       PASS_REGULAR_EXPRESSION "Your API description is valid" FAIL_REGULAR_EXPRESSION "[0-9]+ warnings?|error")
 endif()
 
 # The ETag's render version follows every source that decides a frame's bytes.
