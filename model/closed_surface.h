@@ -22,7 +22,8 @@ bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::
 // bounding box's centre, so that a model far from the origin loses nothing.
 double signedVolume(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices);
 
-// Closed, consistently wound and wound outward: seen from outside (the eye
+// Closed, consistently wound and every connected part wound outward (a
+// positive signed volume of its own): seen from outside (the eye
 // never enters a model) no back face can show, so culling them changes no
 // pixel whatever the material says. A closed surface wound inward shows its
 // back faces from outside and must be drawn two-sided.

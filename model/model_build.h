@@ -21,11 +21,13 @@ void finishModel(Model& model, const ModelLimits& limits);
 // The GPU bytes of an image's float mip chain (16 bytes a texel, every level).
 std::uint64_t textureGpuBytes(int width, int height);
 
-// What a file may make its loader allocate. Every size that the file's
-// content decides (vertices and indices once instanced, a texture's pixels,
-// an OBJ's coordinate lists) is charged here from counts, before the
-// allocation it stands for, so that a refusal costs no more memory than the
-// limit (limits.maxGpuBytes, the memory the model may need).
+// What a file may make its loader allocate. The sizes the file's content
+// decides that a model keeps (vertices and indices once instanced, a
+// texture's pixels) are charged here from counts, before the allocation they
+// stand for, so that a refusal costs no more memory than the limit
+// (limits.maxGpuBytes, the memory the model may need). Working lists a
+// loader drops when it is done (an OBJ's v/vt/vn lists, one face's corners)
+// are bounded by caps of their own instead.
 class LoadBudget {
 public:
     explicit LoadBudget(std::uint64_t limit) : limit_(limit) {}

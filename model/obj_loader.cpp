@@ -20,6 +20,12 @@ namespace {
 
 // ---------------------------------------------------------------- [SECTION] tokens and numbers
 
+// The most words one logical line may hold: a face of 2^20 corners, and its "f". A face's
+// working lists (words, corners, vertices: about 44 bytes a corner) are not charged to the
+// load budget, so this bounds them: a 256 MB file of one "f 1 1 1 ..." line would otherwise
+// take some 5 GB.
+constexpr std::size_t kMaxWordsPerLine = (std::size_t{1} << 20) + 1;
+
 // One logical line: a trailing backslash joins the next physical line, '#' starts a comment.
 class LineReader {
 public:
@@ -28,6 +34,7 @@ public:
     // The next line's tokens; false at the end. line() is the first physical line's number.
     bool next(std::vector<std::string_view>& tokens) {
         tokens.clear();
+        overflowed_ = false;
         if (pos_ >= text_.size()) return false;
         line_ = physical_ + 1;
         for (;;) {
@@ -45,11 +52,17 @@ public:
     }
 
     std::size_t line() const { return line_; }
+    // The last line had more than kMaxWordsPerLine words (those past it were dropped).
+    bool overflowed() const { return overflowed_; }
 
 private:
-    static void split(std::string_view s, std::vector<std::string_view>& out) {
+    void split(std::string_view s, std::vector<std::string_view>& out) {
         std::size_t i = 0;
         while (i < s.size()) {
+            if (out.size() >= kMaxWordsPerLine) {
+                overflowed_ = true;
+                return;
+            }
             while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\v' || s[i] == '\f')) ++i;
             const std::size_t start = i;
             while (i < s.size() && !(s[i] == ' ' || s[i] == '\t' || s[i] == '\v' || s[i] == '\f')) ++i;
@@ -59,6 +72,7 @@ private:
 
     std::string_view text_;
     std::size_t pos_ = 0, physical_ = 0, line_ = 0;
+    bool overflowed_ = false;
 };
 
 class Source {
@@ -140,6 +154,8 @@ void parseMtl(std::string_view text, const Source& src, std::map<std::string, Mt
     std::vector<std::string_view> t;
     MtlMaterial* current = nullptr;
     while (lines.next(t)) {
+        if (lines.overflowed())
+            throw src.error(lines.line(), "more than " + std::to_string(kMaxWordsPerLine) + " words on one line");
         if (t.empty()) continue;
         const std::size_t line = lines.line();
         const std::string_view key = t[0];
@@ -216,6 +232,8 @@ public:
         LineReader lines(text);
         std::vector<std::string_view> t;
         while (lines.next(t)) {
+            if (lines.overflowed())
+                throw src_.error(lines.line(), "more than " + std::to_string(kMaxWordsPerLine) + " words on one line (a face of more corners than that is refused)");
             if (!t.empty()) statement(t, lines.line());
         }
         return finish();

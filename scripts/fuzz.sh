@@ -39,6 +39,7 @@ finish() {
   pids=() logs=()
 }
 start fuzz_request tests/fuzz/corpus/request tests/fuzz/corpus/query
+start fuzz_wire tests/fuzz/corpus/wire
 start fuzz_mesh tests/fuzz/corpus/mesh
 start fuzz_png tests/fuzz/corpus/png
 start fuzz_fast_png tests/fuzz/corpus/fast_png
@@ -62,7 +63,7 @@ GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" start fuzz_gltf tests/fu
 start fuzz_obj tests/fuzz/corpus/obj "$seeds/obj"
 finish
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
+for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/asan/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done

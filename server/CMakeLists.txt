@@ -11,12 +11,17 @@ file(GLOB_RECURSE frame_sources CONFIGURE_DEPENDS
   "${PROJECT_SOURCE_DIR}/renderer/*.cpp" "${PROJECT_SOURCE_DIR}/renderer/*.h"
   "${PROJECT_SOURCE_DIR}/codec/*.cpp" "${PROJECT_SOURCE_DIR}/codec/*.h")
 list(SORT frame_sources)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
 glserve_render_version("${CMAKE_CURRENT_BINARY_DIR}/generated/render_version.h"
-  ${frame_sources} ${GLSERVE_SHADER_FILES} "${PROJECT_SOURCE_DIR}/assets/house.json"
+  # What else decides the bytes: the compiler and its flags, and the libraries
+  # that encode or simplify (Mesa's version is in the ETag at run time, GL_VERSION).
+  BUILD "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}} libpng ${LIBPNG_VERSION} libdeflate ${LIBDEFLATE_VERSION} turbojpeg ${TURBOJPEG_VERSION} meshoptimizer ${meshoptimizer_VERSION}"
+  FILES ${frame_sources} ${GLSERVE_SHADER_FILES} "${PROJECT_SOURCE_DIR}/assets/house.json"
   # The request's road to a FrameSpec and its encoding.
   "${CMAKE_CURRENT_SOURCE_DIR}/render_request.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/render_request.h"
-  "${CMAKE_CURRENT_SOURCE_DIR}/api_json.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/frame_encoding.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/scene_setup.cpp")
+  "${CMAKE_CURRENT_SOURCE_DIR}/api_json.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/api_json.h"
+  "${CMAKE_CURRENT_SOURCE_DIR}/frame_encoding.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/frame_encoding.h"
+  "${CMAKE_CURRENT_SOURCE_DIR}/scene_setup.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/scene_setup.h")
 
 add_library(server
   access_control.cpp

@@ -180,11 +180,12 @@ struct ConnectionLoop::Impl {
     Impl(const EdgeLimits& limits, EdgeHandler handler, EdgeEvents events)
         : limits(limits), events(std::move(events)), epollFd(::epoll_create1(EPOLL_CLOEXEC)),
           wakeFd(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-          handlers(limits.handlerThreads, std::move(handler), wakeFd) {
+          handlers(std::make_unique<HandlerThreads>(limits.handlerThreads, std::move(handler), wakeFd)) {
         if (epollFd < 0 || wakeFd < 0) throw std::runtime_error(std::string("edge: cannot create epoll or eventfd: ") + std::strerror(errno));
         watch(wakeFd, kWakeId, EPOLLIN, EPOLL_CTL_ADD);
     }
     ~Impl() {
+        handlers.reset();  // its threads are joined before the descriptors they write to are closed
         for (auto& [id, c] : connections) ::close(c->fd);
         if (listenFd >= 0) ::close(listenFd);
         ::close(wakeFd);
@@ -218,8 +219,12 @@ struct ConnectionLoop::Impl {
             const int fd = ::accept4(listenFd, reinterpret_cast<sockaddr*>(&peer), &length, SOCK_NONBLOCK | SOCK_CLOEXEC);
             if (fd < 0) {
                 if (errno == EINTR || errno == ECONNABORTED) continue;
-                if (errno != EAGAIN && errno != EWOULDBLOCK) logWarning(std::string("edge: accept: ") + std::strerror(errno));
-                return;
+                if (errno == EAGAIN || errno == EWOULDBLOCK) return;
+                // Out of descriptors or memory: the listening socket stays readable, so
+                // retrying at once would spin. Wait a moment with the backlog holding them.
+                logWarning(std::string("edge: accept: ") + std::strerror(errno) + "; retrying in 100 ms");
+                acceptResumeAt = Clock::now() + std::chrono::milliseconds(100);
+                return pauseAccepting(true);
             }
             const int one = 1;
             ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // else each keep-alive answer stalls ~40 ms
@@ -267,16 +272,18 @@ struct ConnectionLoop::Impl {
     void parse(std::uint64_t id, Connection& c) {
         const auto now = Clock::now();
         std::string_view pending(c.in);
-        if (c.phase == Phase::Idle && !pending.empty()) {
-            c.phase = Phase::Head;
-            c.head = RequestHeadParser();
-            c.deadline = now + limits.headTimeout;
-        }
-        if (c.phase == Phase::Head) {
+        if (c.phase == Phase::Idle || c.phase == Phase::Head) {
             const auto state = c.head.feed(pending);
+            // Empty lines between requests (RFC 9112 2.2) leave the connection idle: a head's
+            // deadline runs from its first byte, not from a CRLF after the last body.
+            if (c.phase == Phase::Idle && c.head.started()) {
+                c.phase = Phase::Head;
+                c.deadline = now + limits.headTimeout;
+            }
             if (state == RequestHeadParser::State::Refused) return refuse(id, c, c.head.refusal());
             if (state == RequestHeadParser::State::Complete) {
                 c.parsedHead = c.head.takeHead();
+                c.head = RequestHeadParser();  // for the next request of the connection
                 const auto framing = bodyFramingOf(c.parsedHead, limits.maxBody);
                 if (const auto* refusal = std::get_if<WireRefusal>(&framing)) return refuse(id, c, *refusal);
                 const BodyFraming f = std::get<BodyFraming>(framing);
@@ -286,8 +293,11 @@ struct ConnectionLoop::Impl {
                 c.progress = 0;
                 c.deadline = now + limits.bodyTimeout;
                 // The client waits for this before it sends the body (curl does past 1 KiB).
-                if (expectsContinue(c.parsedHead) && c.body->state() == RequestBodyReader::State::NeedMore && pending.empty())
-                    sendInterim(c, "HTTP/1.1 100 Continue\r\n\r\n");
+                // Never to HTTP/1.0, which reads any answer as the final one (RFC 9110 15.2).
+                if (c.parsedHead.version == "HTTP/1.1" && expectsContinue(c.parsedHead) &&
+                    c.body->state() == RequestBodyReader::State::NeedMore && pending.empty() &&
+                    !sendInterim(c, "HTTP/1.1 100 Continue\r\n\r\n"))
+                    return close(id, EdgeClose::ClientGone);
             }
         }
         if (c.phase == Phase::Body) {
@@ -304,9 +314,11 @@ struct ConnectionLoop::Impl {
         c.in.erase(0, c.in.size() - pending.size());
     }
 
-    void sendInterim(Connection& c, std::string_view bytes) {
-        // A fresh connection's send buffer takes 25 bytes at once; if not, the body simply waits for its deadline.
-        [[maybe_unused]] const auto n = ::send(c.fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    // One non-blocking send: false when only part of it went out (the stream would be broken).
+    // Nothing sent is fine: the client sends its body after its own wait (curl: 1 s).
+    bool sendInterim(Connection& c, std::string_view bytes) {
+        const ssize_t n = ::send(c.fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        return n <= 0 ? n == 0 || errno == EAGAIN || errno == EWOULDBLOCK : static_cast<std::size_t>(n) == bytes.size();
     }
 
     void dispatch(std::uint64_t id, Connection& c) {
@@ -321,7 +333,7 @@ struct ConnectionLoop::Impl {
         request.peerPort = c.peerPort;
         request.localIp = c.localIp;
         request.localPort = c.localPort;
-        handlers.submit(id, std::move(request));
+        handlers->submit(id, std::move(request));
     }
 
     void refuse(std::uint64_t id, Connection& c, WireRefusal refusal) {  // a copy: it may live in what is reset here
@@ -356,7 +368,7 @@ struct ConnectionLoop::Impl {
         }
         std::string().swap(c.out);
         ++c.served;
-        if (c.closeAfterWrite) return startDraining(id, c);
+        if (c.closeAfterWrite || stopping) return startDraining(id, c);
         c.phase = Phase::Idle;
         c.deadline = Clock::now() + limits.idleTimeout;
         setInterest(id, c, EPOLLIN | EPOLLRDHUP);
@@ -387,7 +399,7 @@ struct ConnectionLoop::Impl {
     void collectAnswers() {
         std::uint64_t count;
         [[maybe_unused]] const auto ignored = ::read(wakeFd, &count, sizeof count);
-        for (auto& done : handlers.takeDone()) {
+        for (auto& done : handlers->takeDone()) {
             const auto it = connections.find(done.connection);
             if (it == connections.end()) continue;
             startWriting(done.connection, *it->second, std::move(done.answer.bytes), done.answer.close);
@@ -398,6 +410,14 @@ struct ConnectionLoop::Impl {
     int expire() {
         const auto now = Clock::now();
         Clock::time_point next = now + std::chrono::seconds(1);
+        if (acceptPaused && acceptResumeAt != Clock::time_point{} && !stopping) {
+            if (now >= acceptResumeAt) {
+                acceptResumeAt = {};
+                if (connections.size() < limits.maxConnections) pauseAccepting(false);
+            } else {
+                next = std::min(next, acceptResumeAt);
+            }
+        }
         std::vector<std::pair<std::uint64_t, Phase>> late;
         for (const auto& [id, c] : connections) {
             if (c->phase == Phase::Handling) continue;  // bounded by the render deadline, not the client
@@ -407,7 +427,12 @@ struct ConnectionLoop::Impl {
         for (const auto& [id, phase] : late) {
             Connection& c = *connections.at(id);
             switch (phase) {
-                case Phase::Idle: close(id, EdgeClose::IdleTimeout); break;
+                case Phase::Idle:
+                    // Half-closed and drained, not reset: a request sent at this very moment
+                    // must not turn the answers before it into a connection reset.
+                    if (events.closed) events.closed(EdgeClose::IdleTimeout);
+                    startDraining(id, c);
+                    break;
                 case Phase::Head:
                 case Phase::Body: {
                     const bool head = phase == Phase::Head;
@@ -441,8 +466,11 @@ struct ConnectionLoop::Impl {
         if (!stopping) pauseAccepting(false);
     }
 
-    // On stop: no new connections (those already in the backlog are taken
-    // first), idle ones closed; the rest finish their request.
+    // On stop: no new connections; those already in the backlog are taken
+    // first. A connection that has sent nothing gets a moment for its
+    // request (it may be on the wire: it connected before the stop), one
+    // idle between requests is closed by a half-close and drain, never reset;
+    // the rest finish the request they are in.
     void beginStopping() {
         stopping = true;
         if (listenFd >= 0) {
@@ -455,10 +483,19 @@ struct ConnectionLoop::Impl {
             ::close(listenFd);
             listenFd = -1;
         }
+        const auto grace = Clock::now() + std::min<std::chrono::milliseconds>(limits.idleTimeout, std::chrono::milliseconds(1000));
         std::vector<std::uint64_t> idle;
         for (const auto& [id, c] : connections)
-            if (c->phase == Phase::Idle && c->in.empty()) idle.push_back(id);
-        for (const auto id : idle) close(id, std::nullopt);
+            if (c->phase == Phase::Idle) idle.push_back(id);
+        for (const auto id : idle) {
+            // What is already in the kernel is a request like any other: read it first.
+            if (const auto it = connections.find(id); it != connections.end()) onReadable(id, *it->second);
+            const auto it = connections.find(id);
+            if (it == connections.end() || it->second->phase != Phase::Idle || it->second->head.started()) continue;
+            Connection& c = *it->second;
+            if (c.served == 0) c.deadline = std::min(c.deadline, grace);
+            else startDraining(id, c);
+        }
     }
 
     void onEvent(const epoll_event& e) {
@@ -483,7 +520,8 @@ struct ConnectionLoop::Impl {
     std::atomic<bool> stopRequested{false};
     std::uint64_t nextId = 2;
     std::unordered_map<std::uint64_t, std::unique_ptr<Connection>> connections;
-    HandlerThreads handlers;  // last: its threads stop before the rest goes
+    std::unique_ptr<HandlerThreads> handlers;  // reset first in ~Impl: its threads stop before the rest goes
+    Clock::time_point acceptResumeAt{};          // after accept failed for want of descriptors or memory
 };
 
 ConnectionLoop::ConnectionLoop(EdgeLimits limits, EdgeHandler handler, EdgeEvents events) : limits_(limits) {

@@ -193,6 +193,7 @@ RequestHeadParser::State RequestHeadParser::acceptField(std::string_view line) {
     const std::size_t colon = line.find(':');
     if (colon == std::string_view::npos) return refuse(400, "a header line without a colon: " + quotedForError(line));
     const std::string_view name = line.substr(0, colon);
+    if (name.empty()) return refuse(400, "a header line without a name before its colon");
     if (name.back() == ' ' || name.back() == '\t')
         return refuse(400, "whitespace between a header name and its colon (RFC 9112 5.1): " + quotedForError(name));
     if (!isToken(name)) return refuse(400, "the header name " + quotedForError(name) + " is not a token");

@@ -71,6 +71,7 @@ glserve_test(unit_tests
   unit/phong_model_test.cpp
   unit/png_codec_test.cpp
   unit/reference_renderer_test.cpp
+  unit/request_reader_test.cpp
   unit/texture_sampler_test.cpp)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the reference checksums
 target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann_json)

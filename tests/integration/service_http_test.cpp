@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/png_codec.h"
+#include "raw_client.h"
 #include "server_process.h"
 
 namespace glserve {
@@ -170,6 +171,43 @@ TEST(HttpShutdown, ASigtermDuringStartUpExitsCleanly) {
     // Three times: the signal lands at a different moment of start-up each time.
     for (int i = 0; i < 3; ++i)
         expectAnEarlySigtermExitsCleanly(std::string(GLSERVE_TEST_OUTPUT_DIR) + "/early-sigterm-" + std::to_string(i) + ".log");
+}
+
+TEST(HttpShutdown, RequestsSentJustBeforeASigtermAreAnsweredNotReset) {
+    ServerProcess server;
+    // Connections idle after an answer: closed at the stop, by a clean half-close.
+    std::vector<int> idle;
+    for (int i = 0; i < 4; ++i) {
+        const int fd = testing::connectLoopback(server.port());
+        const std::string request = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+        ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+        char buffer[4096];
+        ASSERT_GT(::recv(fd, buffer, sizeof buffer, 0), 0);
+        idle.push_back(fd);
+    }
+    // Requests on the wire as the signal comes: some read, some still in the kernel or the backlog.
+    std::vector<int> sent;
+    for (int i = 0; i < 24; ++i) {
+        const int fd = testing::connectLoopback(server.port());
+        ASSERT_GE(fd, 0);
+        const std::string request = "GET /render?width=16&height=16&view.yaw=" + std::to_string(i) + " HTTP/1.1\r\nHost: x\r\n\r\n";
+        ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+        sent.push_back(fd);
+    }
+    auto stopping = std::async(std::launch::async, [&] { return server.terminate(); });
+    for (std::size_t i = 0; i < sent.size(); ++i) {
+        const auto reply = testing::readUntilClosed(sent[i], std::chrono::milliseconds(5000));
+        ::close(sent[i]);
+        EXPECT_EQ(testing::statusOf(reply.bytes), 200) << "request " << i << " sent before the stop was lost: " << reply.bytes.substr(0, 120);
+        EXPECT_TRUE(reply.closed) << "request " << i << ": the connection was left open after the stop";
+    }
+    for (int fd : idle) {
+        const auto reply = testing::readUntilClosed(fd, std::chrono::milliseconds(5000));
+        ::close(fd);
+        EXPECT_TRUE(reply.closed) << "an idle connection was left open after the stop";
+        EXPECT_TRUE(reply.bytes.empty()) << reply.bytes.substr(0, 120);
+    }
+    EXPECT_EQ(stopping.get(), 0) << server.log();
 }
 
 }  // namespace

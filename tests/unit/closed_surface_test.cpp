@@ -64,5 +64,24 @@ TEST(ClosedSurface, TheSignedVolumeSaysWhichWayTheFacesPoint) {
     EXPECT_TRUE(isClosedOutward(sphere.positions, sphere.indices));
 }
 
+TEST(ClosedSurface, EachPartMustBeWoundOutward) {
+    // A large cube wound outward and a small one apart from it wound inward: the sum is positive,
+    // but the small one's back faces show from outside.
+    Primitive both = cube({0, 0, 0});
+    for (auto& p : both.positions) p *= 3.0f;
+    const Primitive small = reversed(cube({10, 0, 0}));
+    const auto base = static_cast<std::uint32_t>(both.positions.size());
+    both.positions.insert(both.positions.end(), small.positions.begin(), small.positions.end());
+    for (std::uint32_t i : small.indices) both.indices.push_back(base + i);
+    ASSERT_TRUE(isClosedSurface(both.positions, both.indices));
+    ASSERT_GT(signedVolume(both.positions, both.indices), 0.0);
+    EXPECT_FALSE(isClosedOutward(both.positions, both.indices));
+    Primitive twoOut = cube({0, 0, 0});
+    const Primitive other = cube({10, 0, 0});
+    for (std::uint32_t i : other.indices) twoOut.indices.push_back(8 + i);
+    twoOut.positions.insert(twoOut.positions.end(), other.positions.begin(), other.positions.end());
+    EXPECT_TRUE(isClosedOutward(twoOut.positions, twoOut.indices));
+}
+
 }  // namespace
 }  // namespace glserve

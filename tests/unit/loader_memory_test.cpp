@@ -221,6 +221,18 @@ TEST(LoaderMemory, AnObjOfTenMillionFacesIsRefusedAtTheBudget) {
     EXPECT_NE(r.message.find("faces.obj: line "), std::string::npos) << r.message;
 }
 
+TEST(LoaderMemory, AFaceOfMillionsOfCornersIsRefusedByItsWords) {
+    // One "f 1 1 1 ..." line of 16 million corners (32 MB): every triangle degenerate, so no
+    // triangle limit trips; its words, corners and vertices would take some 700 MB.
+    TempDir dir;
+    std::string obj = "v 0 0 0\nf";
+    obj.reserve(40'000'000);
+    for (int i = 0; i < 16'000'000; ++i) obj += " 1";
+    obj += "\n";
+    const Refusal r = refuseInChild(dir.write("face.obj", obj), limited(16ull << 20));
+    expectRefusedWithin(r, "more than 1048577 words on one line", (16ull << 20) + obj.size());
+}
+
 TEST(LoaderMemory, TheFilesAModelNamesAreBoundedTogether) {
     // A thousand buffers naming one 1 MB file would read it a thousand times.
     TempDir dir;
