@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "codec/png_codec.h"
+#include "raw_client.h"
 #include "server_process.h"
 
 namespace glserve {
@@ -32,34 +33,6 @@ const std::string kNormal = R"({"width": 96, "height": 96, "view": {"yaw": 21, "
 std::string describe(const httplib::Result& res) {
     if (!res) return "no response: " + httplib::to_string(res.error());
     return std::to_string(res->status) + " " + res->body.substr(0, 200);
-}
-
-int connectTo(int port) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd);
-        return -1;
-    }
-    return fd;
-}
-
-// Sends raw bytes and reads until the server closes or `timeout` passes; returns what came back.
-std::string rawExchange(int port, const std::string& bytes, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
-    const int fd = connectTo(port);
-    if (fd < 0) return "";
-    timeval tv{static_cast<time_t>(timeout.count() / 1000), static_cast<suseconds_t>((timeout.count() % 1000) * 1000)};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
-    std::string reply;
-    char buffer[4096];
-    ssize_t n;
-    while ((n = ::recv(fd, buffer, sizeof buffer, 0)) > 0) reply.append(buffer, std::size_t(n));
-    ::close(fd);
-    return reply;
 }
 
 class HostileTest : public ::testing::Test {
@@ -91,7 +64,7 @@ protected:
 
 TEST_F(HostileTest, AClientSendingAByteASecondIsDisconnected) {
     auto slow = std::async(std::launch::async, [] {
-        const int fd = connectTo(server_->port());
+        const int fd = testing::connectLoopback(server_->port());
         const std::string request = "POST /render HTTP/1.1\r\nHost: x\r\n";
         const auto start = Clock::now();
         bool closed = false;
@@ -118,7 +91,9 @@ TEST_F(HostileTest, AClientSendingAByteASecondIsDisconnected) {
 
 TEST_F(HostileTest, HeadersOverTheLimitAreRefused) {
     auto big = std::async(std::launch::async, [] {
-        return rawExchange(server_->port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(100 * 1024, 'a') + "\r\n\r\n");
+        return testing::exchange(server_->port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(100 * 1024, 'a') + "\r\n\r\n",
+                                 std::chrono::milliseconds(5000))
+            .bytes;
     });
     expectNormalServed();
     const std::string reply = big.get();
@@ -179,7 +154,8 @@ TEST_F(HostileTest, InvalidUtf8Is400) {
 TEST_F(HostileTest, DotDotAndEncodedPathsNeverReachAFile) {
     for (const char* path : {"/../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/..%2f..%2fetc%2fpasswd", "/app.js/../../etc/passwd",
                              "/%00", "//etc/passwd", "/render/../../etc/passwd"}) {
-        const std::string reply = rawExchange(server_->port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+        const std::string reply =
+            testing::exchange(server_->port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").bytes;
         EXPECT_TRUE(reply.rfind("HTTP/1.1 4", 0) == 0) << path << ": " << reply.substr(0, 80);
         EXPECT_EQ(reply.find("root:"), std::string::npos) << path;
     }
@@ -190,7 +166,7 @@ TEST_F(HostileTest, AConnectionFloodIsCappedNotFatal) {
     // 400 silent connections against 128 threads and 64 waiting places.
     std::vector<int> flood;
     for (int i = 0; i < 400; ++i) {
-        const int fd = connectTo(server_->port());
+        const int fd = testing::connectLoopback(server_->port());
         if (fd >= 0) flood.push_back(fd);
     }
     // The flood's connections are dropped once they have sent nothing for the
