@@ -17,7 +17,7 @@ copy=$build/shaders-under-test
 start=$SECONDS
 
 # Each mutant: a name, the shader file, the exact text and its replacement
-# (\n for newlines). One guard each, as DESIGN.md's Numerics asks for them.
+# (\n for newlines). One guard each: no normalize of a zero vector, no pow(0, 0), specular only where N.L > 0, a final clamp.
 names=() files=() patterns=() replacements=()
 mutant() { names+=("$1"); files+=("$2"); patterns+=("$3"); replacements+=("$4"); }
 mutant "zero-vector fallback of safeNormalize" lighting.glsl \

@@ -18,7 +18,7 @@ struct RequestPolicy {
     PngOptions png;                       // png.level / png.filter when the request gives none
 };
 
-// Parses a JSON body (DESIGN.md, "The HTTP contract"). Every field optional,
+// Parses a JSON body (docs/api.md). Every field optional,
 // unknown fields rejected. Throws RequestError naming the field.
 RenderRequest parseRenderRequest(std::string_view body, const RequestPolicy& policy);
 RenderRequest renderRequestFromJson(const nlohmann::json& body, const RequestPolicy& policy);

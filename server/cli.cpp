@@ -161,9 +161,9 @@ std::string usageText() {
     return R"(glserve: renders the paper's Phong-shaded, textured house in headless OpenGL ES and serves PNG frames.
 
 Usage:
-  glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /healthz, /metrics)
+  glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /models, /healthz, /metrics, /openapi.json)
   glserve render --request FILE|- --out FILE.png|FILE.jpg [--model FILE] [flags]
-                                              render one frame from a JSON request (DESIGN.md schema);
+                                              render one frame from a JSON request (docs/api.md);
                                               --model: of a .gltf, .glb or .obj file instead of the house
   glserve texture brick|wood|none --out FILE.png
                                               write a built-in texture (row 0 of the file is t = 1)

@@ -1,4 +1,4 @@
-// The HTTP routes of DESIGN.md on cpp-httplib: /render, the page, /models, /healthz, /metrics.
+// The HTTP routes (docs/api.md) on cpp-httplib's router: /render, the page, /models, /healthz, /metrics, /openapi.json.
 #pragma once
 
 #include <atomic>

@@ -4,7 +4,7 @@
 // of its lighting, so a mistake in any of those is made twice and never seen. Here the expected side
 // has its own everything: the house's six faces written out below from the paper's description
 // (checked against assets/house.json), its own double-precision model-view and projection from
-// DESIGN.md's conventions, a ray cast through every pixel center, its own Phong with two-sided lighting.
+// The conventions of docs/architecture.md, a ray cast through every pixel center, its own Phong with two-sided lighting.
 // Nothing from model/ or reference/ is used for it. The GL frame comes through the server's public
 // path: a JSON request -> parseRenderRequest -> resultingView -> frameSpecFor -> Renderer::render.
 //
@@ -76,7 +76,7 @@ Mat3 matmul(const Mat3& a, const Mat3& b) {
 
 Vec3 apply(const Mat3& m, Vec3 v) { return {dot(m[0], v), dot(m[1], v), dot(m[2], v)}; }
 
-// DESIGN.md: rotate = Ry(yaw) * Rx(pitch) * Rz(roll), degrees, right-handed, acting on column vectors.
+// docs/architecture.md: rotate = Ry(yaw) * Rx(pitch) * Rz(roll), degrees, right-handed, acting on column vectors.
 Mat3 rotation(double yawDeg, double pitchDeg, double rollDeg) {
     const double k = 3.14159265358979323846 / 180.0;
     const double cy = std::cos(yawDeg * k), sy = std::sin(yawDeg * k);

@@ -1,4 +1,4 @@
-// The reference's Phong model against values worked out by hand from DESIGN.md's formula:
+// The reference's Phong model against values worked out by hand from the formula of docs/architecture.md:
 // color = Ia*Ka + Id*Kd*max(N.L, 0) + Is*Ks*max(R.V, 0)^n, the specular term only where N.L > 0,
 // L = normalize(light - p), V = normalize(-p), R = reflect(-L, N) = -L - 2 (N.-L) N. Unclamped here.
 #include <gtest/gtest.h>
