@@ -42,6 +42,7 @@ add_subdirectory(renderer)
 add_subdirectory(reference)
 add_subdirectory(codec)
 add_subdirectory(server)
+add_subdirectory(testing)
 
 if(GLSERVE_BUILD_TESTS)
   enable_testing()

@@ -12,13 +12,13 @@ add_executable(glserve-formats formats_bench.cpp)
 target_link_libraries(glserve-formats PRIVATE codec renderer model)
 
 add_executable(glserve-antialiasing antialiasing_bench.cpp)
-target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Threads::Threads)
+target_link_libraries(glserve-antialiasing PRIVATE renderer reference codec Threads::Threads testing)
 
 add_executable(glserve-models models_bench.cpp)
 target_link_libraries(glserve-models PRIVATE renderer codec)
 
 add_executable(glserve-lod lod_bench.cpp)
-target_link_libraries(glserve-lod PRIVATE renderer reference codec)
+target_link_libraries(glserve-lod PRIVATE renderer reference codec testing)
 
 add_executable(glserve-collision collision_bench.cpp)
-target_link_libraries(glserve-collision PRIVATE server codec)
+target_link_libraries(glserve-collision PRIVATE server codec testing)

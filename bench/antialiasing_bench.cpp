@@ -28,7 +28,7 @@
 #include "reference/frame_error.h"
 #include "codec/image_decode.h"
 #include "codec/png_codec.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
 

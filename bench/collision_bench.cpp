@@ -14,7 +14,7 @@
 #include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "model/model.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 #include "model/view_collision.h"
 #include "server/render_request.h"
 

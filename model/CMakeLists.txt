@@ -12,7 +12,6 @@ add_library(model
   feature_edges.cpp
   frame_spec.cpp
   gltf_loader.cpp
-  image_diff.cpp
   lod.cpp
   mesh.cpp
   mip_chain.cpp
@@ -20,7 +19,6 @@ add_library(model
   model_files.cpp
   normal_map.cpp
   obj_loader.cpp
-  shape_gen.cpp
   surface_bvh.cpp
   texture_gen.cpp
   tinygltf_impl.cpp

@@ -14,12 +14,14 @@ set_source_files_properties(
 set(GLSERVE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(GLSERVE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/test-output")
 
-# glserve_test(<name> <source>... [LINK <library>...]): LINK defaults to server and reference.
+# glserve_test(<name> <source>... [LINK <library>...]): LINK defaults to server and reference;
+# every suite links testing (generated shapes, frame differences) too.
 function(glserve_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LINK")
   if(NOT arg_LINK)
     set(arg_LINK server reference)
   endif()
+  list(APPEND arg_LINK testing)
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${arg_LINK} GTest::gtest GTest::gtest_main)
   # The suites' own code (assertions, fixtures) needs no -O3: what they exercise

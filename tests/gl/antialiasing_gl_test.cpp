@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "model/camera.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"

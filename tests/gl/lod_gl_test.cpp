@@ -8,8 +8,8 @@
 
 #include "codec/image_decode.h"
 #include "model/camera.h"
-#include "model/image_diff.h"
-#include "model/shape_gen.h"
+#include "testing/image_diff.h"
+#include "testing/shape_gen.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
 

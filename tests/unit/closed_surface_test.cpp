@@ -5,7 +5,7 @@
 
 #include "model/closed_surface.h"
 #include "model/model.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 
 namespace glserve {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "codec/image_decode.h"
 #include "model/model.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 #include "model/view_collision.h"
 #include "server/render_request.h"
 

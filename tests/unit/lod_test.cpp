@@ -7,7 +7,7 @@
 
 #include "model/lod.h"
 #include "model/model.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 
 namespace glserve {
 namespace {

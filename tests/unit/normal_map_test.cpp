@@ -10,7 +10,7 @@
 #include "model/lod.h"
 #include "model/model.h"
 #include "model/normal_map.h"
-#include "model/shape_gen.h"
+#include "testing/shape_gen.h"
 #include "model/surface_bvh.h"
 
 namespace glserve {

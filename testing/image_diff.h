@@ -1,7 +1,7 @@
 // The difference between two 8-bit frames of one size (a level of detail against full detail): RMSE, max, PSNR.
 #pragma once
 
-#include "image.h"
+#include "model/image.h"
 
 namespace glserve {
 

@@ -1,7 +1,7 @@
 // Generated shapes for tests and benchmarks: the subdivided icosahedron (a closed unit sphere of any size).
 #pragma once
 
-#include "model.h"
+#include "model/model.h"
 
 namespace glserve {
 
