@@ -26,8 +26,10 @@ class HttpCachingTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() { server_ = new ServerProcess(); }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     static inline ServerProcess* server_ = nullptr;
 };

@@ -27,8 +27,10 @@ protected:
         document_ = json::parse(res->body);
     }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     // The object schema at `ref` ("#/components/schemas/View"), its $refs followed.
     static const json& schema(const json& node) {

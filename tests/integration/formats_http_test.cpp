@@ -19,8 +19,10 @@ class HttpFormatsTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() { server_ = new ServerProcess(); }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     static httplib::Result post(const json& body) {
         return server_->client().Post("/render", body.dump(), "application/json");

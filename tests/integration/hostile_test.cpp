@@ -45,8 +45,10 @@ protected:
         normalPng_ = res->body;
     }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     // The normal request, made while the hostile one is under way.
     static void expectNormalServed(std::chrono::seconds within = std::chrono::seconds(2)) {

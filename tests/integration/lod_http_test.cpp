@@ -18,8 +18,10 @@ class HttpLodTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() { server_ = new ServerProcess({"--models", "/usr/share/glmark2/models/bunny.obj"}); }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     static httplib::Result post(const json& extra) {
         json body = {{"model", "bunny"}, {"width", 256}, {"height", 256}, {"msaa", 0}};

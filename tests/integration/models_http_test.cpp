@@ -39,8 +39,10 @@ protected:
         server_ = new ServerProcess({"--models", modelFolder(), "--models", "/usr/share/glmark2/models/bunny.obj"});
     }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     static httplib::Result post(const json& body) { return server_->client().Post("/render", body.dump(), "application/json"); }
     static inline ServerProcess* server_ = nullptr;

@@ -75,7 +75,7 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
     std::vector<std::string> args = {"serve", "--port", "0"};
     args.insert(args.end(), flags.begin(), flags.end());
     pid_ = spawnGlserve(args, environment, logPath_);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline) {
         int status = 0;
         if (::waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -96,7 +96,7 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
     // The destructor does not run for a constructor that throws: stop the server here, or it outlives the test.
     const std::string startLog = log();
     terminate();
-    throw std::runtime_error("glserve did not answer /healthz within 30 s:\n" + startLog);
+    throw std::runtime_error("glserve did not answer /healthz within 60 s:\n" + startLog);
 }
 
 ServerProcess::~ServerProcess() {

@@ -27,8 +27,10 @@ class WireTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() { server_ = new ServerProcess({"--read-timeout-ms", "1000"}); }
     static void TearDownTestSuite() {
+        if (!server_) return;  // the set-up failed, and said why
         EXPECT_EQ(server_->terminate(), 0) << server_->log();
         delete server_;
+        server_ = nullptr;
     }
     static int port() { return server_->port(); }
     static inline ServerProcess* server_ = nullptr;
