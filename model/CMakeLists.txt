@@ -5,6 +5,7 @@ glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve:
   assets/house.json)
 
 add_library(model
+  bounding_sphere.cpp
   camera.cpp
   closed_surface.cpp
   clusters.cpp

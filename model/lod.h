@@ -78,13 +78,6 @@ struct LodBuildStats {
 // the levels' normal maps (LodOptions::normalMaps) with the time left. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 
-// The smallest sphere about the bounding box's centre that holds every position.
-struct BoundingSphere {
-    glm::vec3 center{0.0f};
-    float radius = 0.0f;
-};
-BoundingSphere boundingSphere(std::span<const glm::vec3> positions);
-
 // What the projected error needs of the frame.
 struct LodView {
     double heightPixels = 512.0;

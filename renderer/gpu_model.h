@@ -10,6 +10,7 @@
 #include "gl_objects.h"
 #include "gpu_scene.h"
 #include "model/frame_spec.h"
+#include "model/bounding_sphere.h"
 #include "model/lod.h"
 #include "model/model.h"
 #include "shading_program.h"

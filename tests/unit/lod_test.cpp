@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "model/bounding_sphere.h"
 #include "model/lod.h"
 #include "model/model.h"
 #include "testing/shape_gen.h"
