@@ -212,12 +212,14 @@ Flags for serve:
   --cache-max-age S    GET /render answers say "Cache-Control: public, max-age=S" (default 3600; 0:
                        "no-cache", revalidate by ETag every time; with --auth-token "private"); POST
                        answers always say "no-cache"
-  --fault-every N      testing only: every Nth render fails as a lost GL context would
-  --fault-rebuild fail testing only: and rebuilding the context fails too (the worker retires)
   --png-level 0..9     zlib level for frames whose request does not say (default 1)
   --png-filter F       none|sub|up|avg|paeth|all (default none)
   --png-engine E       fast (default: our SIMD encoder for level 1 + filter none, other levels and
                        filters go to libdeflate), libdeflate (own filter pass + libdeflate) or libpng
+
+Flags for testing serve (faults injected on purpose; never in production):
+  --fault-every N      every Nth render fails as a lost GL context would
+  --fault-rebuild fail and rebuilding the context fails too (the worker retires)
 )";
 }
 
