@@ -1,5 +1,7 @@
 #include "heap_tuning.h"
 
+#include <cstdlib>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -16,6 +18,17 @@ bool keepFreedHeapMemory() {
 #else
     return false;
 #endif
+}
+
+bool heapTuningEnabled(std::string_view part) {
+    const char* setting = std::getenv("GLSERVE_HEAP_TUNING");
+    if (!setting || !*setting) return true;
+    for (std::string_view rest = setting; !rest.empty();) {
+        const std::size_t comma = rest.find(',');
+        if (rest.substr(0, comma) == part) return true;
+        rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    }
+    return false;
 }
 
 }  // namespace glserve

@@ -1,6 +1,8 @@
 // Keeps the C library from handing llvmpipe's per-draw buffers back to the kernel: a large draw's time should not depend on the heap's history.
 #pragma once
 
+#include <string_view>
+
 namespace glserve {
 
 // llvmpipe allocates and frees its vertex buffers on every draw (about 3 MB
@@ -13,5 +15,11 @@ namespace glserve {
 // Call once at the start of main(), before threads; a no-op where malloc is not glibc's.
 // Returns whether the settings took.
 bool keepFreedHeapMemory();
+
+// Whether `part` ("keep": keepFreedHeapMemory at start; "trim": the server's
+// malloc_trim every 5 s) is on: both unless GLSERVE_HEAP_TUNING lists others
+// ("keep", "trim", "keep,trim", "none"). A knob for bench/heap.sh, which
+// measures each against the others.
+bool heapTuningEnabled(std::string_view part);
 
 }  // namespace glserve

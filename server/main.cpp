@@ -13,7 +13,7 @@
 int main(int argc, char** argv) {
     using namespace glserve;
     // Before any thread: llvmpipe's per-draw buffers stay in the heap (renderer/heap_tuning.h).
-    keepFreedHeapMemory();
+    if (heapTuningEnabled("keep")) keepFreedHeapMemory();
     // libpng's warnings (a damaged chunk in a PNG we read) become log lines.
     setPngWarningSink([](std::string_view message) { logWarning(message); });
     try {

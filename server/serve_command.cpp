@@ -11,6 +11,7 @@
 #include "codec/image_decode.h"
 #include "http_service.h"
 #include "log.h"
+#include "renderer/heap_tuning.h"
 #include "model_catalog.h"
 #include "render_pool.h"
 #include "scene_setup.h"
@@ -86,9 +87,10 @@ int runServeCommand(const ServeCommand& command) {
         // leave in malloc's arenas back to the kernel: the RSS then follows
         // what is in use, not the worst moment so far.
         auto lastTrim = std::chrono::steady_clock::now();
+        const bool trim = heapTuningEnabled("trim");
         while (serving.load() && g_stopSignal.load() == 0) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
-            if (std::chrono::steady_clock::now() - lastTrim > std::chrono::seconds(5)) {
+            if (trim && std::chrono::steady_clock::now() - lastTrim > std::chrono::seconds(5)) {
                 malloc_trim(0);
                 lastTrim = std::chrono::steady_clock::now();
             }
