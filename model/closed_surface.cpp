@@ -50,11 +50,9 @@ double sixTimesVolume(std::span<const glm::vec3> positions, std::span<const std:
     return glm::dot(a, glm::cross(b, c));
 }
 
-}  // namespace
-
-bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+// isClosedSurface on vertices already welded (`id`: weldedIds of the positions).
+bool closedWith(const std::vector<std::uint32_t>& id, std::span<const std::uint32_t> indices) {
     if (indices.empty()) return false;
-    const std::vector<std::uint32_t> id = weldedIds(positions);
     std::unordered_map<std::uint64_t, int> edges;  // directed (a, b): +1; its reverse: -1
     edges.reserve(indices.size());
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
@@ -70,6 +68,12 @@ bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::
     return true;
 }
 
+}  // namespace
+
+bool isClosedSurface(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
+    return closedWith(weldedIds(positions), indices);
+}
+
 double signedVolume(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
     if (positions.empty()) return 0.0;
     const glm::dvec3 centre = boxCentre(positions);
@@ -79,10 +83,11 @@ double signedVolume(std::span<const glm::vec3> positions, std::span<const std::u
 }
 
 bool isClosedOutward(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
-    if (!isClosedSurface(positions, indices)) return false;
+    // Welded once, for the closedness and the parts alike.
+    const std::vector<std::uint32_t> id = weldedIds(positions);
+    if (!closedWith(id, indices)) return false;
     // Each connected part on its own: a small part wound inward inside (or beside) a large one
     // wound outward would otherwise pass on the sum, and be culled where it shows.
-    const std::vector<std::uint32_t> id = weldedIds(positions);
     std::vector<std::uint32_t> parent(positions.size());
     for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
     for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {

@@ -31,8 +31,6 @@ public:
     State state() const { return state_; }
     std::string takeBody() { return std::move(body_); }
     const WireRefusal& refusal() const { return refusal_; }
-    // The framing budget: size lines, their CRLFs and trailers together.
-    std::size_t framingBudget() const { return framingBudget_; }
 
 private:
     enum class Step { Data, SizeLine, DataEnd, Trailers };
@@ -46,7 +44,7 @@ private:
     State acceptTrailerLine();
 
     BodyFraming framing_;
-    std::size_t maxBody_, framingBudget_, framingUsed_ = 0;
+    std::size_t maxBody_, framingBudget_, framingUsed_ = 0;  // the budget: size lines, their CRLFs and trailers together
     State state_ = State::NeedMore;
     Step step_;
     std::uint64_t chunkLeft_ = 0;  // data bytes of the current chunk (or the Content-Length) still to come
