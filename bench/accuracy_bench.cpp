@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "reference/accuracy_views.h"
@@ -133,7 +134,8 @@ Options parse(int argc, char** argv) {
 std::string closeLightLine(Renderer& renderer) {
     FrameSpec f = accuracyFrame(View{}, 512, 512);
     f.texture = TextureName::None;
-    f.material.diffuse = glm::dvec3(0.5);
+    f.material = Material{};
+    f.material->diffuse = glm::dvec3(0.5);
     f.light.position = glm::dvec3(0.5, 0.0, -3.0);
     f.shading = Shading::Gouraud;
     const Image gouraud = renderer.render(f).image;
@@ -169,7 +171,7 @@ std::vector<ModelRow> measureModels(const Options& o) {
     loadOptions.decodeImage = textureImageDecoder();
     for (const std::string& file : o.models) {
         const Model model = loadModel(file, loadOptions);
-        Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&model});
+        Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&model});
         for (int size : o.modelSizes) {
             const std::vector<ModelView> views = modelAccuracyViews(model.bounds, size, size);
             auto frameAt = [&](std::size_t v, Shading sh, TextureFilter fi) {
@@ -371,8 +373,8 @@ int run(int argc, char** argv) {
     std::string command = "build/release/bench/glserve-accuracy";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
     const auto started = std::chrono::steady_clock::now();
-    const Mesh& mesh = builtinHouse();
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), mesh);
+    const Model& mesh = builtinHouse();
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&mesh});
     auto views = accuracyViews();
     if (o.views > 0 && o.views < int(views.size())) views.resize(std::size_t(o.views));
 

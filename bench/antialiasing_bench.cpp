@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "bench/bench_main.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
@@ -134,7 +135,7 @@ struct ModelRow {
 };
 
 std::vector<ModelRow> modelEdgeErrors(const Model& model, int size) {
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&model});
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&model});
     std::vector<ModelRow> rows;
     for (const char* method : {"none", "msaa4", "gpaa", "ssaa2"}) rows.push_back({method, {}});
     for (const ModelView& view : modelAccuracyViews(model.bounds, size, size)) {
@@ -221,8 +222,8 @@ int run(int argc, char** argv) {
     std::string command = "build/release/bench/glserve-antialiasing";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
     const auto started = std::chrono::steady_clock::now();
-    const Mesh& mesh = builtinHouse();
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), mesh);
+    const Model& mesh = builtinHouse();
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&mesh});
     const auto views = pickViews(o.views);
 
     std::vector<Row> rows;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "reference/accuracy_views.h"
 #include "codec/png_codec.h"
 #include "renderer/renderer.h"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
     glserve::keepFreedHeapMemory();  // as the server does
     const int size = argc > 1 ? std::stoi(argv[1]) : 512;
     const double seconds = argc > 2 ? std::stod(argv[2]) : 5.0;
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});
     const auto views = accuracyViews();
     auto frameFor = [&](std::size_t i) {
         FrameSpec f = accuracyFrame(views[i % views.size()].second, size, size);

@@ -69,7 +69,7 @@ std::vector<Case> cases(const Model& m) {
     centre.distanceGiven = true;
     out.push_back({"a view from the centre (pulled out)", centre});
     RenderRequest close;
-    close.view = resultingView(zoomIn, m.bounds, false, &m.surface);
+    close.view = resultingView(zoomIn, m);
     close.distanceGiven = true;
     close.change.panDx = 120;
     close.change.panDy = -80;
@@ -124,7 +124,7 @@ int run(int argc, char** argv) {
         for (const Case& c : cases(m)) {
             View v;
             const std::vector<double> us = timeEach(reps, [&](int) {
-                v = resultingView(c.request, m.bounds, false, &m.surface);
+                v = resultingView(c.request, m);
                 sink += m.surface.distanceLowerBound(eyePosition(v, m.bounds));
             });
             views << "| " << m.name << " | " << c.name << " | " << fmt("%.4f", v.distance / m.bounds.radius()) << " | "

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "codec/image_decode.h"
 #include "codec/jpeg_codec.h"
 #include "codec/png_codec.h"
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
     }
     std::vector<const Model*> modelPointers;
     for (const Model& m : models) modelPointers.push_back(&m);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), modelPointers);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), modelPointers);
     std::vector<std::pair<std::string, FrameSpec>> views;
     views.emplace_back("front", houseFrame(View{}, 512));
     View turned;

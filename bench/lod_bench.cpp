@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "codec/png_codec.h"
@@ -222,7 +223,7 @@ int run(int argc, char** argv) {
     const int engineWithMeshlets = int(models.size()) - 1;
     std::vector<const Model*> pointers;
     for (const Model& m : models) pointers.push_back(&m);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), pointers);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), pointers);
     const std::string machine = renderer.context().glRenderer() + ", " + renderer.context().glVersion() + ", " +
                                 std::to_string(std::thread::hardware_concurrency()) + " cores, shared";
 

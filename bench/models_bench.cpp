@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "bench/bench_main.h"
 #include "codec/image_decode.h"
 #include "model/camera.h"
@@ -35,7 +36,7 @@ View viewAt(int i, const Bounds& bounds, bool house) {
 
 struct Entry {
     std::string name, file;
-    const Model* model = nullptr;  // null: the house
+    const Model* model = nullptr;
     std::uint64_t triangles = 0, gpuBytes = 0;
     Bounds bounds;
 };
@@ -69,27 +70,27 @@ int run(int argc, char** argv) {
     for (const std::string& f : files) models.push_back(loadModel(f, options));
     std::vector<const Model*> pointers;
     std::vector<Entry> entries;
-    if (house) {
-        const Mesh& h = builtinHouse();
-        entries.push_back({"house", "assets/house.json", nullptr, h.indices.size() / 3,
-                           h.vertices.size() * 32ull + h.indices.size() * 2ull, h.bounds});
+    const auto add = [&](const std::string& name, const std::string& file, const Model& m) {
+        pointers.push_back(&m);
+        entries.push_back({name, file, &m, m.triangleCount(), m.gpuBytes(), m.bounds});
+    };
+    if (house) add("house", "assets/house.json", builtinHouse());
+    for (std::size_t i = 0; i < models.size(); ++i) add(std::filesystem::path(files[i]).stem().string(), files[i], models[i]);
+    if (pointers.empty()) {
+        std::cerr << "glserve-models: no model given (FILE... or --house)\n";
+        return 2;
     }
-    for (std::size_t i = 0; i < models.size(); ++i) {
-        pointers.push_back(&models[i]);
-        entries.push_back({std::filesystem::path(files[i]).stem().string(), files[i], &models[i], models[i].triangleCount(),
-                           models[i].gpuBytes(), models[i].bounds});
-    }
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), pointers);
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), pointers);
     for (int size : sizes)
         for (std::size_t e = 0; e < entries.size(); ++e) {
             const Entry& entry = entries[e];
-            const int index = entry.model ? static_cast<int>(e) - (house ? 1 : 0) : -1;
+            const int index = static_cast<int>(e);
             std::vector<double> ms;
             Image reuse;
             for (int i = -2; i < renders; ++i) {  // two warm-up renders: target allocation, first touch
                 FrameSpec f;
                 f.width = f.height = size;
-                f.camera = cameraMatrices(viewAt(std::max(i, 0), entry.bounds, !entry.model), entry.bounds, 1.0);
+                f.camera = cameraMatrices(viewAt(std::max(i, 0), entry.bounds, !entry.model->framed), entry.bounds, 1.0);
                 f.model = index;
                 f.msaaSamples = 0;  // bench/models.lua's setting
                 f.lod.level = 0;    // full detail: this bench is about the cost of triangles (bench/lod: the levels)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "reference/accuracy_views.h"
 #include "codec/png_codec.h"
 #include "renderer/renderer.h"
@@ -51,7 +52,8 @@ std::vector<Scene> scenes(int size) {
     complex.msaaSamples = 4;
     complex.texture = TextureName::Wood;
     complex.light.position = {1.5, 1.0, 1.0};
-    complex.material.shininess = 8;
+    complex.material = Material{};
+    complex.material->shininess = 8;
     return {house,
             {"default", "the default request until 2026-12-17: front view, MSAA 4, brick", {def}},
             {"close-up", "textured close-up: the front face fills the frame, MSAA 4, brick", {close}},
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
     glserve::keepFreedHeapMemory();  // as the server does
     const std::string out = argc > 1 ? argv[1] : "bench/results";
     const bool fastOnly = argc > 2 && std::string(argv[2]) == "fast";
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});
     std::filesystem::create_directories(out);
     {
         std::ofstream fast(out + "/png_fast.md");

@@ -409,24 +409,28 @@ components:
         subsampling: {type: string, enum: ["420", "444"]}
     Error:
       type: object
+      additionalProperties: false
       required: [error]
       properties:
         error: {type: string, description: One line saying what is wrong and what to do.}
         field: {type: string, description: "The field at fault, as a path: `light.position[1]`."}
     InternalError:
       type: object
+      additionalProperties: false
       required: [error, request_id]
       properties:
         error: {type: string}
         request_id: {type: string}
     Bounds:
       type: object
+      additionalProperties: false
       required: [min, max]
       properties:
         min: {$ref: "#/components/schemas/Vector3"}
         max: {$ref: "#/components/schemas/Vector3"}
     CatalogModel:
       type: object
+      additionalProperties: false
       required: [name, triangles, primitives, materials, textures, bounds, gpu_bytes]
       properties:
         name: {type: string}
@@ -439,6 +443,7 @@ components:
         gpu_bytes: {type: integer}
     Catalog:
       type: object
+      additionalProperties: false
       required: [models, refused]
       properties:
         models:
@@ -448,12 +453,14 @@ components:
           type: array
           items:
             type: object
+            additionalProperties: false
             required: [path, reason]
             properties:
               path: {type: string}
               reason: {type: string}
     Health:
       type: object
+      additionalProperties: false
       required: [status, workers, workers_alive]
       properties:
         status: {type: string, enum: [ok, degraded, down]}

@@ -1,4 +1,4 @@
-# model: CPU scene data, no GL and no image codecs: Image, the mesh and its loader,
+# model: CPU scene data, no GL and no image codecs: Image, the paper's mesh format,
 # the glTF and OBJ models and their loaders, textures and their mip chains, the camera and its
 # collision with a model's surface, FrameSpec.
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_assets.h" glserve::assets
@@ -14,12 +14,13 @@ add_library(model
   frame_spec.cpp
   gltf_loader.cpp
   lod.cpp
-  mesh.cpp
+  paper_mesh.cpp
   mip_chain.cpp
   model.cpp
   model_files.cpp
   normal_map.cpp
   obj_loader.cpp
+  stl_loader.cpp
   surface_bvh.cpp
   texture_gen.cpp
   tinygltf_impl.cpp

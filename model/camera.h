@@ -5,7 +5,7 @@
 
 #include <glm/glm.hpp>
 
-#include "mesh.h"
+#include "bounds.h"
 
 namespace glserve {
 

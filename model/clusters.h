@@ -27,7 +27,7 @@ struct Cluster {
 enum class ClusterOrder {
     // Runs of maxTriangles consecutive triangles of the file's order, which
     // stays as it is: on llvmpipe the meshlet order drew the engine's
-    // close-up about 1 ms slower than its own (NOTES.md, "Clusters").
+    // close-up about 1 ms slower than its own.
     FileOrder,
     // meshopt_buildMeshlets, weighted toward tight normal cones: the primitive is reordered.
     Meshlets,

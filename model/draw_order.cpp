@@ -5,12 +5,12 @@
 
 namespace glserve {
 
-std::vector<glm::dvec3> triangleCentroids(const Mesh& mesh) {
+std::vector<glm::dvec3> triangleCentroids(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
     std::vector<glm::dvec3> centroids;
-    centroids.reserve(mesh.indices.size() / 3);
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
-        centroids.push_back((mesh.vertices[mesh.indices[t]].position + mesh.vertices[mesh.indices[t + 1]].position +
-                             mesh.vertices[mesh.indices[t + 2]].position) /
+    centroids.reserve(indices.size() / 3);
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+        centroids.push_back((glm::dvec3(positions[indices[t]]) + glm::dvec3(positions[indices[t + 1]]) +
+                             glm::dvec3(positions[indices[t + 2]])) /
                             3.0);
     return centroids;
 }

@@ -37,7 +37,8 @@ enum class Antialiasing {
     Ssaa2,       // 2x2 samples per pixel: drawn at twice the width and height, averaged down
     Gpaa,        // one sample per pixel, then the mesh's feature edges drawn as lines that blend each pixel they
                  // cross with its neighbour by the share the edge cuts off (shaders/edge_aa.frag)
-    // The request's default: Gpaa for the house, MSAA 4 for a model. gpaa
+    // The request's default: Gpaa where the model says so (Model::autoGpaa:
+    // the house), else MSAA 4. gpaa
     // meets MSAA 4's edge error at a third of its cost on the house's
     // creases, and on smooth models, but not where a model has detail
     // thinner than a pixel, which only samples resolve: the engine's fins
@@ -82,21 +83,20 @@ struct FrameSpec {
     int height = 512;
     CameraMatrices camera;
     Light light;
-    Material material;
-    TextureName texture = TextureName::Brick;
-    // Which scene: -1 the house (or the --mesh), else an index into the
-    // renderer's loaded models (Renderer's constructor order).
-    int model = -1;
-    // For a model: each material's own base texture (true), or `texture` on every one.
-    bool modelTextures = true;
-    // For a model: `material` replaces the coefficients of every material (the request gave one).
-    bool overrideMaterial = false;
+    // The request's material: replaces every material's coefficients. Empty:
+    // each material's own (the house's are the paper's, Material's defaults).
+    std::optional<Material> material;
+    // The request's built-in texture on every textured primitive. Empty: each
+    // material's own (a model's base texture; the house's brick).
+    std::optional<TextureName> texture;
+    // Which scene: an index into the renderer's models (Renderer's constructor order).
+    int model = 0;
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
     Antialiasing antialiasing = Antialiasing::Msaa;
     int msaaSamples = 0;                   // 0 or 1: none; 2 or 4 with Msaa and MsaaShader only
     glm::dvec3 background{0.1, 0.1, 0.15};
-    LodSettings lod;                       // models only; the house is 14 triangles
+    LodSettings lod;
     // Render into RGBA32F (EXT_color_buffer_float) and read floats back, so a
     // test sees a NaN or Inf that an 8-bit target would hide. No MSAA.
     bool floatColor = false;

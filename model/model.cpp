@@ -52,6 +52,7 @@ std::uint64_t contentHash(const Model& model) {
         }
         f.value(m.shininess);
         f.value(m.baseTexture);
+        f.value(static_cast<std::uint8_t>(m.builtinTexture));
         f.value(static_cast<std::uint8_t>(m.doubleSided));
     }
     f.value(static_cast<std::uint64_t>(model.textures.size()));
@@ -245,12 +246,13 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
     std::string extension = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? "" : path.substr(dot + 1);
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
     const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
-    if (extension != "gltf" && extension != "glb" && extension != "obj")
-        throw ModelError(path + ": not a model file (.gltf, .glb or .obj)");
+    if (extension != "gltf" && extension != "glb" && extension != "obj" && extension != "stl")
+        throw ModelError(path + ": not a model file (.gltf, .glb, .obj or .stl)");
     const std::vector<std::uint8_t> bytes = readModelFile(path, options.limits.maxFileBytes);
-    Model model = extension == "obj"
-                      ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), folder, path, options)
-                      : parseGltf(bytes, folder, path, options);
+    Model model = extension == "obj"   ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                                                  folder, path, options)
+                  : extension == "stl" ? parseStl(bytes, path, options)
+                                       : parseGltf(bytes, folder, path, options);
     for (Primitive& p : model.primitives) p.closedOutward = isClosedOutward(p.positions, p.indices);
     model.surface = SurfaceBvh::build(model);
     if (options.buildLod) {

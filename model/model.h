@@ -16,7 +16,8 @@
 #include "feature_edges.h"
 #include "image.h"
 #include "lod.h"
-#include "mesh.h"  // Bounds
+#include "bounds.h"
+#include "frame_spec.h"  // TextureName
 #include "normal_map.h"
 #include "surface_bvh.h"
 
@@ -68,7 +69,8 @@ struct PhongMaterial {
     glm::dvec3 diffuse{1.0};    // Kd
     glm::dvec3 specular{0.0};   // Ks
     double shininess = 0.0;     // n, 0..10000
-    int baseTexture = -1;       // index into Model::textures, -1: none (white)
+    int baseTexture = -1;       // index into Model::textures, -1: none, then `builtinTexture`
+    TextureName builtinTexture = TextureName::None;  // where baseTexture is -1: white, or the paper's brick (the house)
     bool doubleSided = true;    // false: back faces of this material may be culled
 };
 
@@ -86,12 +88,21 @@ struct Model {
     std::vector<ModelTexture> textures;
     Bounds bounds;                        // of all positions
     std::vector<std::string> warnings;    // what was repaired or ignored, each said once, for the log
+    std::vector<std::string> info;        // what the loader did (steps, counts, times), for the log
     LodBuildStats lodBuild;               // what buildLodChains did and how long it took, for the log
     struct EdgeBuildStats {
         std::size_t edges = 0;            // over every level of every primitive
         double milliseconds = 0.0;
     } edgeBuild;                          // the primitives' feature edges (Primitive::edges), for the log
     SurfaceBvh surface;                   // level 0's triangles, for the camera's collision (empty: the bounding sphere stops the eye)
+    // Without a view.distance the camera frames the bounding sphere (true), or
+    // stands at the paper's distance (View's default, 8: the house).
+    bool framed = true;
+    // What aa "auto" draws it with: gpaa (true) where every edge that can show
+    // is a crease or a boundary of large faces, as on the house, where gpaa
+    // meets MSAA 4's edge error at a third of its cost; else MSAA 4, which
+    // also resolves detail thinner than a pixel (bench/results/antialiasing.md).
+    bool autoGpaa = false;
     // 64-bit FNV-1a over everything that decides the pixels (geometry,
     // materials, texture texels) in a fixed order: the ETag's model part.
     std::uint64_t contentHash = 0;
@@ -133,10 +144,13 @@ struct ModelLoadOptions {
     ModelLimits limits;
     ImageDecoder decodeImage;  // empty: textures are dropped (with a warning), the model draws untextured
     bool buildLod = true;      // loadModel builds every primitive's level-of-detail chain (model/lod.h)
+    // STL, which has no normals to share: where two faces meet at more than this,
+    // the edge stays sharp (each side its own normal); below it, shading is smooth.
+    double creaseDegrees = 30.0;
     LodOptions lod;
 };
 
-// Loads a .gltf, .glb or .obj file (by its extension) and every file it
+// Loads a .gltf, .glb, .obj or .stl file (by its extension) and every file it
 // names, all confined to the file's folder, then builds its surface BVH
 // (Model::surface) and its LOD chains (options.buildLod). Throws ModelError.
 //
@@ -163,5 +177,10 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
                 const ModelLoadOptions& options);
 Model parseObj(std::string_view text, const std::string& folder, const std::string& name,
                const ModelLoadOptions& options);
+// Binary STL (by its size: 84 + 50 bytes a triangle) or ASCII STL (several
+// solids are one model). Corners are welded by exact position; normals are
+// area-weighted over the faces that meet within options.creaseDegrees.
+// Facet normals are only checked against the winding, which decides.
+Model parseStl(std::span<const std::uint8_t> bytes, const std::string& name, const ModelLoadOptions& options);
 
 }  // namespace glserve

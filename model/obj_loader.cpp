@@ -1,5 +1,5 @@
-// Wavefront OBJ with MTL into a Model: our own strict parser (NOTES.md, "OBJ: our own parser",
-// says why not tinyobjloader). Every error names the file and the line.
+// Wavefront OBJ with MTL into a Model: our own strict parser, not tinyobjloader (which passes bad
+// indices on, triangulates in quadratic time, reads numbers leniently). Every error names the file and the line.
 //
 // [SECTION] tokens and numbers
 // [SECTION] MTL

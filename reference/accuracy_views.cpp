@@ -1,5 +1,7 @@
 #include "accuracy_views.h"
 
+#include "model/paper_mesh.h"
+
 namespace glserve {
 
 std::vector<std::pair<std::string, View>> accuracyViews() {
@@ -81,8 +83,7 @@ FrameSpec modelAccuracyFrame(const Model& model, const ModelView& view, int widt
     f.height = height;
     f.camera = cameraMatrices(view.view, model.bounds, static_cast<double>(width) / height);
     f.model = 0;
-    f.modelTextures = true;
-    f.overrideMaterial = view.overrideMaterial;
+    if (view.overrideMaterial) f.material = Material{};
     f.lod.level = 0;  // the reference draws every triangle: compare like with like (bench/lod measures the levels)
     return f;
 }

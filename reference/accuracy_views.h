@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "model/frame_spec.h"
-#include "model/mesh.h"
 #include "model/model.h"
 
 namespace glserve {
@@ -14,7 +13,7 @@ namespace glserve {
 // At least 20 named views: front, turns, from above and below, close and far, panned.
 std::vector<std::pair<std::string, View>> accuracyViews();
 
-// The frame the accuracy figures use for `view`: the built-in house, default light and material.
+// The frame the accuracy figures use for `view`: the built-in house (model 0), default light, its own material and brick.
 FrameSpec accuracyFrame(const View& view, int width, int height);
 
 // At least 10 named views of a model with these bounds, as a request makes

@@ -77,14 +77,14 @@ public:
     Rasterizer(const FrameSpec& frame, int samplesPerAxis)
         : frame_(frame),
           n_(samplesPerAxis),
-          sampler_(samplerFor(frame.texture)),
-          material_(frame.material),
+          sampler_(nullptr),
+          material_(frame.material.value_or(Material{})),
           depth_(static_cast<std::size_t>(frame.width) * frame.height * n_ * n_, std::numeric_limits<double>::infinity()),
           color_(depth_.size(), frame.background),
           face_(depth_.size(), ReferenceFrame::kMixedFaces) {}
 
-    // What the triangles that follow are drawn with (a model's primitive); the
-    // house keeps the frame's. `sampler` null: white. `cullBackFaces`: a
+    // What the triangles that follow are drawn with (a primitive's material
+    // and texture). `sampler` null: white. `cullBackFaces`: a
     // single-sided material's, whose triangles seen clockwise are not drawn, as GL culls them.
     void use(const Material& material, const TextureSampler* sampler, bool cullBackFaces) {
         material_ = material;
@@ -281,27 +281,12 @@ private:
     int currentFace_ = 0;
 };
 
-// Numbers the faces: triangles in one plane (the fan of a pentagon) share a number.
-std::vector<int> faceIds(const Mesh& mesh) {
-    const std::size_t count = mesh.indices.size() / 3;
-    std::vector<glm::dvec4> planes(count);
-    std::vector<int> ids(count);
-    for (std::size_t t = 0; t < count; ++t) {
-        const glm::dvec3 a = mesh.vertices[mesh.indices[3 * t]].position;
-        const glm::dvec3 n = safeNormalize(glm::cross(mesh.vertices[mesh.indices[3 * t + 1]].position - a,
-                                                      mesh.vertices[mesh.indices[3 * t + 2]].position - a),
-                                           glm::dvec3(0.0));
-        planes[t] = glm::dvec4(n, glm::dot(n, a));
-        ids[t] = static_cast<int>(t);
-        const double scale = std::max(1.0, mesh.bounds.radius());
-        for (std::size_t u = 0; u < t; ++u)
-            if (glm::dot(glm::dvec3(planes[u]), n) > 1.0 - 1e-9 && std::abs(planes[u].w - planes[t].w) < 1e-9 * scale) {
-                ids[t] = ids[u];
-                break;
-            }
-    }
-    return ids;
-}
+// A vertex as the vertex shader takes it, in double.
+struct Vertex {
+    glm::dvec3 position;
+    glm::dvec3 normal;
+    glm::dvec2 texCoord;
+};
 
 ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame, const Material& material) {
     const CameraMatrices& m = frame.camera;
@@ -359,12 +344,12 @@ ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int s
     for (const Primitive& p : model.primitives) {
         // GpuModel::draw's choices, one by one.
         const PhongMaterial& pm = model.materials.at(p.material);
-        const Material material = frame.overrideMaterial ? frame.material
-                                                         : Material{pm.ambient, pm.diffuse, pm.specular, pm.shininess};
+        const Material material = frame.material.value_or(Material{pm.ambient, pm.diffuse, pm.specular, pm.shininess});
         const TextureSampler* sampler = nullptr;  // white: the material colours alone
         if (!p.texCoords.empty()) {
-            if (!frame.modelTextures) sampler = samplerFor(frame.texture);
+            if (frame.texture) sampler = samplerFor(*frame.texture);
             else if (pm.baseTexture >= 0) sampler = own.at(static_cast<std::size_t>(pm.baseTexture)).get();
+            else sampler = samplerFor(pm.builtinTexture);
         }
         rasterizer.use(material, sampler, frame.lod.backFaceCull && !pm.doubleSided);
         vertices.clear();
@@ -380,18 +365,6 @@ ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int s
                                 surfaces[t / 3]);
         firstSurface += static_cast<int>(p.positions.size());
     }
-    return rasterizer.resolve();
-}
-
-ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis) {
-    std::vector<ClipVertex> vertices;
-    vertices.reserve(mesh.vertices.size());
-    for (const auto& v : mesh.vertices) vertices.push_back(vertexStage(v, frame, frame.material));
-    Rasterizer rasterizer(frame, std::max(samplesPerAxis, 1));
-    const std::vector<int> faces = faceIds(mesh);
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
-        rasterizer.triangle(vertices[mesh.indices[t]], vertices[mesh.indices[t + 1]], vertices[mesh.indices[t + 2]],
-                            faces[t / 3]);
     return rasterizer.resolve();
 }
 

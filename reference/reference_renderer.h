@@ -7,7 +7,6 @@
 
 #include "model/frame_spec.h"
 #include "model/image.h"
-#include "model/mesh.h"
 #include "model/model.h"
 
 namespace glserve {
@@ -26,22 +25,20 @@ struct ReferenceFrame {
     const glm::dvec3& at(int x, int y) const { return color[static_cast<std::size_t>(y) * width + x]; }
 };
 
-// Renders `frame` (its msaaSamples are ignored) with samplesPerAxis^2
-// samples per pixel: 1 is GL's single sample at the pixel center; 8 is the
-// anti-aliased ground truth. Written for correctness: near-plane clipping,
-// pixel centers, the top-left fill rule, perspective-correct interpolation,
-// depth test, GL's texture sampling, two-sided lighting as the shaders do.
-ReferenceFrame renderReference(const Mesh& mesh, const FrameSpec& frame, int samplesPerAxis = 1);
-
-// The same for a loaded Model, drawn as GpuModel draws it: each primitive
-// with its material's coefficients (frame.material on all where
-// frame.overrideMaterial), its own base texture where frame.modelTextures
-// (else frame.texture), white without texture coordinates; textures sampled
-// from the float mip chains GL gets. A z-buffer, linear in triangles.
-// `face` numbers surfaces joined through shared vertices, and pixels at a
-// depth discontinuity (the model folding over itself) count as mixed, so
-// that an interior pixel is away from silhouettes, seams and depth edges.
-// frame.model is not read.
+// Renders `frame` of `model` (frame.model and msaaSamples are not read) with
+// samplesPerAxis^2 samples per pixel: 1 is GL's single sample at the pixel
+// center; 8 is the anti-aliased ground truth. Written for correctness:
+// near-plane clipping, pixel centers, the top-left fill rule,
+// perspective-correct interpolation, depth test, GL's texture sampling,
+// two-sided lighting as the shaders do. Each primitive as GpuModel draws it:
+// frame.material where given, else its material's coefficients; frame.texture
+// where given, else its own base texture or built-in one; white without
+// texture coordinates; textures sampled from the float mip chains GL gets;
+// single-sided materials' back faces culled. A z-buffer, linear in triangles.
+// `face` numbers surfaces joined through shared vertices (the house's faces;
+// a model's parts between seams), and pixels at a depth discontinuity (the
+// model folding over itself) count as mixed, so that an interior pixel is
+// away from silhouettes, seams and depth edges.
 ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int samplesPerAxis = 1);
 
 // The reference's colors as an 8-bit RGBA frame (clamped, rounded), row 0 at

@@ -14,11 +14,11 @@ set(GLSERVE_SHADER_FILES "${GLSERVE_SHADER_FILES}" PARENT_SCOPE)
 glserve_embed("${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.h" glserve::shaders ${GLSERVE_SHADER_FILES})
 
 add_library(renderer
+  builtin_textures.cpp
   edge_pass.cpp
   gl_context.cpp
   gl_objects.cpp
   gpu_model.cpp
-  gpu_scene.cpp
   heap_tuning.cpp
   offscreen_target.cpp
   post_program.cpp

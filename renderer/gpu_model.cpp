@@ -3,13 +3,19 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <numeric>
 
+#include "model/draw_order.h"
 #include "model/mip_chain.h"
 
 namespace glserve {
 namespace {
 
-struct GpuVertex {  // the interleaved layout of GpuScene's, so both programs' attributes fit
+// Sorting is per frame on the CPU: worth it for the house's 14 triangles, not
+// for a model of a hundred thousand (its own order is kept).
+constexpr std::size_t kMostTrianglesSorted = 4096;
+
+struct GpuVertex {  // the interleaved layout both programs' attributes read
     float position[3];
     float normal[3];
     float texCoord[2];
@@ -66,10 +72,12 @@ std::shared_ptr<GpuModel::Level::Mapped> GpuModel::uploadMapped(const Primitive&
     return out;
 }
 
-GpuModel::GpuModel(const Model& model, bool float32Filterable) {
+GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model.autoGpaa) {
+    const bool small = model.triangleCount() <= kMostTrianglesSorted;
     for (const PhongMaterial& m : model.materials) {
         materials_.push_back({m.ambient, m.diffuse, m.specular, m.shininess});
         baseTextures_.push_back(m.baseTexture);
+        builtinTextures_.push_back(m.builtinTexture);
         doubleSided_.push_back(m.doubleSided);
     }
     for (const ModelTexture& t : model.textures) textures_.push_back(uploadTexture(buildMipChain(t.image), float32Filterable));
@@ -123,6 +131,13 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) {
             glBindVertexArray(0);
         };
         describe(gp.vertexArray.id(), nullptr);
+        if (small && p.lods.empty() && p.clusters.empty()) {
+            gp.order = std::make_unique<GpuPrimitive::TriangleOrder>();
+            gp.order->indices = p.indices;
+            gp.order->centroids = triangleCentroids(p.positions, p.indices);
+            gp.order->uploaded.resize(gp.order->centroids.size());
+            std::iota(gp.order->uploaded.begin(), gp.order->uploaded.end(), 0u);
+        }
         for (std::size_t k = 0; k < p.lods.size(); ++k)
             if (p.lods[k].normalMap && p.lods[k].normalMap->coords.size() == p.lods[k].indices.size())
                 gp.levels[k + 1].mapped = uploadMapped(p, p.lods[k]);
@@ -190,6 +205,20 @@ std::span<const double> GpuModel::selectionErrors(const GpuPrimitive& p, const L
     return scratch;
 }
 
+void GpuModel::sortTriangles(const GpuPrimitive& p, const glm::dmat4& modelView) {
+    GpuPrimitive::TriangleOrder& o = *p.order;
+    std::vector<std::uint32_t> order = glserve::nearestFirst(o.centroids, modelView);
+    if (order == o.uploaded) return;
+    o.uploaded = std::move(order);
+    o.scratch.clear();
+    for (const std::uint32_t t : o.uploaded)
+        for (std::size_t k = 0; k < 3; ++k) o.scratch.push_back(o.indices[3 * t + k]);
+    // Level 0 is first in the index buffer; the buffer is the bound vertex array's own.
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, p.indices.id());
+    glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(o.scratch.size() * sizeof(std::uint32_t)),
+                    o.scratch.data());
+}
+
 int GpuModel::coarsestMappedLevel() const {
     int coarsest = -1;
     for (const GpuPrimitive& p : primitives_)
@@ -199,13 +228,13 @@ int GpuModel::coarsestMappedLevel() const {
 }
 
 DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                         const GpuScene& scene, EdgeLines* edges) const {
+                         const BuiltinTextures& builtins, EdgeLines* edges) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
     const glm::dvec3 eye(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0));  // model space
     glActiveTexture(GL_TEXTURE0);
-    glBindSampler(0, scene.sampler(frame.filter));
+    glBindSampler(0, builtins.sampler(frame.filter));
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
     bool culling = false;
@@ -246,12 +275,13 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             wanted->use(frame);
             inUse = wanted;
         }
-        inUse->setMaterial(frame.overrideMaterial ? frame.material : materials_[p.material]);
-        GLuint texture = scene.texture(TextureName::None);  // white: the material colours alone
+        inUse->setMaterial(frame.material.value_or(materials_[p.material]));
+        GLuint texture = builtins.texture(TextureName::None);  // white: the material colours alone
         if (p.hasTexCoords) {
             const int own = baseTextures_[p.material];
-            if (!frame.modelTextures) texture = scene.texture(frame.texture);
+            if (frame.texture) texture = builtins.texture(*frame.texture);
             else if (own >= 0) texture = textures_[static_cast<std::size_t>(own)].id();
+            else texture = builtins.texture(builtinTextures_[p.material]);
         }
         glBindTexture(GL_TEXTURE_2D, texture);
         if (levelMap) {
@@ -265,6 +295,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             continue;
         }
         glBindVertexArray(p.levels[level].vertexArray ? p.levels[level].vertexArray->id() : p.vertexArray.id());
+        if (level == 0 && p.order) sortTriangles(p, frame.camera.modelView);
         if (level != 0 || p.clusters.empty() || (!frame.lod.frustumCull && !cull)) {
             drawRange(p.levels[level].offsetBytes, 0, static_cast<std::size_t>(p.levels[level].indexCount));
             stats.triangles += static_cast<std::size_t>(p.levels[level].indexCount) / 3;

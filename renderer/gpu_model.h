@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gl_objects.h"
-#include "gpu_scene.h"
+#include "builtin_textures.h"
 #include "model/frame_spec.h"
 #include "model/bounding_sphere.h"
 #include "model/lod.h"
@@ -35,34 +35,35 @@ struct DrawStats {
 class GpuModel {
 public:
     // `float32Filterable`: the context has OES_texture_float_linear. Textures
-    // go up as the house's do: float mip chains built on the CPU.
+    // go up as the built-in ones do: float mip chains built on the CPU.
     GpuModel(const Model& model, bool float32Filterable);
 
     // Draws every primitive with `program` (already in use for `frame`): each
-    // with its material's coefficients, or the frame's where
-    // frame.overrideMaterial; with its own base texture where
-    // frame.modelTextures, else the frame's built-in texture, both from `scene`
-    // (which also gives the white texture where a primitive has none or no
-    // texture coordinates, and the samplers). Per primitive: culled when its
+    // with its material's coefficients, or frame.material where given; with
+    // frame.texture where given, else its material's own base texture or
+    // built-in one (from `builtins`, which also give the white texture where a
+    // primitive has no texture coordinates, and the samplers). Per primitive: culled when its
     // bounding sphere is outside the frustum, else drawn at the level that
     // frame.lod selects (model/lod.h; a level with a normal map counts its
     // error divided by frame.lod.mappedErrorScale); back faces culled where its material
     // is single-sided or the primitive is closed and wound outward. At level 0 a
     // primitive with clusters (Primitive::clusters) draws only those in the
     // frustum and, where its back faces are culled, not facing away, as few
-    // draws as runs of them. Primitives go nearest first. Leaves GL_CULL_FACE disabled.
+    // draws as runs of them. Primitives go nearest first, and a small model's
+    // triangles too (sortsTriangles). Leaves GL_CULL_FACE disabled.
     // `edges`, if given, gains the feature edges that can show of each level
     // drawn (FeatureEdges::appendVisible), for the edge pass.
     // A level with a normal map (LodLevel::normalMap) draws from its own
     // vertices with `mapped` where given (Phong), which then stays in use
     // until a level without one; else with `program` and its vertex normals.
     DrawStats draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                   const GpuScene& scene, EdgeLines* edges = nullptr) const;
+                   const BuiltinTextures& builtins, EdgeLines* edges = nullptr) const;
 
     // The coarsest level of any primitive that has a normal map, -1 if none (the renderer's warm-up draws it).
     int coarsestMappedLevel() const;
 
     std::size_t primitiveCount() const { return primitives_.size(); }
+    bool autoGpaa() const { return autoGpaa_; }  // Model::autoGpaa
 
 private:
     struct Level {
@@ -93,8 +94,21 @@ private:
         bool closedOutward = false;   // Primitive::closedOutward: back faces never show
         std::vector<Cluster> clusters;  // of level 0, offsets in indices
         std::shared_ptr<const FeatureEdges> edges;  // by level
+        // A small model's level 0, sorted per view (sortTriangles); empty: drawn in the file's order.
+        struct TriangleOrder {
+            std::vector<std::uint32_t> indices;      // level 0's, in the file's order
+            std::vector<glm::dvec3> centroids;       // one per triangle
+            std::vector<std::uint32_t> uploaded;     // triangle numbers in the order the index buffer holds them
+            std::vector<std::uint32_t> scratch;      // the indices in a new order, before they go up
+        };
+        std::unique_ptr<TriangleOrder> order;  // mutable through the pointer: draw() re-sorts it
     };
     static std::shared_ptr<Level::Mapped> uploadMapped(const Primitive& p, const LodLevel& lod);
+    // Uploads level 0's triangles nearest first for this view unless they
+    // already are: llvmpipe tests depth before shading, so a hidden face drawn
+    // after the face in front of it costs no shading. Measured on the house:
+    // 1.4-1.8x its render-and-readback frames/s at 512.
+    static void sortTriangles(const GpuPrimitive& p, const glm::dmat4& modelView);
     // The errors the selector compares, by level: a level drawn with its
     // normal map divided by lod.mappedErrorScale (FrameSpec), the rest as built.
     // `scratch` holds the scaled copy when one is needed; else p.errors itself.
@@ -109,7 +123,9 @@ private:
     std::vector<bool> doubleSided_;        // by material
     std::vector<Material> materials_;      // the model's, as the shader takes them
     std::vector<int> baseTextures_;        // by material: index into textures_, -1 none
+    std::vector<TextureName> builtinTextures_;  // by material: where it has no base texture
     std::vector<gl::Texture2D> textures_;
+    bool autoGpaa_ = false;
 };
 
 }  // namespace glserve

@@ -11,7 +11,7 @@ namespace glserve {
 // thresholds move with what the process freed before, so the same draw either
 // reuses warm memory or faults in and zeroes new pages on every frame. On this
 // machine the bunny at full detail drew in 11 ms or 33 ms by that alone
-// (NOTES.md, "Heap"). Fixing both thresholds high keeps the memory.
+// (bench/results/heap.md measures the settings). Fixing both thresholds high keeps the memory.
 // Call once at the start of main(), before threads; a no-op where malloc is not glibc's.
 // Returns whether the settings took.
 bool keepFreedHeapMemory();

@@ -38,16 +38,12 @@ std::string aaName(const FrameSpec& frame) {
 
 }  // namespace
 
-Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines)
-    : Renderer(std::move(display), mesh, {}, testShaderDefines) {}
-
-Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const std::vector<const Model*>& models,
-                   std::string_view testShaderDefines)
-    : context_(std::move(display)), phong_(Shading::Phong, testShaderDefines),
-      gouraud_(Shading::Gouraud, testShaderDefines),
-      phongMapped_(Shading::Phong, testShaderDefines, NormalSource::Mapped), fxaa_(PostProgram::Pass::Fxaa),
-      downsample_(PostProgram::Pass::Downsample),
-      scene_(mesh, context_.hasExtension("GL_OES_texture_float_linear")) {
+Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const Model*>& models,
+                   const ShaderSources& shaders)
+    : context_(std::move(display)), phong_(Shading::Phong, shaders), gouraud_(Shading::Gouraud, shaders),
+      phongMapped_(Shading::Phong, shaders, NormalSource::Mapped), fxaa_(PostProgram::Pass::Fxaa),
+      downsample_(PostProgram::Pass::Downsample), builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
+    if (models.empty()) throw RenderError("a renderer needs at least one model to draw", "model");
     models_.reserve(models.size());
     for (const Model* model : models) models_.emplace_back(*model, context_.hasExtension("GL_OES_texture_float_linear"));
     maxSamples_ = glInteger(GL_MAX_SAMPLES);
@@ -60,9 +56,9 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
     // the first frame of a shape allocates its target (about 40 ms with MSAA):
     // pay both now for the default frame, with and without MSAA, not in a request.
     FrameSpec warmUp;
-    warmUp.camera = cameraMatrices(View{}, mesh.bounds, 1.0);
+    warmUp.camera = cameraMatrices(View{}, models.front()->bounds, 1.0);
     // The page's drag frames (none), the house's default and rest frames
-    // (auto: gpaa), then MSAA 4 (auto for a model, and what `msaa` gives).
+    // (auto: gpaa), then MSAA 4 (auto for other models, and what `msaa` gives).
     for (const AntialiasingChoice aa : {AntialiasingChoice{Antialiasing::Msaa, 0}, AntialiasingChoice{Antialiasing::Gpaa, 0},
                                         AntialiasingChoice{Antialiasing::Msaa, std::min(4, maxSamples_)}}) {
         warmUp.antialiasing = aa.method;
@@ -78,7 +74,7 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const 
         FrameSpec mapped;
         mapped.model = static_cast<int>(i);
         mapped.lod.level = level;
-        mapped.lod.frustumCull = false;  // the house's camera: the model may lie outside its view
+        mapped.lod.frustumCull = false;  // the first model's camera: this one may lie outside its view
         mapped.camera = warmUp.camera;
         render(mapped);
         break;
@@ -135,7 +131,7 @@ void Renderer::validate(const FrameSpec& frame) const {
                                   ", beyond this GL's " + std::to_string(maxSide_) + " per side; ask for a smaller frame",
                               "width");
     }
-    if (frame.model < -1 || frame.model >= static_cast<int>(models_.size()))
+    if (frame.model < 0 || frame.model >= static_cast<int>(models_.size()))
         throw RenderError("model " + std::to_string(frame.model) + " is not loaded (" + std::to_string(models_.size()) +
                           " models)",
                           "model");
@@ -152,7 +148,9 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
 
 AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame) const {
     if (frame.antialiasing != Antialiasing::Auto) return {frame.antialiasing, frame.msaaSamples};
-    if (frame.model < 0) return {Antialiasing::Gpaa, 0};
+    if (frame.model >= 0 && frame.model < static_cast<int>(models_.size()) &&
+        models_[static_cast<std::size_t>(frame.model)].autoGpaa())
+        return {Antialiasing::Gpaa, 0};
     return {Antialiasing::Msaa, std::min(4, maxSamples_)};
 }
 
@@ -175,24 +173,15 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     glClearDepthf(1.0f);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glDisable(GL_CULL_FACE);  // the house is open at the bottom: its inside shows
+    glDisable(GL_CULL_FACE);  // GpuModel enables it where no back face can show
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     const ShadingProgram& program = frame.shading == Shading::Phong ? phong_ : gouraud_;
     program.use(frame);
     RenderedFrame out;
     const bool edgePass = target.method() == Antialiasing::Gpaa;
     edgeScratch_.clear();
-    if (frame.model < 0) {
-        scene_.draw(frame.texture, frame.filter, frame.camera.modelView);
-        if (edgePass)
-            scene_.appendEdges(glm::dvec3(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0)), edgeScratch_);
-        out.draw.triangles = out.draw.fullTriangles = scene_.triangleCount();
-        out.draw.primitivesDrawn = 1;
-        out.draw.levels = {1};
-    } else {
-        out.draw = models_[static_cast<std::size_t>(frame.model)].draw(program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, scene_,
-                                                                    edgePass ? &edgeScratch_ : nullptr);
-    }
+    out.draw = models_[static_cast<std::size_t>(frame.model)].draw(
+        program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, builtins_, edgePass ? &edgeScratch_ : nullptr);
     glFinish();
     gl::checkError("Renderer::render()");
 

@@ -11,10 +11,9 @@
 #include "model/frame_spec.h"
 #include "edge_pass.h"
 #include "gl_context.h"
+#include "builtin_textures.h"
 #include "gpu_model.h"
-#include "gpu_scene.h"
 #include "model/image.h"
-#include "model/mesh.h"
 #include "model/model.h"
 #include "offscreen_target.h"
 #include "post_program.h"
@@ -45,12 +44,11 @@ struct RenderedFrame {
 class Renderer {
 public:
     // Makes its own context current on the calling thread, which must be the
-    // only thread that uses it; compiles, uploads and renders one warm-up frame.
-    // `testShaderDefines`: tests only, see ShadingProgram.
-    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, std::string_view testShaderDefines = {});
-    // The same, and uploads `models` once for this context (FrameSpec::model indexes them).
-    Renderer(std::shared_ptr<EglDisplay> display, const Mesh& mesh, const std::vector<const Model*>& models,
-             std::string_view testShaderDefines = {});
+    // only thread that uses it; uploads `models` once for this context
+    // (FrameSpec::model indexes them; at least one), compiles the programs
+    // from `shaders` and renders the warm-up frames.
+    Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const Model*>& models,
+             const ShaderSources& shaders = ShaderSources::builtin());
     // Makes its own context current before its GL objects are deleted (GL
     // deletes names on whatever context is current: another renderer's, else),
     // then gives the thread back the context that was current before.
@@ -94,7 +92,7 @@ private:
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;
     EdgeLines edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept up to a point)
-    GpuScene scene_;
+    BuiltinTextures builtins_;
     std::vector<GpuModel> models_;
     TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;

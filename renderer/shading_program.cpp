@@ -10,8 +10,8 @@ namespace {
 constexpr std::string_view kIncludeLine = "#pragma include \"lighting.glsl\"";
 
 gl::Program build(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource) {
-    const auto vertex = gl::compileShader(GL_VERTEX_SHADER, expandIncludes(vertexSource), name + ".vert");
-    const auto fragment = gl::compileShader(GL_FRAGMENT_SHADER, expandIncludes(fragmentSource), name + ".frag");
+    const auto vertex = gl::compileShader(GL_VERTEX_SHADER, std::string(vertexSource), name + ".vert");
+    const auto fragment = gl::compileShader(GL_FRAGMENT_SHADER, std::string(fragmentSource), name + ".frag");
     return gl::linkProgram(vertex, fragment, name + " program",
                            {{kPositionAttribute, "a_position"},
                             {kNormalAttribute, "a_normal"},
@@ -28,8 +28,10 @@ std::string withDefines(std::string_view source, std::string_view defines) {
     return out;
 }
 
-std::string definesFor(std::string_view testDefines, NormalSource normals) {
-    return (normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : "") + std::string(testDefines);
+// The program's source: its variant's defines after #version, the lighting code included.
+std::string completed(std::string_view source, const ShaderSources& sources, NormalSource normals) {
+    return expandIncludes(withDefines(source, normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : ""),
+                          sources.lighting);
 }
 
 std::string nameFor(Shading shading, NormalSource normals) {
@@ -40,19 +42,22 @@ void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(
 
 }  // namespace
 
-std::string expandIncludes(std::string_view source) {
+ShaderSources ShaderSources::builtin() {
+    return {std::string(shaders::phong_vert), std::string(shaders::phong_frag), std::string(shaders::gouraud_vert),
+            std::string(shaders::gouraud_frag), std::string(shaders::lighting_glsl)};
+}
+
+std::string expandIncludes(std::string_view source, std::string_view lighting) {
     std::string out(source);
     const auto at = out.find(kIncludeLine);
-    if (at != std::string::npos) out.replace(at, kIncludeLine.size(), shaders::lighting_glsl);
+    if (at != std::string::npos) out.replace(at, kIncludeLine.size(), lighting);
     return out;
 }
 
-ShadingProgram::ShadingProgram(Shading shading, std::string_view testDefines, NormalSource normals)
+ShadingProgram::ShadingProgram(Shading shading, const ShaderSources& sources, NormalSource normals)
     : ShadingProgram(nameFor(shading, normals),
-                     withDefines(shading == Shading::Phong ? shaders::phong_vert : shaders::gouraud_vert,
-                                 definesFor(testDefines, normals)),
-                     withDefines(shading == Shading::Phong ? shaders::phong_frag : shaders::gouraud_frag,
-                                 definesFor(testDefines, normals)),
+                     completed(shading == Shading::Phong ? sources.phongVertex : sources.gouraudVertex, sources, normals),
+                     completed(shading == Shading::Phong ? sources.phongFragment : sources.gouraudFragment, sources, normals),
                      normals) {}
 
 ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
@@ -90,7 +95,7 @@ void ShadingProgram::use(const FrameSpec& frame) const {
     setVec3(lightAmbient_, frame.light.ambient);
     setVec3(lightDiffuse_, frame.light.diffuse);
     setVec3(lightSpecular_, frame.light.specular);
-    setMaterial(frame.material);
+    setMaterial(frame.material.value_or(Material{}));
 }
 
 void ShadingProgram::setMaterial(const Material& material) const {

@@ -27,16 +27,22 @@ enum class NormalSource {
     Mapped,        // the level's normal map (model/normal_map.h), GLSERVE_NORMAL_MAP in the shaders
 };
 
-// Replaces `#pragma include "lighting.glsl"` with the shared lighting code.
-std::string expandIncludes(std::string_view source);
+// The sources of the lighting programs (shaders/, built in), which tests
+// may replace by variants of their own (a guard removed, an extra output).
+struct ShaderSources {
+    std::string phongVertex, phongFragment, gouraudVertex, gouraudFragment;
+    std::string lighting;  // lighting.glsl, what `#pragma include "lighting.glsl"` stands for
+    static ShaderSources builtin();
+};
+
+// Replaces `#pragma include "lighting.glsl"` with `lighting`.
+std::string expandIncludes(std::string_view source, std::string_view lighting);
 
 class ShadingProgram {
 public:
-    // `testDefines`: lines such as "#define GLSERVE_TEST_NO_ZERO_VECTOR_GUARD\n"
-    // put after #version; tests only (they switch a guard off), empty in the service.
-    explicit ShadingProgram(Shading shading, std::string_view testDefines = {},
+    explicit ShadingProgram(Shading shading, const ShaderSources& sources = ShaderSources::builtin(),
                             NormalSource normals = NormalSource::Interpolated);
-    // From sources (the #pragma include expanded); `name` goes into every error.
+    // From complete sources; `name` goes into every error.
     // Throws GlError if the linked program lacks a uniform that use() sets: a
     // renamed or optimized-out uniform would otherwise be silently left unset.
     ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,

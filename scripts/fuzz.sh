@@ -61,9 +61,11 @@ done
 # glTF uris resolve in BoxTextured's folder: its .bin and PNG can be reached, nothing else.
 GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" start fuzz_gltf tests/fuzz/corpus/gltf "$seeds/gltf"
 start fuzz_obj tests/fuzz/corpus/obj "$seeds/obj"
+mkdir -p "$seeds/stl" && find "$models/STL" -maxdepth 1 -type f -size -200k -exec cp {} "$seeds/stl/" \;
+start fuzz_stl tests/fuzz/corpus/stl "$seeds/stl"
 finish
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj; do
+for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj fuzz_stl; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/asan/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done

@@ -81,11 +81,14 @@ if ((browser)); then
     echo "setup: installing playwright-core $pw_version for the browser tests (npm ci${installed:+, replacing $installed})"
     (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
   fi
-  # @redocly/cli for the contract's lint (tests/contract), pinned like playwright-core.
-  redocly_version="$(node -p 'require("./tests/contract/package-lock.json").packages["node_modules/@redocly/cli"].version')"
-  installed="$(node -p 'require("./tests/contract/node_modules/@redocly/cli/package.json").version' 2>/dev/null || true)"
-  if [ "$installed" != "$redocly_version" ]; then
-    echo "setup: installing @redocly/cli $redocly_version for the contract's lint (npm ci${installed:+, replacing $installed})"
+  # The contract's tools (tests/contract), pinned like playwright-core: @redocly/cli lints
+  # docs/openapi.yaml, @stoplight/prism-cli validates the server's answers against it.
+  pinned="$(node -p 'const l = require("./tests/contract/package-lock.json").packages;
+    ["@redocly/cli", "@stoplight/prism-cli"].map(p => l["node_modules/" + p].version).join(" ")')"
+  installed="$(node -p '["@redocly/cli", "@stoplight/prism-cli"].map(p =>
+    require("./tests/contract/node_modules/" + p + "/package.json").version).join(" ")' 2>/dev/null || true)"
+  if [ "$installed" != "$pinned" ]; then
+    echo "setup: installing @redocly/cli and @stoplight/prism-cli ($pinned) for the contract's tests (npm ci${installed:+, replacing $installed})"
     (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
   fi
 fi

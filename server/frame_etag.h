@@ -11,7 +11,7 @@ namespace glserve {
 
 // `rendererIdentity` (GL_RENDERER and GL_VERSION) joins the key: another
 // driver may round differently, so its bytes get another tag; so does the
-// model's content hash (Mesh::contentHash or Model::contentHash), since servers may load different ones.
+// model's content hash (Model::contentHash), since servers may load different ones.
 std::string frameETag(const RenderRequest& request, const View& view, std::string_view rendererIdentity,
                       std::uint64_t modelHash);
 

@@ -150,10 +150,9 @@ std::string lodHeader(const DrawStats& draw) {
 
 }  // namespace
 
-HttpService::HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool)
+HttpService::HttpService(const ServeCommand& options, const ModelCatalog& catalog, RenderPool& pool)
     : options_(options),
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
-      mesh_(mesh),
       catalog_(catalog),
       pool_(pool),
       encodeGate_(options.heavyEncodes, options.heavyEncodeMs),
@@ -267,7 +266,7 @@ void HttpService::installRoutes() {
         response.set_header("Cache-Control", "no-cache");
     });
     s.Get("/models", [this](const httplib::Request&, httplib::Response& response) {
-        response.set_content(catalog_.toJson(mesh_), "application/json");
+        response.set_content(catalog_.toJson(), "application/json");
     });
     s.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
         response.set_content(metrics_.render(pool_.queueDepth(), pool_.capacity(), pool_.workers()),
@@ -359,24 +358,14 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
         return sendError(response, 400, e.what(), e.field);
     }
 
-    int model = -1;  // the house
-    const Bounds* bounds = &mesh_.bounds;
-    std::uint64_t modelHash = mesh_.contentHash;
-    const SurfaceBvh* surface = nullptr;  // the house's bounding sphere stops the eye
-    if (parsed.model != "house") {
-        const auto found = catalog_.find(parsed.model);
-        if (!found)
-            return sendError(response, 400, "unknown model \"" + parsed.model + "\"; GET /models lists the names", "model");
-        model = *found;
-        const Model& m = catalog_.entries()[static_cast<std::size_t>(model)]->model;
-        bounds = &m.bounds;
-        modelHash = m.contentHash;
-        surface = &m.surface;
-    }
-    const View view = resultingView(parsed, *bounds, model < 0, surface);
+    const auto found = catalog_.find(parsed.model);
+    if (!found) return sendError(response, 400, "unknown model \"" + parsed.model + "\"; GET /models lists the names", "model");
+    const int index = *found;
+    const Model& model = catalog_.entries()[static_cast<std::size_t>(index)]->model;
+    const View view = resultingView(parsed, model);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
-    const std::string etag = frameETag(parsed, view, rendererIdentity_, modelHash);
+    const std::string etag = frameETag(parsed, view, rendererIdentity_, model.contentHash);
     response.set_header("ETag", etag);
     response.set_header("X-View", viewToJson(view));
     // Only on the frame and its 304 (which carries what the 200 would): never on an error.
@@ -394,7 +383,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
                              " allowed; this one is estimated at " + std::to_string(int(estimatedEncodeMs(parsed))) +
                              " ms: a lower png level, no \"all\" filter or fewer pixels is cheaper); retry shortly");
     }
-    auto future = pool_.submit(frameSpecFor(parsed, view, *bounds, model, surface), start + std::chrono::milliseconds(options_.deadlineMs));
+    auto future = pool_.submit(frameSpecFor(parsed, view, model, index), start + std::chrono::milliseconds(options_.deadlineMs));
     if (!future) {
         response.set_header("Retry-After", "1");
         return sendError(response, 503, "render queue full (" + std::to_string(pool_.capacity()) + " waiting); retry shortly");
@@ -430,7 +419,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
     response.set_header("X-LOD", lodHeader(outcome.frame.draw));
-    // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for a model),
+    // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for the others),
     // and MSAA by the samples GL allocated (msaa2 is drawn with 4 on llvmpipe).
     response.set_header("X-Antialiasing", antialiasingHeader(outcome.frame.antialiasing));
     response.set_header("Cache-Control", cacheControl);

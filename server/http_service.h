@@ -8,7 +8,6 @@
 
 #include "cli.h"
 #include "encode_gate.h"
-#include "model/mesh.h"
 #include "metrics.h"
 #include "model_catalog.h"
 #include "render_pool.h"
@@ -25,8 +24,8 @@ class RouterServer;
 
 class HttpService {
 public:
-    // `mesh`, `catalog` and `pool` must outlive the service.
-    HttpService(const ServeCommand& options, const Mesh& mesh, const ModelCatalog& catalog, RenderPool& pool);
+    // `catalog` and `pool` must outlive the service.
+    HttpService(const ServeCommand& options, const ModelCatalog& catalog, RenderPool& pool);
     ~HttpService();
 
     // Binds host:port (port 0: any free one); throws if it cannot.
@@ -49,7 +48,6 @@ private:
 
     ServeCommand options_;
     std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
-    const Mesh& mesh_;
     const ModelCatalog& catalog_;
     RenderPool& pool_;
     EncodeGate encodeGate_;

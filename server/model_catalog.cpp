@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 bool isModelFile(const fs::path& p) {
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == ".gltf" || ext == ".glb" || ext == ".obj";
+    return ext == ".gltf" || ext == ".glb" || ext == ".obj" || ext == ".stl";
 }
 
 // The length of the UTF-8 sequence at s[i] if it is a valid one (shortest
@@ -69,7 +69,7 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
         refused_.push_back({shownPath, printableName(shown)});
         logWarning("model refused: " + printableName(reason));
     };
-    if (name == "house" || find(name)) return refuse(path + ": the name \"" + name + "\" is taken; rename the file");
+    if (find(name)) return refuse(path + ": the name \"" + name + "\" is taken; rename the file");
     try {
         auto entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, loadModel(path, options)});
         const Model& m = entry->model;
@@ -78,6 +78,7 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
                           "that is over the limit of " + std::to_string(options.limits.maxGpuBytes) + " (--max-gpu-bytes)");
         gpuBytes += m.gpuBytes();
         for (const auto& w : m.warnings) logWarning("model " + name + ": " + w);
+        for (const auto& line : m.info) logInfo("model " + name + ": " + line);
         logInfo("model " + name + ": " + std::to_string(m.triangleCount()) + " triangles, " +
                 std::to_string(m.primitives.size()) + " primitives, " + std::to_string(m.materials.size()) + " materials, " +
                 std::to_string(m.textures.size()) + " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, " +
@@ -95,9 +96,11 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
     }
 }
 
-ModelCatalog ModelCatalog::load(const std::vector<std::string>& paths, const ModelLoadOptions& options) {
+ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const std::vector<std::string>& paths,
+                                const ModelLoadOptions& options) {
     ModelCatalog catalog;
-    std::uint64_t gpuBytes = 0;
+    std::uint64_t gpuBytes = house.gpuBytes();
+    catalog.entries_.push_back(std::make_unique<CatalogEntry>(CatalogEntry{"house", housePath, std::move(house)}));
     for (const std::string& root : paths) {
         std::error_code ec;
         if (fs::is_directory(root, ec)) {
@@ -137,26 +140,20 @@ std::vector<const Model*> ModelCatalog::models() const {
     return out;
 }
 
-std::string ModelCatalog::toJson(const Mesh& house) const {
+std::string ModelCatalog::toJson() const {
     using nlohmann::json;
     json models = json::array();
-    models.push_back({{"name", "house"},
-                      {"default", true},
-                      {"triangles", house.indices.size() / 3},
-                      {"primitives", 1},
-                      {"materials", 1},
-                      {"textures", 0},
-                      {"bounds", boundsJson(house.bounds)},
-                      {"gpu_bytes", house.vertices.size() * 32 + house.indices.size() * 2}});
     for (const auto& e : entries_) {
         const Model& m = e->model;
-        models.push_back({{"name", e->name},
-                          {"triangles", m.triangleCount()},
-                          {"primitives", m.primitives.size()},
-                          {"materials", m.materials.size()},
-                          {"textures", m.textures.size()},
-                          {"bounds", boundsJson(m.bounds)},
-                          {"gpu_bytes", m.gpuBytes()}});
+        json entry = {{"name", e->name},
+                      {"triangles", m.triangleCount()},
+                      {"primitives", m.primitives.size()},
+                      {"materials", m.materials.size()},
+                      {"textures", m.textures.size()},
+                      {"bounds", boundsJson(m.bounds)},
+                      {"gpu_bytes", m.gpuBytes()}};
+        if (models.empty()) entry["default"] = true;  // the house: what a request without "model" draws
+        models.push_back(std::move(entry));
     }
     json refused = json::array();
     for (const auto& r : refused_) refused.push_back({{"path", r.path}, {"reason", r.reason}});

@@ -1,4 +1,4 @@
-// The models a server offers beside the house: loaded and validated at start, each refused file said once.
+// The models a server offers, the house first: loaded and validated at start, each refused file said once.
 #pragma once
 
 #include <memory>
@@ -7,7 +7,6 @@
 #include <string_view>
 #include <vector>
 
-#include "model/mesh.h"
 #include "model/model.h"
 
 namespace glserve {
@@ -32,23 +31,26 @@ class ModelCatalog {
 public:
     ModelCatalog() = default;
 
-    // Loads each path: a file (named by its file name without the extension),
-    // or a folder, every .gltf, .glb and .obj below it (named by the path
-    // relative to it without the extension), in sorted order. A file that
-    // fails is refused with its reason and skipped; so is a name already
-    // taken ("house" always is) and a model past limits.maxGpuBytes for all
-    // models together. Logs one line per model and per refusal.
-    static ModelCatalog load(const std::vector<std::string>& paths, const ModelLoadOptions& options);
+    // The house first, as entry 0 named "house" (`housePath`: where it came
+    // from, for GET /models), then each path: a file (named by its file name
+    // without the extension), or a folder, every .gltf, .glb, .obj and .stl below it
+    // (named by the path relative to it without the extension), in sorted
+    // order. A file that fails is refused with its reason and skipped; so is
+    // a name already taken ("house" always is) and a model past
+    // limits.maxGpuBytes for all models together. Logs one line per model and per refusal.
+    static ModelCatalog load(Model house, const std::string& housePath, const std::vector<std::string>& paths,
+                             const ModelLoadOptions& options);
 
     const std::vector<std::unique_ptr<CatalogEntry>>& entries() const { return entries_; }
     const std::vector<RefusedModel>& refused() const { return refused_; }
-    // The entry's index (FrameSpec::model), or nullopt; "house" is not in the catalog.
+    // The entry's index (FrameSpec::model), or nullopt; "house" is 0.
     std::optional<int> find(std::string_view name) const;
     // For Renderer: the models in index order (they live as long as the catalog).
     std::vector<const Model*> models() const;
-    // GET /models: the house, every model (name, triangles, primitives,
-    // materials, textures, bounds, GPU bytes) and every refused file with its reason.
-    std::string toJson(const Mesh& house) const;
+    // GET /models: every model, the house first and marked the default (name,
+    // triangles, primitives, materials, textures, bounds, GPU bytes), and
+    // every refused file with its reason.
+    std::string toJson() const;
 
 private:
     void add(const std::string& name, const std::string& path, const std::string& shownPath, const ModelLoadOptions& options,

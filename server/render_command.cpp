@@ -56,9 +56,10 @@ int runRenderCommand(const RenderCommand& command) {
     if (request.model != "house")
         throw std::runtime_error("the request names model \"" + request.model +
                                  "\"; glserve render draws a file: pass --model FILE (and no \"model\" in the request)");
-    const Mesh mesh = loadSceneMesh(command.common.meshPath);
     std::optional<Model> model;
-    if (!command.modelPath.empty()) {
+    if (command.modelPath.empty()) {
+        model = loadHouse(command.common.meshPath, command.common.modelLimits);
+    } else {
         // The same loader, limits and messages as serve's catalog; a refusal is this command's error.
         ModelLoadOptions options;
         options.limits = command.common.modelLimits;
@@ -68,15 +69,11 @@ int runRenderCommand(const RenderCommand& command) {
         logInfo("model " + command.modelPath + ": " + std::to_string(model->triangleCount()) + " triangles, " +
                 std::to_string(model->primitives.size()) + " primitives");
     }
-    std::vector<const Model*> models;
-    if (model) models.push_back(&*model);
-    Renderer renderer(openDisplay(command.common.eglPlatform), mesh, models);
+    Renderer renderer(openDisplay(command.common.eglPlatform), {&*model});
     logInfo("GL_RENDERER " + renderer.context().glRenderer() + ", GL_VERSION " + renderer.context().glVersion());
 
-    const Bounds& bounds = model ? model->bounds : mesh.bounds;
-    const SurfaceBvh* surface = model ? &model->surface : nullptr;
-    const View view = resultingView(request, bounds, !model, surface);
-    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, bounds, model ? 0 : -1, surface));
+    const View view = resultingView(request, *model);
+    const RenderedFrame frame = renderer.render(frameSpecFor(request, view, *model, 0));
     const EncodedFrame encoded = encodeFrame(frame.image, request);
     writeAll(command.outPath, encoded.bytes);
     std::cout << "wrote " << command.outPath << " (" << request.width << "x" << request.height << ", " << encoded.contentType

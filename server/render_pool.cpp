@@ -33,9 +33,9 @@ std::future<RenderOutcome> noWorkersNow() {
 
 }  // namespace
 
-RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery,
-                       bool faultRebuild, std::vector<const Model*> models)
-    : display_(std::move(display)), mesh_(mesh), models_(std::move(models)), capacity_(capacity), faultEvery_(faultEvery),
+RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, std::vector<const Model*> models, int workers, int capacity,
+                       int faultEvery, bool faultRebuild)
+    : display_(std::move(display)), models_(std::move(models)), capacity_(capacity), faultEvery_(faultEvery),
       faultRebuild_(faultRebuild) {
     if (workers > 1) sibling_ = EglDisplay::openSibling(*display_);
     for (int i = 0; i < workers; ++i) {
@@ -120,7 +120,7 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
 std::unique_ptr<Renderer> RenderPool::makeRenderer(int index) {
     if (index % 2 == 1 && sibling_ && siblingMatches_) {
         try {
-            auto renderer = std::make_unique<Renderer>(sibling_, mesh_, models_);
+            auto renderer = std::make_unique<Renderer>(sibling_, models_);
             if (renderer->context().glRenderer() == glRenderer_) {
                 logInfo("worker " + std::to_string(index) + ": " + sibling_->description() +
                         ", a rasterizer of its own beside " + display_->description());
@@ -134,7 +134,7 @@ std::unique_ptr<Renderer> RenderPool::makeRenderer(int index) {
         }
         siblingMatches_ = false;
     }
-    return std::make_unique<Renderer>(display_, mesh_, models_);
+    return std::make_unique<Renderer>(display_, models_);
 }
 
 void RenderPool::workerLoop(int index, std::promise<void> ready) {

@@ -15,7 +15,7 @@
 
 #include "model/frame_spec.h"
 #include "renderer/gl_context.h"
-#include "model/mesh.h"
+#include "model/model.h"
 #include "renderer/renderer.h"
 
 namespace glserve {
@@ -34,13 +34,13 @@ class RenderPool {
 public:
     using Clock = std::chrono::steady_clock;
 
-    // Starts `workers` threads and waits until each has its context and scene
-    // (throws the first start-up failure). `mesh` and `models` (uploaded by
-    // each worker to its context, FrameSpec::model indexes them) must outlive the pool.
+    // Starts `workers` threads and waits until each has its context and
+    // models (throws the first start-up failure). `models` (uploaded by each
+    // worker to its context, FrameSpec::model indexes them) must outlive the pool.
     // Test hooks: `faultEvery`, every Nth render throws as a lost GL context
     // would; `faultRebuild`, rebuilding the context after it throws too.
-    RenderPool(std::shared_ptr<EglDisplay> display, const Mesh& mesh, int workers, int capacity, int faultEvery = 0,
-               bool faultRebuild = false, std::vector<const Model*> models = {});
+    RenderPool(std::shared_ptr<EglDisplay> display, std::vector<const Model*> models, int workers, int capacity,
+               int faultEvery = 0, bool faultRebuild = false);
     ~RenderPool();
     RenderPool(const RenderPool&) = delete;
     RenderPool& operator=(const RenderPool&) = delete;
@@ -83,7 +83,6 @@ private:
     // this second display (EglDisplay::openSibling) so two render at once.
     std::shared_ptr<EglDisplay> sibling_;  // set before the workers start, never changed
     std::atomic<bool> siblingMatches_{true};
-    const Mesh& mesh_;
     const std::vector<const Model*> models_;
     const int capacity_;
     const int faultEvery_;

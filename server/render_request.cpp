@@ -7,10 +7,12 @@
 
 namespace glserve {
 
-View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse, const SurfaceBvh* surface) {
+View resultingView(const RenderRequest& request, const Model& model) {
+    const Bounds& bounds = model.bounds;
+    const SurfaceBvh* surface = &model.surface;
     View start = request.view;
-    if (!isHouse && !request.distanceGiven) start.distance = framingDistance(bounds, start.fovDegrees);
-    if (!surface || surface->empty()) {
+    if (model.framed && !request.distanceGiven) start.distance = framingDistance(bounds, start.fovDegrees);
+    if (surface->empty()) {
         View view = clampView(start, bounds, request.width, request.height);
         view = applyDrag(view, request.change.rotateDx, request.change.rotateDy);
         view = applyPan(view, request.change.panDx, request.change.panDy, request.height);
@@ -33,23 +35,23 @@ View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHo
     return settleView(clampView(view, bounds, request.width, request.height, range), bounds, *surface);
 }
 
-FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model,
-                       const SurfaceBvh* surface) {
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Model& model, int index) {
+    const Bounds& bounds = model.bounds;
+    const SurfaceBvh* surface = &model.surface;
     FrameSpec frame;
     frame.width = request.width;
     frame.height = request.height;
     std::optional<double> surfaceDistance;
     // A resolved view keeps the near distance from the surface, which is all a
     // lower bound cut short by its budget may know (the centre of a dome).
-    if (surface && !surface->empty())
+    if (!surface->empty())
         surfaceDistance = std::max(surface->distanceLowerBound(eyePosition(view, bounds)), nearDistance(bounds) * (1.0 - 1e-6));
     frame.camera = cameraMatrices(view, bounds, static_cast<double>(request.width) / request.height, surfaceDistance);
     frame.light = request.light;
-    frame.material = request.material;
-    frame.texture = request.textureFromModel ? TextureName::Brick : request.texture;  // the house's own is brick
-    frame.model = model;
-    frame.modelTextures = model >= 0 && (request.textureFromModel || !request.textureGiven);
-    frame.overrideMaterial = request.materialGiven;
+    if (request.materialGiven) frame.material = request.material;
+    // Without a "texture", or with "model", each material's own (the house's: brick).
+    if (request.textureGiven && !request.textureFromModel) frame.texture = request.texture;
+    frame.model = index;
     frame.shading = request.shading;
     frame.filter = request.filter;
     frame.antialiasing = request.antialiasing;

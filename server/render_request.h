@@ -7,8 +7,7 @@
 
 #include "model/camera.h"
 #include "model/frame_spec.h"
-#include "model/mesh.h"
-#include "model/surface_bvh.h"
+#include "model/model.h"
 #include "codec/jpeg_codec.h"
 #include "codec/png_codec.h"
 
@@ -60,18 +59,17 @@ struct RequestError : std::invalid_argument {
     std::string field;
 };
 
-// The view after the request's deltas, clamped to the model: what X-View
-// returns. `isHouse` false: without a view.distance, the model is framed.
-// With a `surface` (a model's), the eye may come inside the bounding sphere
-// but stops at the surface's near distance (model/view_collision.h); the
-// house, without one, keeps the bounding sphere.
-View resultingView(const RenderRequest& request, const Bounds& bounds, bool isHouse = true,
-                   const SurfaceBvh* surface = nullptr);
+// The view of `model` after the request's deltas, clamped to it: what
+// X-View returns. Without a view.distance a framed model (Model::framed) is
+// framed by its bounding sphere; the house keeps the paper's 8. With a
+// collision surface (Model::surface) the eye may come inside the bounding
+// sphere but stops at the surface's near distance (model/view_collision.h);
+// without one (the house) the bounding sphere stops it.
+View resultingView(const RenderRequest& request, const Model& model);
 
-// The frame to draw for `request` once its view has been resolved; `model`
-// is the catalog index (FrameSpec::model), -1 the house. With a `surface`,
-// the near plane follows the eye's distance to it.
-FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Bounds& bounds, int model = -1,
-                       const SurfaceBvh* surface = nullptr);
+// The frame to draw of `model`, the renderer's model `index`
+// (FrameSpec::model), once the request's view has been resolved. With a
+// collision surface, the near plane follows the eye's distance to it.
+FrameSpec frameSpecFor(const RenderRequest& request, const View& view, const Model& model, int index);
 
 }  // namespace glserve

@@ -1,16 +1,17 @@
 #include "scene_setup.h"
 
 #include "log.h"
+#include "model/paper_mesh.h"
 
 namespace glserve {
 
-Mesh loadSceneMesh(const std::string& path) {
-    Mesh mesh = path.empty() ? builtinHouse() : loadMeshFile(path);
-    for (const auto& warning : mesh.warnings) logWarning(warning);
-    logInfo("mesh: " + (path.empty() ? std::string("built-in house") : path) + ", " +
-            std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.indices.size() / 3) +
-            " triangles");
-    return mesh;
+Model loadHouse(const std::string& path, const ModelLimits& limits) {
+    Model house = path.empty() ? builtinHouse() : loadPaperMesh(path, limits);
+    house.name = "house";
+    for (const auto& warning : house.warnings) logWarning(warning);
+    logInfo("house: " + (path.empty() ? std::string("built in") : path) + ", " + std::to_string(house.vertexCount()) +
+            " vertices, " + std::to_string(house.triangleCount()) + " triangles");
+    return house;
 }
 
 std::shared_ptr<EglDisplay> openDisplay(EglPlatform platform) {

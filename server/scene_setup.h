@@ -1,16 +1,17 @@
-// Start-up shared by `render` and `serve`: the EGL display and the mesh, with their log lines.
+// Start-up shared by `render` and `serve`: the EGL display and the house, with their log lines.
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "renderer/gl_context.h"
-#include "model/mesh.h"
+#include "model/model.h"
 
 namespace glserve {
 
-// The built-in house, or the file at `path` if non-empty; logs the loader's warnings.
-Mesh loadSceneMesh(const std::string& path);
+// The built-in house, or the paper-format mesh at `path` if non-empty, within
+// `limits`; logs the loader's warnings. Throws MeshError.
+Model loadHouse(const std::string& path, const ModelLimits& limits);
 // Opens the display and logs which platform it is.
 std::shared_ptr<EglDisplay> openDisplay(EglPlatform platform);
 

@@ -52,26 +52,27 @@ int runServeCommand(const ServeCommand& command) {
     // Before EGL loads Mesa: llvmpipe reads it once.
     if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", std::to_string(command.llvmpipeThreads).c_str(), 1);
     logInfo(std::string("llvmpipe rasterizer threads (LP_NUM_THREADS): ") + std::getenv("LP_NUM_THREADS"));
-    const Mesh mesh = loadSceneMesh(command.common.meshPath);
     // Loaded and validated before any GL: a refused file costs one log line, never the server.
     ModelLoadOptions modelOptions;
     modelOptions.limits = command.common.modelLimits;
     modelOptions.decodeImage = textureImageDecoder();
-    const ModelCatalog catalog = ModelCatalog::load(command.modelPaths, modelOptions);
+    const ModelCatalog catalog =
+        ModelCatalog::load(loadHouse(command.common.meshPath, modelOptions.limits),
+                           command.common.meshPath.empty() ? "built-in" : command.common.meshPath, command.modelPaths, modelOptions);
     if (!command.modelPaths.empty())
-        logInfo("models: " + std::to_string(catalog.entries().size()) + " loaded, " + std::to_string(catalog.refused().size()) +
-                " refused (GET /models lists them)");
+        logInfo("models: " + std::to_string(catalog.entries().size() - 1) + " loaded beside the house, " +
+                std::to_string(catalog.refused().size()) + " refused (GET /models lists them)");
     if (stopRequestedDuringStartUp()) return 0;
     const auto startupBegin = std::chrono::steady_clock::now();
-    RenderPool pool(openDisplay(command.common.eglPlatform), mesh, command.workers, command.queue, command.faultEvery,
-                    command.faultRebuild, catalog.models());
+    RenderPool pool(openDisplay(command.common.eglPlatform), catalog.models(), command.workers, command.queue,
+                    command.faultEvery, command.faultRebuild);
     if (command.faultEvery > 0) logWarning("--fault-every " + std::to_string(command.faultEvery) + ": renders will fail on purpose (testing)");
     const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();
     logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +
             std::to_string(pool.workers()) + " worker(s) ready in " + std::to_string(static_cast<int>(startupMs)) + " ms");
 
     if (stopRequestedDuringStartUp()) return 0;
-    HttpService service(command, mesh, catalog, pool);
+    HttpService service(command, catalog, pool);
     const int port = service.bind();
     // Parseable: with --port 0 this is how a supervisor or a test learns the port.
     logInfo("listening on " + command.host + " port " + std::to_string(port));

@@ -9,12 +9,10 @@ in vec3 v_colorBack;
 in vec2 v_texCoord;
 
 layout(location = 0) out vec4 o_color;
-layout(location = 1) out vec4 o_unclamped;  // float frames only, as in phong.frag
 
 void main() {
     vec3 light = gl_FrontFacing ? v_colorFront : v_colorBack;
     vec4 texel = texture(u_texture, v_texCoord);
     vec3 lit = texel.rgb * light;
-    o_unclamped = vec4(lit, 1.0);
     o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

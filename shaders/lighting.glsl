@@ -24,12 +24,8 @@ vec3 safeNormalize(vec3 v, vec3 fallback) {
 // max(R.V, 0)^n with x^0 = 1: pow(0, 0) is undefined in GLSL, and pow(0, n)
 // goes through log2(0).
 float specularWeight(float rDotV, float shininess) {
-#ifdef GLSERVE_TEST_NO_POW_GUARD  // tests only: no guard at all: pow of a negative R.V is undefined (NaN)
-    return pow(rDotV, shininess);
-#else
     if (shininess == 0.0) return 1.0;
     return rDotV > 0.0 ? pow(rDotV, shininess) : 0.0;
-#endif
 }
 
 // Ia*Ka + Id*Kd*max(N.L, 0) + Is*Ks*max(R.V, 0)^n, the specular term only

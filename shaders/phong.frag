@@ -18,10 +18,6 @@ in vec3 v_normal;
 in vec2 v_texCoord;
 
 layout(location = 0) out vec4 o_color;
-// Float frames (tests) also store the color before the clamp, so that a NaN or
-// an Inf the lighting made is seen, not hidden by clamp(); 8-bit frames have
-// no buffer at location 1 and GL discards it.
-layout(location = 1) out vec4 o_unclamped;
 
 void main() {
     // The face's own normal, turned towards the eye: the fallback where
@@ -42,7 +38,6 @@ void main() {
     n = safeNormalize(n, face);
     vec4 texel = texture(u_texture, v_texCoord);
     vec3 lit = texel.rgb * phongLighting(v_position, n);
-    o_unclamped = vec4(lit, 1.0);
     // Ambient + diffuse + specular exceeds 1 at a highlight: clamp before 8 bits.
     o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

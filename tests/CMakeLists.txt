@@ -61,7 +61,8 @@ glserve_test(unit_tests
   unit/fast_png_test.cpp
   unit/frame_error_test.cpp
   unit/frame_format_test.cpp
-  unit/mesh_test.cpp
+  unit/paper_mesh_test.cpp
+  unit/stl_loader_test.cpp
   unit/jpeg_codec_test.cpp
   unit/loader_memory_test.cpp
   unit/lod_test.cpp
@@ -127,6 +128,7 @@ glserve_test(http_tests
   integration/antialiasing_http_test.cpp
   integration/caching_http_test.cpp
   integration/contract_http_test.cpp
+  integration/contract_proxy_test.cpp
   integration/formats_http_test.cpp
   integration/hostile_test.cpp
   integration/http_test.cpp

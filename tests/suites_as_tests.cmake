@@ -2,7 +2,7 @@
 # build of it): `cmake -D EXE=... -D PREFIX=... -D OUT=... -D TIMEOUT=... -P suites_as_tests.cmake`.
 # A suite runs in one process, so its fixture (a server, a GL context) starts
 # once, not once per test: ./test's ctest steps went from 202 to 106 s under
-# ASan and from 84 to 41 s in release (two at a time; NOTES.md "Test time").
+# ASan and from 84 to 41 s in release (two at a time).
 # A test that skips (GTEST_SKIP: a sample package missing) leaves its suite
 # passed; its output says "[  SKIPPED ]".
 cmake_minimum_required(VERSION 3.25)

@@ -9,14 +9,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/paper_mesh.h"
 #include "server/api_json.h"
+#include "server/render_request.h"
 
 namespace {
 
 void requireFiniteFrame(const glserve::RenderRequest& request) {
-    const glserve::Bounds& bounds = glserve::builtinHouse().bounds;
-    const glserve::View view = glserve::resultingView(request, bounds);
-    const glserve::FrameSpec frame = glserve::frameSpecFor(request, view, bounds);
+    const glserve::Model& house = glserve::builtinHouse();
+    const glserve::View view = glserve::resultingView(request, house);
+    const glserve::FrameSpec frame = glserve::frameSpecFor(request, view, house, 0);
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
             if (!std::isfinite(frame.camera.modelView[c][r]) || !std::isfinite(frame.camera.projection[c][r])) __builtin_trap();

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "model/camera.h"
 #include "testing/shape_gen.h"
 #include "reference/accuracy_views.h"
@@ -23,7 +24,7 @@ namespace {
 
 class AntialiasingGLTest : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), builtinHouse()); }
+    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{&builtinHouse()}); }
     static void TearDownTestSuite() { renderer_.reset(); }
     static Image render(FrameSpec f, AntialiasingChoice aa) {
         f.antialiasing = aa.method;
@@ -213,7 +214,7 @@ TEST_F(AntialiasingGLTest, GpaaHoldsWithTheEyeInsideAndEdgesBehindIt) {
 // and its silhouette comes closer to the supersampled reference.
 TEST_F(AntialiasingGLTest, GpaaOnASmoothModelDrawsItsSilhouetteAlone) {
     const Model sphere = sphereModel(3);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&sphere});
     const std::vector<ModelView> views = modelAccuracyViews(sphere.bounds, 128, 128);
     FrameSpec f = modelAccuracyFrame(sphere, views.front(), 128, 128);
     f.filter = TextureFilter::Bilinear;
@@ -273,7 +274,7 @@ TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndMsaa4ForAModel) {
     EXPECT_TRUE(autoHouse.image == render(house, {Antialiasing::Gpaa, 0}));
     EXPECT_EQ(antialiasingName(autoHouse.antialiasing), "gpaa");
     const Model sphere = sphereModel(3);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&sphere});
     FrameSpec f = modelAccuracyFrame(sphere, modelAccuracyViews(sphere.bounds, 96, 96).front(), 96, 96);
     f.antialiasing = Antialiasing::Auto;
     const RenderedFrame autoModel = renderer.render(f);
@@ -286,7 +287,7 @@ TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndMsaa4ForAModel) {
 // Past its line budget a gpaa frame is the plain frame, and says so.
 TEST_F(AntialiasingGLTest, AGpaaFramePastItsLineBudgetIsLeftAliasedAndSaysSo) {
     const Model sphere = sphereModel(3);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&sphere});
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&sphere});
     FrameSpec f = modelAccuracyFrame(sphere, modelAccuracyViews(sphere.bounds, 96, 96).front(), 96, 96);
     f.antialiasing = Antialiasing::Gpaa;
     const RenderedFrame within = renderer.render(f);

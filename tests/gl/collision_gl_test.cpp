@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
@@ -49,7 +50,7 @@ class CollisionGLTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         model_ = std::make_unique<Model>(faceBeforeFace());
-        renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), builtinHouse(), std::vector<const Model*>{model_.get()});
+        renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{model_.get()});
     }
     static void TearDownTestSuite() {
         renderer_.reset();
@@ -64,7 +65,6 @@ protected:
         f.width = f.height = 128;
         f.camera = cameraMatrices(v, model_->bounds, 1.0, surfaceDistance);
         f.model = 0;
-        f.modelTextures = true;
         f.lod.level = 0;
         f.light.position = {0.0, 0.0, 1.0};  // eye space: a light just behind the eye
         return f;
@@ -150,7 +150,7 @@ TEST(CollisionCornerGLTest, AFaceNearTheFrustumsCornerIsNotCutByTheNearPlane) {
     ASSERT_NEAR(glm::length(eyePosition(v, m.bounds)), 0.0, 1e-12);
     const double surface = m.surface.distance(eyePosition(v, m.bounds));
     ASSERT_GT(surface, 0.99 * s);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse(), {&m});
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&m});
     FrameSpec f;
     f.width = f.height = 128;
     f.model = 0;

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "model/camera.h"
 #include "renderer/renderer.h"
 
@@ -22,7 +23,7 @@ TEST(ContextGLTest, DroppingOneOpenedDisplayLeavesTheOtherWorking) {
     // EGL returns one handle for both opens; before one owner per handle, the
     // first owner's destructor terminated the display under the second.
     auto first = EglDisplay::open(EglPlatform::Auto);
-    Renderer early(first, builtinHouse());
+    Renderer early(first, {&builtinHouse()});
     const Image expected = early.render(houseFrame()).image;
     auto second = EglDisplay::open(EglPlatform::Auto);
     EXPECT_EQ(first->handle(), second->handle());
@@ -38,7 +39,7 @@ TEST(ContextGLTest, DroppingOneOpenedDisplayLeavesTheOtherWorking) {
     auto fourth = EglDisplay::open(EglPlatform::Auto);
     third.reset();
     std::unique_ptr<Renderer> late;
-    ASSERT_NO_THROW(late = std::make_unique<Renderer>(fourth, builtinHouse()));
+    ASSERT_NO_THROW(late = std::make_unique<Renderer>(fourth, std::vector<const Model*>{&builtinHouse()}));
     EXPECT_EQ(late->render(houseFrame()).image, expected);
 }
 
@@ -50,7 +51,7 @@ TEST(ContextGLTest, TheSiblingDisplayIsAnotherScreenThatDrawsTheSameBytes) {
     EXPECT_NE(sibling->handle(), first->handle());
     EXPECT_EQ(EglDisplay::openSibling(*first), sibling) << "one owner per handle";
     EXPECT_EQ(EglDisplay::openSibling(*sibling), nullptr) << "a sibling has no sibling of its own";
-    Renderer a(first, builtinHouse()), b(sibling, builtinHouse());
+    Renderer a(first, {&builtinHouse()}), b(sibling, {&builtinHouse()});
     EXPECT_EQ(a.context().glRenderer(), b.context().glRenderer());
     FrameSpec f = houseFrame();
     f.msaaSamples = 4;
@@ -74,8 +75,8 @@ TEST(ContextGLTest, ARendererDestroyedWhileAnotherIsCurrentDeletesOnlyItsOwnObje
     // Two contexts number their objects alike (1, 2, 3...): A's deletes on B's
     // context would delete B's program, buffers and textures.
     auto display = EglDisplay::open(EglPlatform::Auto);
-    auto a = std::make_unique<Renderer>(display, builtinHouse());
-    Renderer b(display, builtinHouse());
+    auto a = std::make_unique<Renderer>(display, std::vector<const Model*>{&builtinHouse()});
+    Renderer b(display, {&builtinHouse()});
     const Image expected = b.render(houseFrame()).image;
     b.context().makeCurrent();
     a.reset();

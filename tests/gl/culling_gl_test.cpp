@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/paper_mesh.h"
 #include "reference/accuracy_views.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
@@ -81,7 +82,7 @@ protected:
     // GL against the reference at yaw 35, pitch 25, 128 x 128, one sample a pixel.
     static void expectLikeTheReference(const std::string& path, const char* name) {
         const Model model = loadModel(path);
-        Renderer renderer(display_, builtinHouse(), {&model});
+        Renderer renderer(display_, {&model});
         ModelView view{name, {}, false};
         view.view.orientation = fromYawPitchRoll({35.0, 25.0, 0.0});
         view.view.distance = 6.0;

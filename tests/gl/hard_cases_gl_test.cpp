@@ -7,9 +7,11 @@
 #include <memory>
 #include <random>
 
+#include "model/paper_mesh.h"
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
+#include "testing/shader_variants.h"
 
 namespace glserve {
 namespace {
@@ -24,14 +26,20 @@ class HardCasesGLTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         display_ = EglDisplay::open(EglPlatform::Auto);
-        house_ = std::make_unique<Renderer>(display_, builtinHouse());
+        house_ = std::make_unique<Renderer>(display_, std::vector<const Model*>{&builtinHouse()}, tap());
     }
     static void TearDownTestSuite() {
         house_.reset();
         display_.reset();
     }
 
-    static FrameSpec frameFor(const Mesh& mesh, View view, int width = 128, int height = 128) {
+    // The shaders with the colour before the clamp tapped (testing/shader_variants.h), for float frames.
+    static const ShaderSources& tap() {
+        static const ShaderSources sources = withUnclampedTap(ShaderSources::builtin());
+        return sources;
+    }
+
+    static FrameSpec frameFor(const Model& mesh, View view, int width = 128, int height = 128) {
         view = clampView(view, mesh.bounds, width, height);
         FrameSpec f;
         f.width = width;
@@ -45,7 +53,7 @@ protected:
     }
 
     // The assertion every hard case makes.
-    static void expectFiniteAndMatching(Renderer& renderer, const Mesh& mesh, FrameSpec f, bool modelVisible = true) {
+    static void expectFiniteAndMatching(Renderer& renderer, const Model& mesh, FrameSpec f, bool modelVisible = true) {
         f.floatColor = true;
         const RenderedFrame floats = renderer.render(f);
         // Before the clamp, values above 1 are a highlight, legitimately; NaN,
@@ -78,7 +86,8 @@ protected:
 
     static FrameSpec untextured(FrameSpec f) {
         f.texture = TextureName::None;
-        f.material.diffuse = glm::dvec3(0.5);
+        f.material = Material{};
+        f.material->diffuse = glm::dvec3(0.5);
         return f;
     }
 
@@ -92,27 +101,30 @@ protected:
     static inline std::unique_ptr<Renderer> house_;
 };
 
-Mesh withNormals(const std::function<void(std::vector<Vertex>&)>& edit) {
-    Mesh mesh = builtinHouse();
-    edit(mesh.vertices);
+// The house with its normals edited past the loader (which would repair or normalize them).
+Model withNormals(const std::function<void(std::vector<glm::vec3>&)>& edit) {
+    Model mesh = builtinHouse();
+    edit(mesh.primitives.at(0).normals);
     return mesh;
 }
 
 TEST_F(HardCasesGLTest, ZeroNormalsThatBypassTheLoader) {
     // The loader repairs zero normals; the shader must survive them anyway.
-    const Mesh mesh = withNormals([](auto& v) { v[0].normal = v[2].normal = v[12].normal = glm::dvec3(0.0); });
-    Renderer renderer(display_, mesh);
+    const Model mesh = withNormals([](auto& v) { v[0] = v[2] = v[12] = glm::vec3(0.0f); });
+    Renderer renderer(display_, {&mesh}, tap());
     expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, turned(20, 10))));
 }
 
 // One triangle in the plane z = 0, counter-clockwise seen from +z, whose
 // vertex normals are all zero: every fragment takes the face-normal fallback.
-Mesh zeroNormalTriangle() {
-    Mesh mesh;
-    mesh.vertices = {{{-1, -1, 0}, glm::dvec3(0.0), {0, 0}},
-                     {{1, -1, 0}, glm::dvec3(0.0), {1, 0}},
-                     {{0, 1, 0}, glm::dvec3(0.0), {0.5, 1}}};
-    mesh.indices = {0, 1, 2};
+Model zeroNormalTriangle() {
+    Model mesh = builtinHouse();  // its material: the paper's, double-sided
+    Primitive& p = mesh.primitives.at(0);
+    p.positions = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+    p.normals.assign(3, glm::vec3(0.0f));
+    p.texCoords = {{0, 0}, {1, 0}, {0.5, 1}};
+    p.indices = {0, 1, 2};
+    p.edges.reset();  // the upload builds the triangle's own
     mesh.bounds = {{-1, -1, 0}, {1, 1, 0}};
     return mesh;
 }
@@ -120,12 +132,12 @@ Mesh zeroNormalTriangle() {
 TEST_F(HardCasesGLTest, TheFallbackNormalFacesTheViewerFromEitherSide) {
     // The fallback face normal is turned towards the eye; a back-facing
     // fragment must not turn it away again (only ambient would remain).
-    const Mesh mesh = zeroNormalTriangle();
-    Renderer renderer(display_, mesh);
+    const Model mesh = zeroNormalTriangle();
+    Renderer renderer(display_, {&mesh}, tap());
     for (double yaw : {0.0, 180.0}) {
         SCOPED_TRACE(yaw == 0.0 ? "from the front" : "from the back");
         FrameSpec f = untextured(frameFor(mesh, turned(yaw, 0)));
-        f.material.specular = glm::dvec3(0.0);  // ambient + diffuse only: 0.2 + 0.4 N.L
+        f.material->specular = glm::dvec3(0.0);  // ambient + diffuse only: 0.2 + 0.4 N.L
         expectFiniteAndMatching(renderer, mesh, f);
         const Image image = renderer.render(f).image;
         // At the center the light (eye space 0, 0, 2) is nearly head-on: N.L > 0.99.
@@ -136,8 +148,8 @@ TEST_F(HardCasesGLTest, TheFallbackNormalFacesTheViewerFromEitherSide) {
 TEST_F(HardCasesGLTest, ZeroNormalsAreLitByTheirFaceUnderAnObliqueLight) {
     // Seen at an angle, with the light off to one side, the face's normal and
     // any fixed fallback (the eye's +Z) give different N.L everywhere.
-    const Mesh mesh = zeroNormalTriangle();
-    Renderer renderer(display_, mesh);
+    const Model mesh = zeroNormalTriangle();
+    Renderer renderer(display_, {&mesh}, tap());
     for (double yaw : {50.0, -50.0, 130.0}) {
         SCOPED_TRACE("yaw " + std::to_string(yaw));
         FrameSpec f = untextured(frameFor(mesh, turned(yaw, 0)));
@@ -148,48 +160,49 @@ TEST_F(HardCasesGLTest, ZeroNormalsAreLitByTheirFaceUnderAnObliqueLight) {
 
 TEST_F(HardCasesGLTest, WithThePowGuardOffTheFloatFrameShowsTheNaN) {
     // The finiteness check can fire: the same shaders with specularWeight's
-    // guards compiled out (a test-only define) compute pow(R.V, 0.5), undefined
+    // guards cut out (testing/shader_variants.h) compute pow(R.V, 0.5), undefined
     // in GLSL for R.V < 0 (NaN on llvmpipe), where N.L > 0: the left half of
     // the front face under a light grazing it from the right.
-    const Mesh& mesh = builtinHouse();
-    Renderer unguarded(display_, mesh, "#define GLSERVE_TEST_NO_POW_GUARD\n");
+    const Model& mesh = builtinHouse();
+    Renderer unguarded(display_, {&mesh}, withoutPowGuard(tap()));
     FrameSpec f = untextured(frameFor(mesh, View{}));
     f.light.position = glm::dvec3(10.0, 0.0, -5.5);
-    f.material.shininess = 0.5;
+    f.material->shininess = 0.5;
     f.floatColor = true;
     EXPECT_EQ(nonFinite(house_->render(f).unclampedPixels), 0u);
     EXPECT_GT(nonFinite(unguarded.render(f).unclampedPixels), 100u) << "the NaN did not reach the float frame";
 }
 
 TEST_F(HardCasesGLTest, NonUnitNormals) {
-    const Mesh mesh = withNormals([](auto& v) {
-        for (std::size_t i = 0; i < v.size(); ++i) v[i].normal *= (i % 2 ? 1e-3 : 40.0);
+    const Model mesh = withNormals([](auto& v) {
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] *= (i % 2 ? 1e-3f : 40.0f);
     });
-    Renderer renderer(display_, mesh);
+    Renderer renderer(display_, {&mesh}, tap());
     expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, turned(20, 10))));
 }
 
 TEST_F(HardCasesGLTest, FlippedNormals) {
     // Opposite normals on one face interpolate through zero inside it.
-    const Mesh mesh = withNormals([](auto& v) { v[2].normal = -v[2].normal; v[3].normal = -v[3].normal; });
-    Renderer renderer(display_, mesh);
+    const Model mesh = withNormals([](auto& v) { v[2] = -v[2]; v[3] = -v[3]; });
+    Renderer renderer(display_, {&mesh}, tap());
     expectFiniteAndMatching(renderer, mesh, untextured(frameFor(mesh, View{})));
 }
 
 TEST_F(HardCasesGLTest, DegenerateTriangles) {
     // The loader rejects zero-area triangles (mesh_test); drawn anyway, they cover nothing.
-    Mesh mesh = builtinHouse();
-    mesh.indices.insert(mesh.indices.end(), {0, 0, 1, 3, 3, 3, 0, 1, 0});
-    Renderer renderer(display_, mesh);
+    Model mesh = builtinHouse();
+    std::vector<std::uint32_t>& indices = mesh.primitives.at(0).indices;
+    indices.insert(indices.end(), {0, 0, 1, 3, 3, 3, 0, 1, 0});
+    Renderer renderer(display_, {&mesh}, tap());
     expectFiniteAndMatching(renderer, mesh, frameFor(mesh, turned(30, 20)));
 }
 
 TEST_F(HardCasesGLTest, CoordinatesNear1e20) {
-    Mesh mesh = builtinHouse();
-    for (auto& v : mesh.vertices) v.position *= 1e20;
+    Model mesh = builtinHouse();
+    for (glm::vec3& position : mesh.primitives.at(0).positions) position *= 1e20f;
     mesh.bounds.min *= 1e20;
     mesh.bounds.max *= 1e20;
-    Renderer renderer(display_, mesh);
+    Renderer renderer(display_, {&mesh}, tap());
     View view = turned(30, 20);
     view.distance = 8e20;
     FrameSpec f = frameFor(mesh, view);
@@ -201,7 +214,7 @@ TEST_F(HardCasesGLTest, ShininessZeroHalfAndTenThousand) {
     for (double n : {0.0, 0.5, 10000.0}) {
         SCOPED_TRACE("shininess " + std::to_string(n));
         FrameSpec f = untextured(frameFor(builtinHouse(), turned(25, 15)));
-        f.material.shininess = n;
+        f.material->shininess = n;
         expectFiniteAndMatching(*house_, builtinHouse(), f);
     }
 }
@@ -239,7 +252,7 @@ TEST_F(HardCasesGLTest, LightBehindAFaceLeaksNoHighlightAtShininessZero) {
     // term outside the N.L > 0 branch would turn the unlit face white.
     FrameSpec f = untextured(frameFor(builtinHouse(), View{}, 128, 128));
     f.light.position = glm::dvec3(0.0, 0.0, -7.0);
-    f.material.shininess = 0.0;
+    f.material->shininess = 0.0;
     expectFiniteAndMatching(*house_, builtinHouse(), f);
     const Image image = house_->render(f).image;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.at(64, 64)[c], 51, 1);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "renderer/renderer.h"
 #include "server/api_json.h"
 #include "server/render_request.h"
@@ -214,14 +215,14 @@ Cast rayCast(const Scene& s) {
 
 class IndependentRaycastGLTest : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), builtinHouse()); }
+    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{&builtinHouse()}); }
     static void TearDownTestSuite() { renderer_.reset(); }
 
     // GL's frame for the scene, through the public request path the server takes.
     static Image renderThroughTheApi(const Scene& s) {
         const RenderRequest request = parseRenderRequest(requestJson(s), RequestPolicy{});
-        const View view = resultingView(request, builtinHouse().bounds);
-        return renderer_->render(frameSpecFor(request, view, builtinHouse().bounds)).image;
+        const View view = resultingView(request, builtinHouse());
+        return renderer_->render(frameSpecFor(request, view, builtinHouse(), 0)).image;
     }
 
     static inline std::unique_ptr<Renderer> renderer_;

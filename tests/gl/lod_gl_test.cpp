@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "codec/image_decode.h"
 #include "model/camera.h"
 #include "testing/image_diff.h"
@@ -48,7 +49,7 @@ protected:
         display_ = EglDisplay::open(EglPlatform::Auto);
         std::vector<const Model*> pointers;
         for (const Model& m : models_) pointers.push_back(&m);
-        renderer_ = std::make_unique<Renderer>(display_, builtinHouse(), pointers);
+        renderer_ = std::make_unique<Renderer>(display_, pointers);
     }
     static void TearDownTestSuite() {
         renderer_.reset();

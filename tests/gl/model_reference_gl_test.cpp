@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "model/paper_mesh.h"
 #include "codec/image_decode.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
@@ -44,7 +45,7 @@ protected:
 
     // The accuracy claim at every view: interior max |error| <= 2/255 and PSNR >= 45 dB, no MSAA, bilinear.
     static void expectAccurate(const Model& model, int minInteriorPixels) {
-        Renderer renderer(display_, builtinHouse(), {&model});
+        Renderer renderer(display_, {&model});
         const int side = 256;
         const std::vector<ModelView> views = modelAccuracyViews(model.bounds, side, side);
         ASSERT_GE(views.size(), 10u);
@@ -59,7 +60,7 @@ protected:
             const test_support::ImageFailureDump dump(view.name, gl, expected);
             const std::string line = model.name + " " + view.name + (view.overrideMaterial ? " (specular material)" : "") +
                                      ": interior " + describe(e.interior) + "; edge " + describe(e.edge);
-            std::printf("%s\n", line.c_str());  // the measured figures, for NOTES.md and README
+            std::printf("%s\n", line.c_str());  // the measured figures, for docs/accuracy.md
             SCOPED_TRACE(line);
             EXPECT_GE(e.interior.pixels, static_cast<std::size_t>(minInteriorPixels));
             EXPECT_LE(e.interior.maxAbs, 2.0 / 255 + 1e-9);

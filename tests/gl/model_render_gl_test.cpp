@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "model/paper_mesh.h"
 #include "codec/image_decode.h"
 #include "codec/png_codec.h"
 #include "model/camera.h"
@@ -32,8 +33,7 @@ protected:
     static void SetUpTestSuite() {
         models_ = {load(kBox), load(kBunny), load(kSpider)};
         display_ = EglDisplay::open(EglPlatform::Auto);
-        renderer_ = std::make_unique<Renderer>(display_, builtinHouse(),
-                                               std::vector<const Model*>{&models_[0], &models_[1], &models_[2]});
+        renderer_ = std::make_unique<Renderer>(display_, std::vector<const Model*>{&models_[0], &models_[1], &models_[2]});
     }
     static void TearDownTestSuite() {
         renderer_.reset();
@@ -107,8 +107,7 @@ TEST_F(ModelRenderGLTest, TheBoxShowsItsTextureTheRightWayUp) {
     FrameSpec f = frame(0);
     f.light.ambient = glm::dvec3(1.0);
     f.light.diffuse = f.light.specular = glm::dvec3(0.0);
-    f.overrideMaterial = true;
-    f.material = {glm::dvec3(1.0), glm::dvec3(0.0), glm::dvec3(0.0), 0.0};
+    f.material = Material{glm::dvec3(1.0), glm::dvec3(0.0), glm::dvec3(0.0), 0.0};
     f.filter = TextureFilter::Nearest;
     const Image image = render(f, "box");
     const Model& box = models_[0];
@@ -167,16 +166,15 @@ TEST_F(ModelRenderGLTest, TextureAndMaterialChoicesChangeTheFrame) {
     FrameSpec own = frame(2, View{fromYawPitchRoll({30, 20, 0})});
     const Image textured = render(own, "spider_own");
     FrameSpec none = own;
-    none.modelTextures = false;
     none.texture = TextureName::None;
     const Image plain = render(none, "spider_none");
     FrameSpec brick = none;
     brick.texture = TextureName::Brick;
     const Image bricked = render(brick, "spider_brick");
     FrameSpec red = own;
-    red.overrideMaterial = true;
-    red.material.diffuse = glm::dvec3(1, 0, 0);
-    red.material.ambient = glm::dvec3(1, 0, 0);
+    red.material = Material{};
+    red.material->diffuse = glm::dvec3(1, 0, 0);
+    red.material->ambient = glm::dvec3(1, 0, 0);
     const Image reddened = render(red, "spider_red");
     EXPECT_FALSE(textured == plain);
     EXPECT_FALSE(plain == bricked);

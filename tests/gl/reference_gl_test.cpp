@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "reference/accuracy_views.h"
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
@@ -14,7 +15,7 @@ namespace {
 
 class ReferenceGLTest : public ::testing::Test {
 protected:
-    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), builtinHouse()); }
+    static void SetUpTestSuite() { renderer_ = std::make_unique<Renderer>(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{&builtinHouse()}); }
     static void TearDownTestSuite() { renderer_.reset(); }
     static inline std::unique_ptr<Renderer> renderer_;
 };

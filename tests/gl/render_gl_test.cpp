@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "model/camera.h"
 #include "codec/png_codec.h"
 #include "renderer/renderer.h"
@@ -17,7 +18,7 @@ class RenderGLTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         display_ = EglDisplay::open(EglPlatform::Auto);
-        renderer_ = std::make_unique<Renderer>(display_, builtinHouse());
+        renderer_ = std::make_unique<Renderer>(display_, std::vector<const Model*>{&builtinHouse()});
     }
     static void TearDownTestSuite() {
         renderer_.reset();
@@ -112,7 +113,8 @@ TEST_F(RenderGLTest, BackgroundAtTheCornersHouseAtTheCenter) {
 TEST_F(RenderGLTest, FrontFaceIsBrightestNearTheHighlight) {
     FrameSpec f = frame();
     f.texture = TextureName::None;
-    f.material.diffuse = glm::dvec3(0.5);
+    f.material = Material{};
+    f.material->diffuse = glm::dvec3(0.5);
     const Image image = render(f, "untextured");
     const double center = luminance(image, project(f, {0, 0.5, 2}));
     const double corner = luminance(image, project(f, {-0.9, -0.9, 2}));
@@ -134,7 +136,8 @@ TEST_F(RenderGLTest, PhongShowsAHighlightGouraudCannot) {
     // where only per-fragment lighting can see it.
     FrameSpec f = frame();
     f.texture = TextureName::None;
-    f.material.diffuse = glm::dvec3(0.5);
+    f.material = Material{};
+    f.material->diffuse = glm::dvec3(0.5);
     const Image phong = render(f, "phong");
     f.shading = Shading::Gouraud;
     const Image gouraud = render(f, "gouraud");
@@ -203,8 +206,8 @@ TEST_F(RenderGLTest, NonSquareFramesKeepTheAspect) {
     };
     auto predicted = [](const FrameSpec& fs) {  // the projected vertices' window extents
         double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-        for (const Vertex& v : builtinHouse().vertices) {
-            const glm::dvec4 clip = fs.camera.projection * fs.camera.modelView * glm::dvec4(v.position, 1.0);
+        for (const glm::vec3& position : builtinHouse().primitives[0].positions) {
+            const glm::dvec4 clip = fs.camera.projection * fs.camera.modelView * glm::dvec4(glm::dvec3(position), 1.0);
             const double x = (clip.x / clip.w * 0.5 + 0.5) * fs.width, y = (clip.y / clip.w * 0.5 + 0.5) * fs.height;
             x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
         }
@@ -276,7 +279,7 @@ TEST_F(RenderGLTest, DevicePlatformRendersTheSameFrame) {
     const Image surfaceless = render(f, "default-platform");
     Image other;
     {
-        Renderer deviceRenderer(device, builtinHouse());
+        Renderer deviceRenderer(device, {&builtinHouse()});
         other = deviceRenderer.render(f).image;
     }
     outputs_.emplace_back("device-platform", other);

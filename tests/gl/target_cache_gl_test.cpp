@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "model/paper_mesh.h"
 #include "model/camera.h"
 #include "renderer/renderer.h"
 #include "renderer/target_cache.h"
@@ -19,7 +20,7 @@ FrameSpec houseFrame(int size, int samples) {
 }
 
 TEST(TargetCacheGLTest, AlternatingQualitiesAfterWarmUpAllocatesNothing) {
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});
     const long warm = renderer.targetAllocations();
     // The default frame without anti-aliasing, with gpaa (the request's
     // default and the page's rest frame) and with MSAA 4 is warm from the constructor.
@@ -32,7 +33,7 @@ TEST(TargetCacheGLTest, AlternatingQualitiesAfterWarmUpAllocatesNothing) {
 }
 
 TEST(TargetCacheGLTest, ASwitchBackGivesTheSameBytes) {
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), builtinHouse());
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});
     const Image first = renderer.render(houseFrame(200, 4)).image;
     renderer.render(houseFrame(200, 0));
     renderer.render(houseFrame(120, 2));
@@ -43,7 +44,7 @@ TEST(TargetCacheGLTest, ASwitchBackGivesTheSameBytes) {
 }
 
 TEST(TargetCacheGLTest, EvictsTheLeastRecentlyUsedBeyondItsCount) {
-    Renderer keepContext(EglDisplay::open(EglPlatform::Auto), builtinHouse());  // a current context
+    Renderer keepContext(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});  // a current context
     TargetCache cache(2);
     cache.acquire(64, 64, 0, false);
     cache.acquire(64, 64, 4, false);
@@ -58,7 +59,7 @@ TEST(TargetCacheGLTest, EvictsTheLeastRecentlyUsedBeyondItsCount) {
 }
 
 TEST(TargetCacheGLTest, KeepsNoMoreThanItsByteBudgetBesideTheTargetInUse) {
-    Renderer keepContext(EglDisplay::open(EglPlatform::Auto), builtinHouse());
+    Renderer keepContext(EglDisplay::open(EglPlatform::Auto), {&builtinHouse()});
     // 256x256 without MSAA is 512 KiB (8 bytes a pixel); a 1 MiB budget keeps two beside the newest.
     TargetCache cache(8, std::size_t{1} << 20);
     for (int i = 0; i < 5; ++i) cache.acquire(256, 256 - i, 0, false);

@@ -36,7 +36,10 @@ int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<st
     const char* other = std::getenv("GLSERVE_TEST_BINARY");
     std::vector<std::string> args = {other && *other ? other : GLSERVE_BINARY};
     args.insert(args.end(), arguments.begin(), arguments.end());
-    std::vector<std::string> env = environment;
+    return spawnProcess(args, environment, logPath);
+}
+
+int spawnProcess(std::vector<std::string> args, std::vector<std::string> env, const std::string& logPath) {
     ::mkdir(GLSERVE_TEST_OUTPUT_DIR, 0755);
     const int pid = ::fork();
     if (pid == 0) {

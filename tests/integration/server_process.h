@@ -33,6 +33,9 @@ private:
     std::string logPath_;
 };
 
+// Starts the program `args[0]` (a path) with the rest as its arguments and
+// `env` (NAME=VALUE) added to this process's environment, stdout and stderr into `logPath`; returns its pid.
+int spawnProcess(std::vector<std::string> args, std::vector<std::string> env, const std::string& logPath);
 // Starts GLSERVE_BINARY with `arguments`, stdout and stderr into `logPath`; returns its pid.
 int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<std::string>& environment,
                  const std::string& logPath);

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/paper_mesh.h"
 #include "server/api_json.h"
 #include "server/frame_etag.h"
 #include "server/render_request.h"
@@ -25,7 +26,7 @@ TEST(Antialiasing, EveryNameMapsToItsMethodAndSamples) {
         EXPECT_EQ(r.antialiasing, choice.method) << name;
         EXPECT_EQ(r.msaa, choice.msaaSamples) << name;
         EXPECT_EQ(antialiasingName(choice), name);
-        const FrameSpec f = frameSpecFor(r, r.view, builtinHouse().bounds);
+        const FrameSpec f = frameSpecFor(r, r.view, builtinHouse(), 0);
         EXPECT_EQ(f.antialiasing, choice.method) << name;
         EXPECT_EQ(f.msaaSamples, choice.msaaSamples) << name;
     }

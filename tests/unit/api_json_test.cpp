@@ -4,7 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/paper_mesh.h"
 #include "server/api_json.h"
+#include "server/render_request.h"
 
 namespace glserve {
 namespace {
@@ -178,17 +180,23 @@ TEST(ApiJsonModels, AModelNameMustBeANonEmptyString) {
 }
 
 TEST(ApiJsonModels, AModelIsFramedByItsSphereUnlessTheRequestGivesADistance) {
-    const Bounds box{glm::dvec3(-1), glm::dvec3(1)};  // radius sqrt(3)
+    Model box;
+    box.bounds = {glm::dvec3(-1), glm::dvec3(1)};  // radius sqrt(3)
     const RenderRequest r = parseRenderRequest(R"({"width": 64, "height": 64})", {});
-    EXPECT_NEAR(resultingView(r, box, false).distance, std::sqrt(3.0) / std::sin(22.5 * M_PI / 180), 1e-12);
-    EXPECT_EQ(resultingView(r, box, true).distance, 8.0);  // the house keeps the paper's 8
+    EXPECT_NEAR(resultingView(r, box).distance, std::sqrt(3.0) / std::sin(22.5 * M_PI / 180), 1e-12);
+    Model paper = box;
+    paper.framed = false;
+    EXPECT_EQ(resultingView(r, paper).distance, 8.0);  // the house keeps the paper's 8
+    EXPECT_EQ(resultingView(r, builtinHouse()).distance, 8.0);
     const RenderRequest given = parseRenderRequest(R"({"width": 64, "height": 64, "view": {"distance": 6}})", {});
-    EXPECT_EQ(resultingView(given, box, false).distance, 6.0);
-    // The frame for a model: its own textures unless the request names one.
-    EXPECT_TRUE(frameSpecFor(r, View{}, box, 0).modelTextures);
-    EXPECT_FALSE(frameSpecFor(parseRenderRequest(R"({"texture": "none"})", {}), View{}, box, 0).modelTextures);
-    EXPECT_FALSE(frameSpecFor(r, View{}, box, -1).modelTextures);
-    EXPECT_EQ(frameSpecFor(parseRenderRequest(R"({"texture": "model"})", {}), View{}, box, -1).texture, TextureName::Brick);
+    EXPECT_EQ(resultingView(given, box).distance, 6.0);
+    // The frame: each material's own texture and coefficients unless the request names them.
+    EXPECT_FALSE(frameSpecFor(r, View{}, box, 0).texture);
+    EXPECT_FALSE(frameSpecFor(r, View{}, box, 0).material);
+    EXPECT_EQ(frameSpecFor(parseRenderRequest(R"({"texture": "none"})", {}), View{}, box, 0).texture, TextureName::None);
+    EXPECT_FALSE(frameSpecFor(parseRenderRequest(R"({"texture": "model"})", {}), View{}, box, 0).texture);
+    EXPECT_TRUE(frameSpecFor(parseRenderRequest(R"({"material": {"shininess": 4}})", {}), View{}, box, 3).material);
+    EXPECT_EQ(frameSpecFor(r, View{}, box, 3).model, 3);
 }
 
 }  // namespace

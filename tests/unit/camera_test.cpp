@@ -4,7 +4,7 @@
 #include <random>
 
 #include "model/camera.h"
-#include "model/mesh.h"
+#include "model/paper_mesh.h"
 
 namespace glserve {
 namespace {

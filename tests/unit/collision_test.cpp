@@ -91,7 +91,7 @@ TEST(ViewCollision, ZoomStopsAtTheNearDistanceOfAClosedSphere) {
     sphere.surface = SurfaceBvh::build(sphere);
     RenderRequest r;
     r.change.zoom = -1e6;  // as far in as the client can ask
-    const View v = resultingView(r, sphere.bounds, false, &sphere.surface);
+    const View v = resultingView(r, sphere);
     const double clearance = sphere.surface.distance(eyePosition(v, sphere.bounds));
     EXPECT_NEAR(clearance, nearDistance(sphere.bounds), nearDistance(sphere.bounds) * 1e-9);
     EXPECT_GT(v.distance, 0.99);  // outside the unit sphere, inside its bounding sphere (radius sqrt 3)
@@ -100,9 +100,11 @@ TEST(ViewCollision, ZoomStopsAtTheNearDistanceOfAClosedSphere) {
     RenderRequest inside;
     inside.view.distance = 0.0;
     inside.distanceGiven = true;
-    EXPECT_NEAR(resultingView(inside, sphere.bounds, false, &sphere.surface).distance, v.distance, 1e-6);
+    EXPECT_NEAR(resultingView(inside, sphere).distance, v.distance, 1e-6);
     // Without a surface the bounding sphere stops the eye, as the house's does.
-    EXPECT_DOUBLE_EQ(resultingView(r, sphere.bounds, false).distance, distanceRange(sphere.bounds).min);
+    Model bare = sphere;
+    bare.surface = {};
+    EXPECT_DOUBLE_EQ(resultingView(r, bare).distance, distanceRange(sphere.bounds).min);
 }
 
 TEST(ViewCollision, ThePlaneFollowsTheSurfaceSoNothingInTheFrustumIsCut) {
@@ -158,18 +160,18 @@ TEST(ViewCollision, APanIntoAWallAlongTheAxisStopsThereThenSlidesAndLeaves) {
     ASSERT_NEAR(eyePosition(start, wall.bounds).x, 0.2, 1e-12);
     RenderRequest r = from(start);
     r.change.panDx = 400;  // 0.32 to the left: through the wall unless stopped
-    const View stopped = resultingView(r, wall.bounds, false, &wall.surface);
+    const View stopped = resultingView(r, wall);
     EXPECT_EQ(stopped.distance, 0.5);
     EXPECT_NEAR(eyePosition(stopped, wall.bounds).x, near * (1 + 1e-4), near * 1e-9);
-    EXPECT_EQ(resultingView(from(stopped), wall.bounds, false, &wall.surface), stopped);  // X-View settles to itself
+    EXPECT_EQ(resultingView(from(stopped), wall), stopped);  // X-View settles to itself
     RenderRequest along = from(stopped);
     along.change.panDy = 100;
-    const View slid = resultingView(along, wall.bounds, false, &wall.surface);
+    const View slid = resultingView(along, wall);
     EXPECT_NEAR(eyePosition(slid, wall.bounds).y, eyePosition(stopped, wall.bounds).y + 100 * 2 * 0.5 * std::tan(M_PI / 8) / 512, 1e-12);
     EXPECT_NEAR(eyePosition(slid, wall.bounds).x, eyePosition(stopped, wall.bounds).x, 1e-12);
     RenderRequest away = from(stopped);
     away.change.panDx = -200;
-    EXPECT_GT(eyePosition(resultingView(away, wall.bounds, false, &wall.surface), wall.bounds).x, 0.15);
+    EXPECT_GT(eyePosition(resultingView(away, wall), wall.bounds).x, 0.15);
 }
 
 // A zoom that runs along a surface just outside the near distance reaches
@@ -181,7 +183,7 @@ TEST(ViewCollision, AZoomAlongAWallJustOutsideTheNearDistanceReachesItsDistance)
         View v;
         v.distance = 0.2;
         v.offset = {0.5 - gap * near, 0.0};  // the eye gap * near from the wall
-        EXPECT_EQ(resultingView(from(v), wall.bounds, false, &wall.surface).distance, 0.2) << "gap " << gap;
+        EXPECT_EQ(resultingView(from(v), wall).distance, 0.2) << "gap " << gap;
     }
 }
 
@@ -192,14 +194,16 @@ TEST(ViewCollision, AViewAtTheSurfaceIsAFixedPointAndItsNearPlaneFollowsTheSurfa
     sphere.surface = SurfaceBvh::build(sphere);
     RenderRequest r;
     r.change.zoom = -1e6;
-    const View v = resultingView(r, sphere.bounds, false, &sphere.surface);
-    EXPECT_EQ(resultingView(from(v), sphere.bounds, false, &sphere.surface), v);
+    const View v = resultingView(r, sphere);
+    EXPECT_EQ(resultingView(from(v), sphere), v);
     const double s = sphere.surface.distance(eyePosition(v, sphere.bounds));
     const double cosCorner = 1.0 / std::sqrt(1.0 + 2.0 * std::pow(std::tan(M_PI / 8), 2));
-    const double withSurface = frameSpecFor(r, v, sphere.bounds, 0, &sphere.surface).camera.nearPlane;
+    const double withSurface = frameSpecFor(r, v, sphere, 0).camera.nearPlane;
     EXPECT_LT(withSurface, s * cosCorner);
     EXPECT_GT(withSurface, 0.95 * s * cosCorner);
-    EXPECT_LT(frameSpecFor(r, v, sphere.bounds, 0).camera.nearPlane, 0.7 * withSurface);  // the centre's rule: 1e-3 of it
+    Model bare = sphere;
+    bare.surface = {};
+    EXPECT_LT(frameSpecFor(r, v, bare, 0).camera.nearPlane, 0.7 * withSurface);  // the centre's rule: 1e-3 of it
 }
 
 // Whether the segment from o to o + d (0 < s <= 1) crosses triangle (a, b, c):
@@ -257,7 +261,7 @@ TEST(ViewCollision, NoSweepOfZoomPanAndTurnsPutsTheEyeInsideTheEngine) {
     double closest = std::numeric_limits<double>::infinity();
     for (int path = 0; path < 12; ++path) {
         RenderRequest r;
-        View view = resultingView(r, engine.bounds, false, &engine.surface);
+        View view = resultingView(r, engine);
         for (int step = 0; step < 18; ++step) {
             r = RenderRequest{};
             r.view = view;
@@ -267,7 +271,7 @@ TEST(ViewCollision, NoSweepOfZoomPanAndTurnsPutsTheEyeInsideTheEngine) {
             case 1: r.change.panDx = pixels(rng), r.change.panDy = pixels(rng); break;
             default: r.change.rotateDx = pixels(rng), r.change.rotateDy = pixels(rng); break;
             }
-            view = resultingView(r, engine.bounds, false, &engine.surface);
+            view = resultingView(r, engine);
             const double d = bruteDistance(eyePosition(view, engine.bounds));
             ASSERT_GE(d, near * (1.0 - 1e-6)) << "path " << path << " step " << step << ": the eye is " << d
                                               << " from the surface; near distance " << near;

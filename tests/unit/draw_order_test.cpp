@@ -5,6 +5,7 @@
 
 #include "model/camera.h"
 #include "model/draw_order.h"
+#include "model/paper_mesh.h"
 
 namespace glserve {
 namespace {
@@ -27,9 +28,10 @@ TEST(DrawOrder, EqualDepthsKeepTheMeshOrder) {
 }
 
 TEST(DrawOrder, TheHousesFrontWallComesBeforeItsBackWall) {
-    const Mesh house = builtinHouse();
-    const std::vector<glm::dvec3> centroids = triangleCentroids(house);
-    ASSERT_EQ(centroids.size(), house.indices.size() / 3);
+    const Model& house = builtinHouse();
+    const Primitive& p = house.primitives.at(0);
+    const std::vector<glm::dvec3> centroids = triangleCentroids(p.positions, p.indices);
+    ASSERT_EQ(centroids.size(), p.indices.size() / 3);
     std::size_t front = 0, back = 0;  // the triangles with the largest and smallest model z
     for (std::size_t t = 0; t < centroids.size(); ++t) {
         if (centroids[t].z > centroids[front].z) front = t;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/paper_mesh.h"
 #include "server/model_catalog.h"
 
 namespace glserve {
@@ -27,6 +28,11 @@ struct Folder {
 
 const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";  // 108 GPU bytes
 
+// A server's catalog: the built-in house first, then `paths`.
+ModelCatalog load(const std::vector<std::string>& paths, const ModelLoadOptions& options) {
+    return ModelCatalog::load(builtinHouse(), "built-in", paths, options);
+}
+
 TEST(ModelCatalog, NamesModelsByTheirPathAndSkipsWhatIsRefused) {
     Folder f;
     f.write("a.obj", kTriangle);
@@ -34,19 +40,21 @@ TEST(ModelCatalog, NamesModelsByTheirPathAndSkipsWhatIsRefused) {
     f.write("house.obj", kTriangle);                  // the house's name is taken
     f.write("bad.obj", "v 0 0 0\nf 1 2 3\n");         // out of range
     f.write("notes.txt", "not a model");              // not looked at
-    const ModelCatalog c = ModelCatalog::load({f.path.string(), (f.path / "a.obj").string()}, {});
-    ASSERT_EQ(c.entries().size(), 2u);
-    EXPECT_EQ(c.entries()[0]->name, "a");
-    EXPECT_EQ(c.entries()[1]->name, "deep/b");
-    EXPECT_EQ(c.find("deep/b"), 1);
-    EXPECT_FALSE(c.find("house"));
+    const ModelCatalog c = load({f.path.string(), (f.path / "a.obj").string()}, {});
+    ASSERT_EQ(c.entries().size(), 3u);
+    EXPECT_EQ(c.entries()[0]->name, "house");
+    EXPECT_EQ(c.entries()[1]->name, "a");
+    EXPECT_EQ(c.entries()[2]->name, "deep/b");
+    EXPECT_EQ(c.find("deep/b"), 2);
+    EXPECT_EQ(c.find("house"), 0);
+    EXPECT_EQ(c.entries()[0]->model.contentHash, builtinHouse().contentHash);
     ASSERT_EQ(c.refused().size(), 3u);  // bad.obj, house.obj, and a.obj again by its file name
     std::string reasons;
     for (const auto& r : c.refused()) reasons += r.reason + "\n";
     EXPECT_NE(reasons.find("bad.obj: line 2: vertex index 2 is out of range"), std::string::npos) << reasons;
     EXPECT_NE(reasons.find("the name \"house\" is taken"), std::string::npos) << reasons;
     EXPECT_NE(reasons.find("the name \"a\" is taken"), std::string::npos) << reasons;
-    EXPECT_EQ(c.models().size(), 2u);
+    EXPECT_EQ(c.models().size(), 3u);
 }
 
 TEST(ModelCatalog, TheGpuBudgetCoversAllModelsTogether) {
@@ -54,11 +62,13 @@ TEST(ModelCatalog, TheGpuBudgetCoversAllModelsTogether) {
     f.write("a.obj", kTriangle);
     f.write("b.obj", kTriangle);
     ModelLoadOptions options;
-    options.limits.maxGpuBytes = 200;  // one triangle model fits, two do not
-    const ModelCatalog c = ModelCatalog::load({f.path.string()}, options);
-    ASSERT_EQ(c.entries().size(), 1u);
+    // The house and one triangle model fit, a second does not: the house is uploaded to every context too.
+    options.limits.maxGpuBytes = builtinHouse().gpuBytes() + 200;
+    const ModelCatalog c = load({f.path.string()}, options);
+    ASSERT_EQ(c.entries().size(), 2u);
     ASSERT_EQ(c.refused().size(), 1u);
-    EXPECT_NE(c.refused()[0].reason.find("over the limit of 200 (--max-gpu-bytes)"), std::string::npos) << c.refused()[0].reason;
+    const std::string limit = "over the limit of " + std::to_string(options.limits.maxGpuBytes) + " (--max-gpu-bytes)";
+    EXPECT_NE(c.refused()[0].reason.find(limit), std::string::npos) << c.refused()[0].reason;
 }
 
 TEST(ModelCatalog, AFileNameIsDataMadePrintable) {
@@ -68,18 +78,18 @@ TEST(ModelCatalog, AFileNameIsDataMadePrintable) {
     f.write("tab\there.obj", kTriangle);
     f.write("gr\xc3\xbc\xc3\x9f.obj", kTriangle);  // UTF-8 stays as it is
     f.write("bad\xff.obj", "v 0 0 0\nf 1 2 3\n");
-    const ModelCatalog c = ModelCatalog::load({f.path.string()}, {});
+    const ModelCatalog c = load({f.path.string()}, {});
     std::set<std::string> names;
     for (const auto& e : c.entries()) names.insert(e->name);
-    EXPECT_EQ(names, (std::set<std::string>{"caf\\xE9", "caf\\xE8", "tab\\x09here", "gr\xc3\xbc\xc3\x9f"}));
+    EXPECT_EQ(names, (std::set<std::string>{"house", "caf\\xE9", "caf\\xE8", "tab\\x09here", "gr\xc3\xbc\xc3\x9f"}));
     // The list is JSON whatever the names were, and names no folder of the server's.
-    const std::string text = c.toJson(builtinHouse());
+    const std::string text = c.toJson();
     ASSERT_TRUE(nlohmann::json::accept(text)) << text;
     const auto body = nlohmann::json::parse(text);
     ASSERT_EQ(body.at("refused").size(), 1u);
     EXPECT_EQ(body["refused"][0].at("path"), "bad\\xFF.obj");
     EXPECT_EQ(text.find(f.path.string()), std::string::npos) << "an absolute path of the server's: " << text;
-    EXPECT_EQ(c.entries()[0]->path.find('/'), std::string::npos) << c.entries()[0]->path;
+    EXPECT_EQ(c.entries()[1]->path.find('/'), std::string::npos) << c.entries()[1]->path;
 }
 
 TEST(ModelCatalog, PrintableNameEscapesWhatIsNotPrintableUtf8) {

@@ -6,9 +6,11 @@
 // counter-clockwise (cross(B - A, C - A) = 6 * 6 = 36 > 0), at eye z = -0.5.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
+#include "model/paper_mesh.h"
 #include "reference/accuracy_views.h"
 #include "reference/reference_renderer.h"
 
@@ -17,13 +19,27 @@ namespace {
 
 constexpr int kSize = 8;
 
-Mesh oneTriangle(bool clockwise, glm::dvec3 normal) {
-    Mesh m;
-    const glm::dvec3 a(-0.875, -0.875, -0.5), b(0.625, -0.875, -0.5), c(-0.875, 0.625, -0.5);
-    m.vertices = {{a, normal, {0, 0}}, {b, normal, {1, 0}}, {c, normal, {0, 1}}};
-    m.indices = clockwise ? std::vector<std::uint16_t>{0, 2, 1} : std::vector<std::uint16_t>{0, 1, 2};
-    m.bounds = {glm::dvec3(-0.875, -0.875, -0.5), glm::dvec3(0.625, 0.625, -0.5)};
+// One double-sided primitive of these corners (position, normal, texture coordinate) and triangles.
+Model triangles(const std::vector<std::array<glm::dvec3, 3>>& corners, std::vector<std::uint32_t> indices) {
+    Model m;
+    Primitive& p = m.primitives.emplace_back();
+    for (const auto& [position, normal, uv] : corners) {
+        p.positions.emplace_back(position);
+        p.normals.emplace_back(normal);
+        p.texCoords.emplace_back(glm::dvec2(uv));
+        if (p.positions.size() == 1) m.bounds = {position, position};
+        m.bounds.min = glm::min(m.bounds.min, position);
+        m.bounds.max = glm::max(m.bounds.max, position);
+    }
+    p.indices = std::move(indices);
+    m.materials.push_back(PhongMaterial{});
     return m;
+}
+
+Model oneTriangle(bool clockwise, glm::dvec3 normal) {
+    const glm::dvec3 a(-0.875, -0.875, -0.5), b(0.625, -0.875, -0.5), c(-0.875, 0.625, -0.5);
+    return triangles({{a, normal, {0, 0, 0}}, {b, normal, {1, 0, 0}}, {c, normal, {0, 1, 0}}},
+                     clockwise ? std::vector<std::uint32_t>{0, 2, 1} : std::vector<std::uint32_t>{0, 1, 2});
 }
 
 FrameSpec identityFrame() {
@@ -39,7 +55,8 @@ FrameSpec identityFrame() {
     f.light.ambient = glm::dvec3(0.1);
     f.light.diffuse = glm::dvec3(0.5);
     f.light.specular = glm::dvec3(0.3);
-    f.material.shininess = 1;
+    f.material = Material{};
+    f.material->shininess = 1;
     return f;
 }
 
@@ -128,10 +145,10 @@ TEST(ReferenceRenderer, InterpolatesThePositionPerspectiveCorrectly) {
     // Screen-linear (affine) interpolation would put p at A + 0.3125 (B - A) + 0.40625 (C - A)
     //   = (-0.03125, 0.109375, -1.96875): N.L = 0.717134, color 0.467137, 0.09 lower.
     const double h = std::sqrt(0.5);
-    Mesh m;
-    m.vertices = {{{-0.5, -0.5, -1.5}, {h, 0, h}, {0, 0}}, {{1, -0.5, -3}, {h, 0, h}, {1, 0}}, {{-0.5, 1, -1.5}, {h, 0, h}, {0, 1}}};
-    m.indices = {0, 1, 2};
-    m.bounds = {glm::dvec3(-0.5, -0.5, -3), glm::dvec3(1, 1, -1.5)};
+    const Model m = triangles(
+        {{glm::dvec3(-0.5, -0.5, -1.5), glm::dvec3(h, 0, h), glm::dvec3(0)}, {glm::dvec3(1, -0.5, -3), glm::dvec3(h, 0, h), glm::dvec3(1, 0, 0)},
+         {glm::dvec3(-0.5, 1, -1.5), glm::dvec3(h, 0, h), glm::dvec3(0, 1, 0)}},
+        {0, 1, 2});
     FrameSpec f = identityFrame();
     const double n = 0.5, fa = 4.0;
     f.camera.projection = glm::dmat4(0.0);
@@ -145,59 +162,42 @@ TEST(ReferenceRenderer, InterpolatesThePositionPerspectiveCorrectly) {
     EXPECT_NEAR(r.color[index(3, 4)].r, 0.559857, 1e-6);
 }
 
-// The house as a Model: one primitive, one material equal to the frame's.
-Model houseAsModel() {
-    const Mesh& house = builtinHouse();
-    Model m;
-    Primitive p;
-    for (const Vertex& v : house.vertices) {
-        p.positions.emplace_back(v.position);
-        p.normals.emplace_back(glm::normalize(v.normal));
-        p.texCoords.emplace_back(v.texCoord);
-    }
-    p.indices.assign(house.indices.begin(), house.indices.end());
-    m.primitives.push_back(p);
-    const Material d;
-    m.materials.push_back({"default", d.ambient, d.diffuse, d.specular, d.shininess, -1, true});
-    m.bounds = house.bounds;
-    return m;
-}
-
-TEST(ModelReference, DrawsAModelAsTheMeshPathDrawsTheSameTriangles) {
-    // Texture from the frame (modelTextures false, as a request's `texture: brick`), the
-    // material the frame's: the same colours as the mesh reference, pixel for pixel.
-    const Model house = houseAsModel();
+TEST(ModelReference, TheHousesOwnMaterialAndTextureAreThePapersCoefficientsAndBrick) {
+    // A frame that names neither draws each material's own; the house's are
+    // the request's defaults, so naming them changes no pixel.
+    const Model& house = builtinHouse();
     FrameSpec f;
     f.width = f.height = 96;
     View v;
     v.orientation = fromYawPitchRoll({30, 20, 0});
     f.camera = cameraMatrices(v, house.bounds, 1.0);
     f.filter = TextureFilter::Bilinear;
-    f.model = 0;
-    f.modelTextures = false;
-    const ReferenceFrame a = renderReference(builtinHouse(), f), b = renderReference(house, f);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < a.color.size(); ++i) {
-        worst = std::max(worst, glm::length(a.color[i] - b.color[i]));
-        ASSERT_EQ(a.coverage[i], b.coverage[i]) << i;
-    }
-    EXPECT_LT(worst, 1e-6);  // the model's normals and positions are floats
+    FrameSpec named = f;
+    named.material = Material{};
+    named.texture = TextureName::Brick;
+    const ReferenceFrame a = renderReference(house, f), b = renderReference(house, named);
+    ASSERT_EQ(a.color.size(), b.color.size());
+    for (std::size_t i = 0; i < a.color.size(); ++i) ASSERT_EQ(a.color[i], b.color[i]) << i;
+    named.texture = TextureName::Wood;  // and the frame's texture is drawn where it names one
+    const ReferenceFrame wood = renderReference(house, named);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.color.size(); ++i) differ += a.color[i] != wood.color[i];
+    EXPECT_GT(differ, a.color.size() / 10);
 }
 
 TEST(ModelReference, UsesEachMaterialOrTheFramesWhenItOverrides) {
-    Model house = houseAsModel();
+    Model house = builtinHouse();
     house.materials[0].diffuse = {1, 0, 0};  // red, no highlight
     house.materials[0].ambient = {1, 0, 0};
     house.materials[0].specular = glm::dvec3(0.0);
     FrameSpec f;
     f.width = f.height = 32;
     f.camera = cameraMatrices(View{}, house.bounds, 1.0);
-    f.modelTextures = false;
     f.texture = TextureName::None;
     const glm::dvec3 own = renderReference(house, f).at(16, 16);
     EXPECT_GT(own.r, 0.5);
     EXPECT_EQ(own.g, 0.0);
-    f.overrideMaterial = true;  // the frame's white material on every one
+    f.material = Material{};  // the frame's white material on every one
     const glm::dvec3 overridden = renderReference(house, f).at(16, 16);
     EXPECT_GT(overridden.g, 0.5);
 }

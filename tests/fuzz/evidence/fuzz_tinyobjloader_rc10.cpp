@@ -1,7 +1,7 @@
 // Evidence, not a shipped target: libFuzzer harness for Debian's tinyobjloader
 // 2.0.0~rc10, compiled from its header so ASan sees its reads (the .so is not
 // instrumented). Input: an OBJ, then "\n#MTL\n", then the MTL its mtllib reads.
-// Build and run (NOTES.md, "tinyobjloader"; apt-get install libtinyobjloader-dev first: setup.sh no longer does):
+// Build and run (apt-get install libtinyobjloader-dev first: setup.sh no longer does):
 //   clang++-14 -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined fuzz_tinyobjloader_rc10.cpp -o fuzz_tinyobj
 //   ./fuzz_tinyobj -max_total_time=600 corpus/
 #define TINYOBJLOADER_IMPLEMENTATION
