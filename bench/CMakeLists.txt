@@ -22,3 +22,6 @@ target_link_libraries(glserve-lod PRIVATE renderer reference codec testing)
 
 add_executable(glserve-collision collision_bench.cpp)
 target_link_libraries(glserve-collision PRIVATE server codec testing)
+
+add_executable(glserve-stl stl_bench.cpp)
+target_link_libraries(glserve-stl PRIVATE model)

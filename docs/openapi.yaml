@@ -2,7 +2,7 @@ openapi: 3.1.0
 info:
   title: glserve
   version: "1"
-  summary: Phong-shaded, textured frames of the paper's house and of glTF and OBJ models, rendered on the server.
+  summary: Phong-shaded, textured frames of the paper's house and of glTF, OBJ, 3D Studio, STL and PLY models, rendered on the server.
   description: |
     One frame per request: every field is optional, the answer's `X-View` is
     the resulting view, ready to send back as `view`, so the server keeps no

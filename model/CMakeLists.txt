@@ -12,6 +12,7 @@ add_library(model
   draw_order.cpp
   feature_edges.cpp
   frame_spec.cpp
+  gltf_header.cpp
   gltf_loader.cpp
   lod.cpp
   paper_mesh.cpp
@@ -20,7 +21,9 @@ add_library(model
   model_files.cpp
   normal_map.cpp
   obj_loader.cpp
+  ply_loader.cpp
   stl_loader.cpp
+  tds_loader.cpp
   surface_bvh.cpp
   texture_gen.cpp
   tinygltf_impl.cpp

@@ -20,6 +20,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "gltf_header.h"
 #include "model.h"
 #include "model_build.h"
 #include "model_files.h"
@@ -131,6 +132,40 @@ void checkJsonDepth(std::string_view text, const std::string& name) {
     }
 }
 
+// Refuses, with the reason that applies, a glTF 1.0 file and one that requires
+// an extension glserve does not read; returns a line for each required one it
+// may ignore (the picture stays right without it, or is as near as the rule says).
+std::vector<std::string> checkHeader(const detail::GltfHeader& h, const std::string& name) {
+    if (!h.parsed) return {};  // tinygltf's parse error says what is wrong
+    if (h.version == "1" || h.version == "1.0" || h.version.rfind("1.", 0) == 0)
+        throw ModelError(name + ": glTF 1.0 is not supported; convert it to glTF 2.0 (gltf-pipeline does)");
+    std::vector<std::string> ignored;
+    std::string unsupported;
+    for (const std::string& e : h.extensionsRequired) {
+        if (e == "KHR_lights_punctual")
+            ignored.push_back("its lights (KHR_lights_punctual) are ignored: glserve lights every model with the request's light");
+        else if (e == "KHR_materials_emissive_strength")
+            ignored.push_back("emission (KHR_materials_emissive_strength) is ignored, as all emission is");
+        else if (e == "KHR_texture_transform")
+            ignored.push_back("texture transforms (KHR_texture_transform) are ignored: textures are drawn untransformed");
+        else if (e == "KHR_draco_mesh_compression")
+            throw ModelError(name + ": its meshes are Draco-compressed (KHR_draco_mesh_compression), which glserve does not "
+                                    "decode; export it without Draco");
+        else if (e == "KHR_mesh_quantization")
+            continue;  // read: integer attributes (readComponent)
+        else if (e == "EXT_meshopt_compression")
+            throw ModelError(name + ": its buffers are meshopt-compressed (EXT_meshopt_compression), which glserve does not "
+                                    "decode yet; write it without compression (gltfpack without -c)");
+        else if (e == "KHR_texture_basisu")
+            throw ModelError(name + ": its textures are KTX2/Basis Universal (KHR_texture_basisu), which glserve cannot decode; "
+                                    "export PNG or JPEG textures");
+        else
+            unsupported += (unsupported.empty() ? "" : ", ") + e;
+    }
+    if (!unsupported.empty()) throw ModelError(name + ": requires extensions glserve does not support: " + unsupported);
+    return ignored;
+}
+
 // ---------------------------------------------------------------- [SECTION] accessors
 
 int componentBytes(int type) {
@@ -238,15 +273,27 @@ float readFloat(const std::uint8_t* p) {
     return f;
 }
 
-// A component of a float or normalized unsigned integer accessor, as glTF defines it.
+// A component of an accessor as glTF defines it: a float as it is; an integer
+// normalized to [0, 1] (unsigned) or [-1, 1] (signed, max(c / 127, -1)), or
+// as its value where the accessor is not normalized (KHR_mesh_quantization).
 float readComponent(const AccessorView& a, std::size_t element, int component) {
     const std::uint8_t* p = a.element(element) + component * componentBytes(a.componentType);
+    const auto scaled = [&](double value, double max, bool isSigned) {
+        if (!a.normalized) return static_cast<float>(value);
+        return static_cast<float>(isSigned ? std::max(value / max, -1.0) : value / max);
+    };
     switch (a.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p / 255.0f;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return scaled(static_cast<std::int8_t>(*p), 127.0, true);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return scaled(*p, 255.0, false);
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t v;
+            std::memcpy(&v, p, 2);
+            return scaled(v, 32767.0, true);
+        }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             std::uint16_t v;
             std::memcpy(&v, p, 2);
-            return v / 65535.0f;
+            return scaled(v, 65535.0, false);
         }
         default: return readFloat(p);
     }
@@ -493,8 +540,18 @@ private:
 
         const auto position = prim.attributes.find("POSITION");
         if (position == prim.attributes.end()) throw reader_.error(where + ": no POSITION attribute");
+        // KHR_mesh_quantization allows integer positions, normals and texture
+        // coordinates (gltfpack writes them by default); without it only floats.
+        const bool quantized = std::find(reader_.gltf().extensionsUsed.begin(), reader_.gltf().extensionsUsed.end(),
+                                         "KHR_mesh_quantization") != reader_.gltf().extensionsUsed.end();
+        const std::initializer_list<int> floatOnly = {TINYGLTF_COMPONENT_TYPE_FLOAT};
+        const std::initializer_list<int> anyComponent = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+        const std::initializer_list<int> signedComponent = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                                            TINYGLTF_COMPONENT_TYPE_SHORT};
         const AccessorView positions =
-            reader_.accessor(position->second, "POSITION of " + where, 3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+            reader_.accessor(position->second, "POSITION of " + where, 3, quantized ? anyComponent : floatOnly);
         const std::size_t count = positions.count;
 
         Primitive out;
@@ -536,7 +593,11 @@ private:
             out.positions[i] = glm::vec3(world * glm::dvec4(p, 1.0));
         }
         if (const auto normal = prim.attributes.find("NORMAL"); normal != prim.attributes.end()) {
-            const AccessorView normals = reader_.accessor(normal->second, "NORMAL of " + where, 3, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+            const AccessorView normals =
+                reader_.accessor(normal->second, "NORMAL of " + where, 3, quantized ? signedComponent : floatOnly);
+            if (normals.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !normals.normalized)
+                throw reader_.error("accessor " + std::to_string(normal->second) + " (NORMAL of " + where +
+                                    "): integer normals must be normalized");
             if (normals.count != count)
                 throw reader_.error(where + ": NORMAL has " + std::to_string(normals.count) + " elements, POSITION " +
                                     std::to_string(count));
@@ -550,10 +611,12 @@ private:
             }
         }
         if (const auto uv = prim.attributes.find("TEXCOORD_0"); uv != prim.attributes.end()) {
-            const AccessorView uvs = reader_.accessor(uv->second, "TEXCOORD_0 of " + where, 2,
-                                                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
-            if (uvs.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !uvs.normalized)
+            const AccessorView uvs =
+                reader_.accessor(uv->second, "TEXCOORD_0 of " + where, 2,
+                                 quantized ? anyComponent
+                                           : std::initializer_list<int>{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                                                        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            if (!quantized && uvs.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !uvs.normalized)
                 throw reader_.error("accessor " + std::to_string(uv->second) + " (TEXCOORD_0 of " + where +
                                     "): integer texture coordinates must be normalized");
             if (uvs.count != count)
@@ -654,8 +717,9 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
         json = json.substr(20, le32(bytes.data() + 12));
     }
     checkJsonDepth(json, name);
+    const std::vector<std::string> ignoredExtensions = checkHeader(detail::readGltfHeader(json), name);
 
-    const ModelFolder modelFolder(folder);
+    const ModelFolder modelFolder(folder, options.root);
     FileAccess access{&modelFolder, options.limits.maxFileBytes, 0, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &access});
@@ -680,11 +744,7 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     model.name = name;
     if (gltf.asset.version.rfind("2.", 0) != 0)
         throw ModelError(name + ": asset.version is \"" + gltf.asset.version + "\"; only glTF 2.0 is read");
-    if (!gltf.extensionsRequired.empty()) {
-        std::string list;
-        for (const auto& e : gltf.extensionsRequired) list += (list.empty() ? "" : ", ") + e;
-        throw ModelError(name + ": requires extensions glserve does not support: " + list);
-    }
+    for (const std::string& e : ignoredExtensions) model.warnings.push_back(name + ": " + e);
     if (const std::string w = firstLine(warn); !w.empty()) model.warnings.push_back(name + ": tinygltf: " + w);
     const GltfReader reader(gltf, name);
     Flattener(reader, options, model).run();

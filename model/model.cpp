@@ -41,6 +41,7 @@ std::uint64_t contentHash(const Model& model) {
         f.array(p.normals);
         f.array(p.texCoords);
         f.array(p.indices);
+        f.array(p.colors);
         f.value(p.material);
     }
     f.value(static_cast<std::uint64_t>(model.materials.size()));
@@ -107,7 +108,7 @@ std::size_t Model::vertexCount() const {
 std::uint64_t Model::gpuBytes() const {
     std::uint64_t bytes = 0;
     for (const Primitive& p : primitives) {
-        bytes += p.positions.size() * 32ull + p.indices.size() * 4ull;
+        bytes += p.positions.size() * 32ull + p.indices.size() * 4ull + p.colors.size() * 12ull;
         for (const LodLevel& lod : p.lods) {
             bytes += lod.indices.size() * 4ull + lod.normals.size() * 12ull;
             // A normal-mapped level: its RGBA8 map and its own vertices (GpuModel's MappedVertex, 40 bytes).
@@ -154,6 +155,11 @@ void finishModel(Model& model, const ModelLimits& limits) {
         for (std::size_t v = 0; v < p.texCoords.size(); ++v)
             if (!std::isfinite(p.texCoords[v].x) || !std::isfinite(p.texCoords[v].y))
                 throw ModelError(where + ": texture coordinate of vertex " + std::to_string(v) + " is not finite");
+        if (!p.colors.empty() && p.colors.size() != p.positions.size())
+            throw ModelError(where + ": " + std::to_string(p.colors.size()) + " colours for " + std::to_string(p.positions.size()) +
+                             " vertices");
+        for (std::size_t v = 0; v < p.colors.size(); ++v)
+            if (!finite(p.colors[v])) throw ModelError(where + ": colour of vertex " + std::to_string(v) + " is not finite");
         for (std::uint32_t index : p.indices)
             if (index >= p.positions.size())  // the loaders check first; this guards the renderer
                 throw ModelError(where + ": index " + std::to_string(index) + " is out of range");
@@ -246,12 +252,15 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
     std::string extension = dot == std::string::npos || (slash != std::string::npos && dot < slash) ? "" : path.substr(dot + 1);
     std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
     const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
-    if (extension != "gltf" && extension != "glb" && extension != "obj" && extension != "stl")
-        throw ModelError(path + ": not a model file (.gltf, .glb, .obj or .stl)");
+    if (extension != "gltf" && extension != "glb" && extension != "obj" && extension != "stl" && extension != "ply" &&
+        extension != "3ds")
+        throw ModelError(path + ": not a model file (.gltf, .glb, .obj, .stl, .ply or .3ds)");
     const std::vector<std::uint8_t> bytes = readModelFile(path, options.limits.maxFileBytes);
     Model model = extension == "obj"   ? parseObj(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
                                                   folder, path, options)
                   : extension == "stl" ? parseStl(bytes, path, options)
+                  : extension == "ply" ? parsePly(bytes, path, options)
+                  : extension == "3ds" ? parse3ds(bytes, folder, path, options)
                                        : parseGltf(bytes, folder, path, options);
     for (Primitive& p : model.primitives) p.closedOutward = isClosedOutward(p.positions, p.indices);
     model.surface = SurfaceBvh::build(model);

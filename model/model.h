@@ -46,6 +46,9 @@ struct Primitive {
     std::vector<glm::vec2> texCoords;    // one per position, or empty: no coordinates, drawn untextured;
                                          // GL's convention: t = 0 at the bottom of the picture
     std::vector<std::uint32_t> indices;  // triangles, three per face, each < positions.size()
+    // One per position, or empty (white): a vertex colour (PLY's red, green,
+    // blue) that multiplies the material's ambient and diffuse colours there.
+    std::vector<glm::vec3> colors;
     std::uint32_t material = 0;          // index into Model::materials
     std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
     std::vector<Cluster> clusters;       // runs of `indices` (level 0) in cluster order (buildClusters, by buildLodChains); empty: none
@@ -142,6 +145,10 @@ struct ModelLimits {
 
 struct ModelLoadOptions {
     ModelLimits limits;
+    // The folder a model's references (buffers, images, material files) may
+    // reach, above the file's own: the --models folder it was found in, so that
+    // a sibling folder's textures (../textures/x.png) load. Empty: the file's folder.
+    std::string root;
     ImageDecoder decodeImage;  // empty: textures are dropped (with a warning), the model draws untextured
     bool buildLod = true;      // loadModel builds every primitive's level-of-detail chain (model/lod.h)
     // STL, which has no normals to share: where two faces meet at more than this,
@@ -150,7 +157,7 @@ struct ModelLoadOptions {
     LodOptions lod;
 };
 
-// Loads a .gltf, .glb, .obj or .stl file (by its extension) and every file it
+// Loads a .gltf, .glb, .obj, .stl, .ply or .3ds file (by its extension) and every file it
 // names, all confined to the file's folder, then builds its surface BVH
 // (Model::surface) and its LOD chains (options.buildLod). Throws ModelError.
 //
@@ -182,5 +189,22 @@ Model parseObj(std::string_view text, const std::string& folder, const std::stri
 // area-weighted over the faces that meet within options.creaseDegrees.
 // Facet normals are only checked against the winding, which decides.
 Model parseStl(std::span<const std::uint8_t> bytes, const std::string& name, const ModelLoadOptions& options);
+// PLY, ASCII or binary (either byte order): the vertex element's x, y, z,
+// nx, ny, nz, texture coordinates (s/t, u/v, texture_u/texture_v) and colours
+// (red/green/blue, integers scaled by their type's maximum, floats as they
+// are); the face element's vertex_indices (or vertex_index) lists, polygons
+// as fans; every other element and property skipped by its declared type.
+// Counts are checked against the file's size first. A file without faces (a
+// point cloud) is refused.
+Model parsePly(std::span<const std::uint8_t> bytes, const std::string& name, const ModelLoadOptions& options);
+// 3D Studio: the editor's mesh objects (vertices as stored, faces, texture
+// coordinates, smoothing groups onto vertex normals, faces reversed where the
+// object's local matrix mirrors it) and materials (ambient, diffuse, specular
+// times its strength, shininess 0..100% onto n = 0..128, the diffuse map read
+// from `folder`, matched without regard to case). Cameras, lights and the
+// keyframer are ignored, said once. Every chunk's length is checked against
+// its parent's end, every count against its chunk.
+Model parse3ds(std::span<const std::uint8_t> bytes, const std::string& folder, const std::string& name,
+               const ModelLoadOptions& options);
 
 }  // namespace glserve

@@ -4,6 +4,7 @@
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
 #include <fcntl.h>
@@ -20,8 +21,9 @@ std::string realPath(const std::string& path) {
     return resolved ? std::string(resolved.get()) : std::string();
 }
 
-// Why `name` may not be used as a path below a folder, or "" when it may.
-std::string whyNotRelative(std::string_view name) {
+// Why `name` may not be used as a path from a folder, or "" when it may; `..`
+// only where `parentAllowed` (the resolved target is checked against the root).
+std::string whyNotRelative(std::string_view name, bool parentAllowed) {
     if (name.empty()) return "the name is empty";
     if (name.find('\0') != std::string_view::npos) return "the name holds a NUL byte";
     if (name.front() == '/') return "it is an absolute path";
@@ -33,7 +35,7 @@ std::string whyNotRelative(std::string_view name) {
         const std::size_t end = std::min(name.find('/', start), name.size());
         const std::string_view part = name.substr(start, end - start);
         if (part.empty()) return "it has an empty path component";
-        if (part == "..") return "it leaves the model's folder (\"..\")";
+        if (part == ".." && !parentAllowed) return "it leaves the model's folder (\"..\")";
         start = end + 1;
     }
     return "";
@@ -68,20 +70,33 @@ struct Fd {
 
 }  // namespace
 
-ModelFolder::ModelFolder(std::string folder) : folder_(std::move(folder)) {
+ModelFolder::ModelFolder(std::string folder, std::string root) : folder_(std::move(folder)) {
     if (!folder_.empty()) real_ = realPath(folder_);
+    root_ = real_;
+    if (!real_.empty() && !root.empty()) {
+        const std::string r = realPath(root);
+        if (!r.empty() && (real_ == r || real_.compare(0, r.size() + 1, r + "/") == 0)) root_ = r;
+    }
 }
 
 std::vector<std::uint8_t> ModelFolder::read(std::string_view name, std::uint64_t maxBytes, std::string_view what) const {
     const std::string shown = std::string(what) + " \"" + std::string(name) + "\"";
-    if (const std::string why = whyNotRelative(name); !why.empty()) throw ModelError(shown + " is refused: " + why);
+    if (const std::string why = whyNotRelative(name, root_ != real_); !why.empty()) throw ModelError(shown + " is refused: " + why);
     if (real_.empty()) throw ModelError(shown + " is refused: the model has no folder to read it from");
     const std::string joined = real_ + "/" + std::string(name);
+    const std::string outside = shown + " is refused: it resolves outside the " +
+                                std::string(root_ == real_ ? "model's folder" : "models folder");
+    // First by the name alone, so that whether a file outside exists is never told.
+    const std::string lexical = std::filesystem::path(joined).lexically_normal().string();
+    if (lexical.compare(0, root_.size() + 1, root_ + "/") != 0) throw ModelError(outside);
     const std::string target = realPath(joined);
-    if (target.empty()) throw ModelError(shown + " cannot be read: " + std::strerror(errno));
-    // Resolved, it must still lie below the folder: a symlink may point anywhere.
-    if (target.compare(0, real_.size() + 1, real_ + "/") != 0)
-        throw ModelError(shown + " is refused: it resolves outside the model's folder");
+    if (target.empty()) {
+        const int error = errno;
+        if (error == ENOENT) throw MissingFileError(shown + " cannot be read: " + std::strerror(error));
+        throw ModelError(shown + " cannot be read: " + std::strerror(error));
+    }
+    // Resolved, it must still lie below the root: a symlink or a `..` may point anywhere.
+    if (target.compare(0, root_.size() + 1, root_ + "/") != 0) throw ModelError(outside);
     Fd file{::open(target.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK)};
     if (file.fd < 0) throw ModelError(shown + " cannot be opened: " + std::strerror(errno));
     return readOpen(file.fd, shown, maxBytes);
@@ -97,6 +112,8 @@ std::vector<std::uint8_t> readWithin(const ModelFolder& folder, std::string_view
         auto bytes = folder.read(name, left, what);
         readSoFar += bytes.size();
         return bytes;
+    } catch (const MissingFileError&) {
+        throw;  // not there: the budget has nothing to do with it
     } catch (const ModelError& e) {
         if (left < maxBytes) throw ModelError(e.what() + together);
         throw;

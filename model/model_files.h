@@ -6,7 +6,14 @@
 #include <string_view>
 #include <vector>
 
+#include "model.h"
+
 namespace glserve {
+
+// A file a model names that is not there (a name that is refused, or there and unreadable, is a ModelError).
+struct MissingFileError : ModelError {
+    using ModelError::ModelError;
+};
 
 // A model's folder. Every file a model names (glTF buffers and images, OBJ
 // mtllib and map_Kd) is read through here, so that a hostile file cannot make
@@ -14,13 +21,16 @@ namespace glserve {
 class ModelFolder {
 public:
     // `folder` empty: every read is refused (a model parsed from memory).
-    explicit ModelFolder(std::string folder);
+    // `root`: the folder names may reach (the --models folder the model was
+    // found in), which holds `folder`; empty, or not holding it: `folder` itself.
+    explicit ModelFolder(std::string folder, std::string root = {});
 
-    // Reads `name` (relative, '/'-separated) from the folder. Refused with a
+    // Reads `name` (relative to the folder, '/'-separated). Refused with a
     // ModelError naming `what` and the reason: an empty, absolute or
-    // drive-letter name, a `..` or empty component, a NUL byte, a target
-    // outside the folder once symlinks are resolved, anything but a regular
-    // file, a file over maxBytes.
+    // drive-letter name, a URL, an empty component, a NUL byte, a `..` where
+    // the root is the folder itself, a target outside the root once `..` and
+    // symlinks are resolved, anything but a regular file, a file over
+    // maxBytes. A name that is simply not there is a MissingFileError.
     std::vector<std::uint8_t> read(std::string_view name, std::uint64_t maxBytes, std::string_view what) const;
 
     const std::string& path() const { return folder_; }
@@ -28,6 +38,7 @@ public:
 private:
     std::string folder_;  // as given, for messages
     std::string real_;    // realpath of the folder, "" when it has none
+    std::string root_;    // realpath of the root: real_, or a folder above it
 };
 
 // Reads `name` from `folder` as one of the files a model names, which may

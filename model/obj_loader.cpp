@@ -291,13 +291,19 @@ private:
 
     // A file the OBJ names: together they may hold what one model file may (limits.maxFileBytes).
     std::vector<std::uint8_t> readNamed(const std::string& file, const char* what) {
-        return readWithin(ModelFolder(folder_), file, options_.limits.maxFileBytes, namedBytes_, what);
+        return readWithin(ModelFolder(folder_, options_.root), file, options_.limits.maxFileBytes, namedBytes_, what);
     }
 
+    // A material file that is not there is a warning, and its materials white, as every viewer
+    // has it; a name that is refused (outside the folder, absolute) or unreadable is an error.
     bool tryMtl(const std::string& file, std::size_t line, bool required) {
         std::vector<std::uint8_t> bytes;
         try {
             bytes = readNamed(file, "mtllib");
+        } catch (const MissingFileError& e) {
+            if (!required) return false;
+            model_.warnings.push_back(src_.error(line, e.what()).what() + std::string("; its materials are drawn white"));
+            return false;
         } catch (const ModelError& e) {
             if (!required) return false;
             throw src_.error(line, e.what());

@@ -24,11 +24,13 @@ struct ClipVertex {
     glm::dvec2 uv;      // v_texCoord
     glm::dvec3 front;   // Gouraud: v_colorFront
     glm::dvec3 back;    // Gouraud: v_colorBack
+    glm::dvec3 tint;    // Phong: v_color, the vertex colour
 };
 
 ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
     return {a.clip + (b.clip - a.clip) * t, a.eye + (b.eye - a.eye) * t, a.normal + (b.normal - a.normal) * t,
-            a.uv + (b.uv - a.uv) * t, a.front + (b.front - a.front) * t, a.back + (b.back - a.back) * t};
+            a.uv + (b.uv - a.uv) * t, a.front + (b.front - a.front) * t, a.back + (b.back - a.back) * t,
+            a.tint + (b.tint - a.tint) * t};
 }
 
 // Sutherland-Hodgman against one clip-space plane, `distance` >= 0 inside.
@@ -70,6 +72,13 @@ double cross2(glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; }
 bool ownsEdge(glm::dvec2 a, glm::dvec2 b) {
     const glm::dvec2 d = b - a;  // counter-clockwise, y up
     return d.y < 0.0 || (d.y == 0.0 && d.x < 0.0);
+}
+
+// The material with its ambient and diffuse colours multiplied by a vertex colour, as lighting.glsl's tint.
+Material tinted(Material m, const glm::dvec3& color) {
+    m.ambient *= color;
+    m.diffuse *= color;
+    return m;
 }
 
 class Rasterizer {
@@ -264,7 +273,7 @@ private:
             // face; the fallback already faces the eye.
             const glm::dvec3 normal = interpolate(a, b, c, l, &ClipVertex::normal);
             const glm::dvec3 n = safeNormalize(frontFacing ? normal : -normal, face);
-            light = phongLighting(frame_.light, material_, position, n);
+            light = phongLighting(frame_.light, tinted(material_, interpolate(a, b, c, l, &ClipVertex::tint)), position, n);
         }
         return glm::clamp(texel * light, 0.0, 1.0);
     }
@@ -286,6 +295,7 @@ struct Vertex {
     glm::dvec3 position;
     glm::dvec3 normal;
     glm::dvec2 texCoord;
+    glm::dvec3 color{1.0};  // white: no tint
 };
 
 ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame, const Material& material) {
@@ -296,10 +306,11 @@ ClipVertex vertexStage(const Vertex& v, const FrameSpec& frame, const Material& 
     out.clip = m.projection * eye;
     out.normal = m.normalMatrix * v.normal;
     out.uv = v.texCoord;
+    out.tint = v.color;
     if (frame.shading == Shading::Gouraud) {
         const glm::dvec3 n = safeNormalize(out.normal, glm::dvec3(0, 0, 1));
-        out.front = phongLighting(frame.light, material, out.eye, n);
-        out.back = phongLighting(frame.light, material, out.eye, -n);
+        out.front = phongLighting(frame.light, tinted(material, v.color), out.eye, n);
+        out.back = phongLighting(frame.light, tinted(material, v.color), out.eye, -n);
     }
     return out;
 }
@@ -356,7 +367,8 @@ ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int s
         vertices.reserve(p.positions.size());
         for (std::size_t i = 0; i < p.positions.size(); ++i) {
             const Vertex v{glm::dvec3(p.positions[i]), glm::dvec3(p.normals[i]),
-                           p.texCoords.empty() ? glm::dvec2(0.0) : glm::dvec2(p.texCoords[i])};
+                           p.texCoords.empty() ? glm::dvec2(0.0) : glm::dvec2(p.texCoords[i]),
+                           p.colors.empty() ? glm::dvec3(1.0) : glm::dvec3(p.colors[i])};
             vertices.push_back(vertexStage(v, frame, material));
         }
         const std::vector<int> surfaces = surfaceIds(p, firstSurface);

@@ -59,6 +59,14 @@ std::shared_ptr<GpuModel::Level::Mapped> GpuModel::uploadMapped(const Primitive&
     floatAttribute(kNormalAttribute, 3, sizeof(MappedVertex), offsetof(MappedVertex, normal));
     floatAttribute(kTexCoordAttribute, 2, sizeof(MappedVertex), offsetof(MappedVertex, texCoord));
     floatAttribute(kNormalCoordAttribute, 2, sizeof(MappedVertex), offsetof(MappedVertex, normalCoord));
+    if (!p.colors.empty()) {
+        std::vector<glm::vec3> colors(lod.indices.size());
+        for (std::size_t i = 0; i < colors.size(); ++i) colors[i] = p.colors[lod.indices[i]];
+        out->colors.emplace();
+        glBindBuffer(GL_ARRAY_BUFFER, out->colors->id());
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(colors.size() * sizeof(glm::vec3)), colors.data(), GL_STATIC_DRAW);
+        floatAttribute(kColorAttribute, 3, sizeof(glm::vec3), 0);
+    }
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D, out->texture.id());
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -114,6 +122,12 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gp.indices.id());
         glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
                      indices.data(), GL_STATIC_DRAW);
+        if (!p.colors.empty()) {
+            gp.colors.emplace();
+            glBindBuffer(GL_ARRAY_BUFFER, gp.colors->id());
+            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(p.colors.size() * sizeof(glm::vec3)), p.colors.data(),
+                         GL_STATIC_DRAW);
+        }
         // A vertex array over the interleaved vertices; `normals`, if given, replaces their normal.
         auto describe = [&](GLuint vertexArray, const gl::Buffer* normals) {
             glBindVertexArray(vertexArray);
@@ -127,6 +141,10 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model
                 attribute(kNormalAttribute, 3, sizeof(glm::vec3), 0);
             } else {
                 attribute(kNormalAttribute, 3, sizeof(GpuVertex), offsetof(GpuVertex, normal));
+            }
+            if (gp.colors) {  // else the attribute reads the constant white the renderer set
+                glBindBuffer(GL_ARRAY_BUFFER, gp.colors->id());
+                attribute(kColorAttribute, 3, sizeof(glm::vec3), 0);
             }
             glBindVertexArray(0);
         };
@@ -276,6 +294,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             inUse = wanted;
         }
         inUse->setMaterial(frame.material.value_or(materials_[p.material]));
+        inUse->setVertexColors(p.colors.has_value());
         GLuint texture = builtins.texture(TextureName::None);  // white: the material colours alone
         if (p.hasTexCoords) {
             const int own = baseTextures_[p.material];

@@ -78,6 +78,7 @@ private:
         struct Mapped {
             gl::VertexArray vertexArray;
             gl::Buffer vertices;
+            std::optional<gl::Buffer> colors;  // one a corner, where the primitive has vertex colours
             gl::Texture2D texture;
             GLsizei vertexCount = 0;
         };
@@ -86,6 +87,7 @@ private:
     struct GpuPrimitive {
         gl::VertexArray vertexArray;
         gl::Buffer vertices, indices;
+        std::optional<gl::Buffer> colors;  // Primitive::colors, where it has them
         std::vector<Level> levels;    // level 0 (full) first
         std::vector<double> errors;   // model units, by level; errors[0] = 0
         BoundingSphere sphere;        // model space

@@ -16,7 +16,8 @@ gl::Program build(const std::string& name, std::string_view vertexSource, std::s
                            {{kPositionAttribute, "a_position"},
                             {kNormalAttribute, "a_normal"},
                             {kTexCoordAttribute, "a_texCoord"},
-                            {kNormalCoordAttribute, "a_normalCoord"}});
+                            {kNormalCoordAttribute, "a_normalCoord"},
+                            {kColorAttribute, "a_color"}});
 }
 
 // Puts `defines` after the #version line (which must stay the first line).
@@ -77,6 +78,7 @@ ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexS
     materialDiffuse_ = location("u_materialDiffuse");
     materialSpecular_ = location("u_materialSpecular");
     shininess_ = location("u_shininess");
+    vertexColors_ = location("u_vertexColors");
     location.requireAll("ShadingProgram: the " + name + " program",
                         "which the renderer sets; declare and use it in the shader (GLSL drops unused uniforms)");
 }
@@ -96,7 +98,10 @@ void ShadingProgram::use(const FrameSpec& frame) const {
     setVec3(lightDiffuse_, frame.light.diffuse);
     setVec3(lightSpecular_, frame.light.specular);
     setMaterial(frame.material.value_or(Material{}));
+    setVertexColors(false);
 }
+
+void ShadingProgram::setVertexColors(bool on) const { glUniform1i(vertexColors_, on ? 1 : 0); }
 
 void ShadingProgram::setMaterial(const Material& material) const {
     setVec3(materialAmbient_, material.ambient);

@@ -16,6 +16,7 @@ enum AttributeLocation : GLuint {
     kNormalAttribute = 1,
     kTexCoordAttribute = 2,
     kNormalCoordAttribute = 3,  // a level's normal-map coordinates (the normal-mapped Phong program only)
+    kColorAttribute = 4,        // a vertex colour; where a model has none, the constant white Renderer sets
 };
 
 // The texture unit a normal-mapped program reads its map from (unit 0 is the base texture).
@@ -54,13 +55,15 @@ public:
     void use(const FrameSpec& frame) const;
     // Sets the material's uniforms of the program in use (a model's draws, one material each).
     void setMaterial(const Material& material) const;
+    // Whether the primitives that follow tint by their vertex colours (a_color); use() turns it off.
+    void setVertexColors(bool on) const;
 
 private:
     gl::Program program_;
     NormalSource normals_;
     GLint modelView_, projection_, normalMatrix_, texture_, normalMap_ = -1;
     GLint lightPosition_, lightAmbient_, lightDiffuse_, lightSpecular_;
-    GLint materialAmbient_, materialDiffuse_, materialSpecular_, shininess_;
+    GLint materialAmbient_, materialDiffuse_, materialSpecular_, shininess_, vertexColors_;
 };
 
 }  // namespace glserve

@@ -63,9 +63,13 @@ GLSERVE_FUZZ_MODEL_DIR="$models/glTF2/BoxTextured-glTF" start fuzz_gltf tests/fu
 start fuzz_obj tests/fuzz/corpus/obj "$seeds/obj"
 mkdir -p "$seeds/stl" && find "$models/STL" -maxdepth 1 -type f -size -200k -exec cp {} "$seeds/stl/" \;
 start fuzz_stl tests/fuzz/corpus/stl "$seeds/stl"
+mkdir -p "$seeds/ply" && find "$models/PLY" -maxdepth 1 -type f -size -200k -exec cp {} "$seeds/ply/" \;
+start fuzz_ply tests/fuzz/corpus/ply "$seeds/ply"
+mkdir -p "$seeds/3ds" && find "$models/3DS" /usr/share/glmark2/models -maxdepth 1 -type f -iname '*.3ds' -size -200k -exec cp {} "$seeds/3ds/" \;
+start fuzz_3ds tests/fuzz/corpus/3ds "$seeds/3ds"
 finish
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj fuzz_stl; do
+for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj fuzz_stl fuzz_ply fuzz_3ds; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/asan/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done

@@ -164,7 +164,7 @@ Usage:
   glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /models, /healthz, /metrics, /openapi.json)
   glserve render --request FILE|- --out FILE.png|FILE.jpg [--model FILE] [flags]
                                               render one frame from a JSON request (docs/api.md);
-                                              --model: of a .gltf, .glb, .obj or .stl file instead of the house
+                                              --model: of a .gltf, .glb, .obj, .3ds, .stl or .ply file instead of the house
   glserve texture brick|wood|none --out FILE.png
                                               write a built-in texture (row 0 of the file is t = 1)
   glserve --help
@@ -180,7 +180,7 @@ Flags for both:
                                               (default 1073741824)
 
 Flags for serve:
-  --models PATH        a folder (every .gltf, .glb, .obj, .stl below it, named by its path there without
+  --models PATH        a folder (every .gltf, .glb, .obj, .3ds, .stl, .ply below it, named by its path there without
                        the extension) or a file (named by its name); repeatable. GET /models lists
                        them and each refused file with its reason; "house" is always there
   --host ADDR          listen address (default 127.0.0.1; 0.0.0.0 exposes the service)

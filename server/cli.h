@@ -28,7 +28,7 @@ struct RenderCommand {
     CommonOptions common;
     std::string requestPath = "-";  // "-": standard input
     std::string outPath;
-    std::string modelPath;  // --model FILE (.gltf, .glb, .obj): render it instead of the house
+    std::string modelPath;  // --model FILE (.gltf, .glb, .obj, .3ds, .stl, .ply): render it instead of the house
 };
 
 struct ServeCommand {

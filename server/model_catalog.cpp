@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 bool isModelFile(const fs::path& p) {
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == ".gltf" || ext == ".glb" || ext == ".obj" || ext == ".stl";
+    return ext == ".gltf" || ext == ".glb" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".3ds";
 }
 
 // The length of the UTF-8 sequence at s[i] if it is a valid one (shortest
@@ -114,11 +114,14 @@ ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const
                                                          : fs::path(root).lexically_normal().filename().string());
             if (ec) catalog.refused_.push_back({folder, folder + ": cannot list the folder: " + ec.message()});
             std::sort(files.begin(), files.end());
+            // A model below the folder may name files anywhere below it (../textures/x.png), never outside.
+            ModelLoadOptions within = options;
+            within.root = root;
             for (const fs::path& file : files) {
                 const fs::path relative = fs::relative(file, root);
                 // Named by its path below the folder, made printable (a Latin-1 "caf\xE9.obj" is "caf\\xE9").
                 const std::string name = printableName(fs::path(relative).replace_extension().generic_string());
-                catalog.add(name, file.string(), printableName(relative.generic_string()), options, gpuBytes);
+                catalog.add(name, file.string(), printableName(relative.generic_string()), within, gpuBytes);
             }
         } else {
             catalog.add(printableName(fs::path(root).stem().string()), root, printableName(fs::path(root).filename().string()), options,

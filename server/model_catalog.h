@@ -33,8 +33,9 @@ public:
 
     // The house first, as entry 0 named "house" (`housePath`: where it came
     // from, for GET /models), then each path: a file (named by its file name
-    // without the extension), or a folder, every .gltf, .glb, .obj and .stl below it
-    // (named by the path relative to it without the extension), in sorted
+    // without the extension), or a folder, every .gltf, .glb, .obj, .3ds, .stl and .ply below it
+    // (named by the path relative to it without the extension; its files may
+    // name others anywhere below the folder, never outside), in sorted
     // order. A file that fails is refused with its reason and skipped; so is
     // a name already taken ("house" always is) and a model past
     // limits.maxGpuBytes for all models together. Logs one line per model and per refusal.

@@ -7,6 +7,7 @@
 in vec3 a_position;
 in vec3 a_normal;
 in vec2 a_texCoord;
+in vec3 a_color;  // the vertex colour; a constant white where the model has none
 
 uniform mat4 u_modelView;
 uniform mat4 u_projection;
@@ -19,8 +20,9 @@ out vec2 v_texCoord;
 void main() {
     vec4 eye = u_modelView * vec4(a_position, 1.0);
     vec3 n = safeNormalize(u_normalMatrix * a_normal, vec3(0.0, 0.0, 1.0));
-    v_colorFront = phongLighting(eye.xyz, n);
-    v_colorBack = phongLighting(eye.xyz, -n);
+    vec3 tint = u_vertexColors ? a_color : vec3(1.0);
+    v_colorFront = phongLighting(eye.xyz, n, tint);
+    v_colorBack = phongLighting(eye.xyz, -n, tint);
     v_texCoord = a_texCoord;
     gl_Position = u_projection * eye;
 }

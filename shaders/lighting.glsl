@@ -10,6 +10,9 @@ uniform vec3 u_materialAmbient;   // Ka
 uniform vec3 u_materialDiffuse;   // Kd
 uniform vec3 u_materialSpecular;  // Ks
 uniform float u_shininess;        // n, >= 0
+// The primitive has vertex colours: the tint comes from them. Else it is
+// exactly white (an interpolated constant 1 need not be 1 to the last bit).
+uniform bool u_vertexColors;
 
 // Divides by the largest component first, so that a light at 1e30 does not
 // overflow dot(v, v) to inf, and returns `fallback` for a zero (or non-finite)
@@ -28,17 +31,19 @@ float specularWeight(float rDotV, float shininess) {
     return rDotV > 0.0 ? pow(rDotV, shininess) : 0.0;
 }
 
-// Ia*Ka + Id*Kd*max(N.L, 0) + Is*Ks*max(R.V, 0)^n, the specular term only
-// where N.L > 0 (else a highlight leaks through the back of the face).
-vec3 phongLighting(vec3 position, vec3 normal) {
+// Ia*Ka*c + Id*Kd*c*max(N.L, 0) + Is*Ks*max(R.V, 0)^n, the specular term only
+// where N.L > 0 (else a highlight leaks through the back of the face); c is
+// the vertex colour (white where a model has none), a per-vertex tint of the
+// material's ambient and diffuse colours.
+vec3 phongLighting(vec3 position, vec3 normal, vec3 tint) {
     vec3 n = normal;  // unit, from the caller
     // A light exactly on the surface has no direction: treat it as head-on.
     vec3 l = safeNormalize(u_lightPosition - position, n);
     vec3 v = safeNormalize(-position, vec3(0.0, 0.0, 1.0));
     float nDotL = dot(n, l);
-    vec3 color = u_lightAmbient * u_materialAmbient;
+    vec3 color = u_lightAmbient * u_materialAmbient * tint;
     if (nDotL > 0.0) {
-        color += u_lightDiffuse * u_materialDiffuse * nDotL;
+        color += u_lightDiffuse * u_materialDiffuse * tint * nDotL;
         vec3 r = reflect(-l, n);
         color += u_lightSpecular * u_materialSpecular * specularWeight(dot(r, v), u_shininess);
     }

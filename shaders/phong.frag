@@ -16,6 +16,7 @@ centroid in vec2 v_normalCoord;
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_texCoord;
+in vec3 v_color;
 
 layout(location = 0) out vec4 o_color;
 
@@ -37,7 +38,7 @@ void main() {
     vec3 n = gl_FrontFacing ? normal : -normal;
     n = safeNormalize(n, face);
     vec4 texel = texture(u_texture, v_texCoord);
-    vec3 lit = texel.rgb * phongLighting(v_position, n);
+    vec3 lit = texel.rgb * phongLighting(v_position, n, u_vertexColors ? v_color : vec3(1.0));
     // Ambient + diffuse + specular exceeds 1 at a highlight: clamp before 8 bits.
     o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

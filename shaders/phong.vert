@@ -4,6 +4,7 @@
 in vec3 a_position;   // model space
 in vec3 a_normal;     // model space, any non-zero length
 in vec2 a_texCoord;
+in vec3 a_color;      // the vertex colour; a constant white where the model has none
 #ifdef GLSERVE_NORMAL_MAP
 in vec2 a_normalCoord;  // where the vertex lies in its level's normal map (model/normal_map.h)
 #endif
@@ -15,6 +16,7 @@ uniform mat3 u_normalMatrix;  // inverse-transpose of the model-view's 3x3: a di
 out vec3 v_position;  // eye space
 out vec3 v_normal;    // eye space, not normalized: interpolation then normalize per fragment
 out vec2 v_texCoord;
+out vec3 v_color;
 #ifdef GLSERVE_NORMAL_MAP
 // Centroid: with MSAA a pixel centre outside the triangle would extrapolate
 // past the cell's gutter into another triangle's cell.
@@ -26,6 +28,7 @@ void main() {
     v_position = eye.xyz;
     v_normal = u_normalMatrix * a_normal;
     v_texCoord = a_texCoord;
+    v_color = a_color;
 #ifdef GLSERVE_NORMAL_MAP
     v_normalCoord = a_normalCoord;
 #endif

@@ -62,7 +62,9 @@ glserve_test(unit_tests
   unit/frame_error_test.cpp
   unit/frame_format_test.cpp
   unit/paper_mesh_test.cpp
+  unit/ply_loader_test.cpp
   unit/stl_loader_test.cpp
+  unit/tds_loader_test.cpp
   unit/jpeg_codec_test.cpp
   unit/loader_memory_test.cpp
   unit/lod_test.cpp

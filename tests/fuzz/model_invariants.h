@@ -17,6 +17,9 @@ inline void checkDrawable(const Model& m, const ModelLimits& limits) {
         if (p.indices.empty() || p.indices.size() % 3 != 0) __builtin_trap();
         if (p.normals.size() != p.positions.size()) __builtin_trap();
         if (!p.texCoords.empty() && p.texCoords.size() != p.positions.size()) __builtin_trap();
+        if (!p.colors.empty() && p.colors.size() != p.positions.size()) __builtin_trap();
+        for (const auto& c : p.colors)
+            if (!finite3(c) || c.x < 0.0f || c.x > 1.0f || c.y < 0.0f || c.y > 1.0f || c.z < 0.0f || c.z > 1.0f) __builtin_trap();
         for (auto i : p.indices)
             if (i >= p.positions.size()) __builtin_trap();
         for (const auto& v : p.positions)

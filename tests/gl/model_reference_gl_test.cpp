@@ -12,6 +12,7 @@
 #include "reference/frame_error.h"
 #include "reference/reference_renderer.h"
 #include "renderer/renderer.h"
+#include "testing/shape_gen.h"
 #include "tests/support/image_expect.h"
 
 namespace glserve {
@@ -20,6 +21,8 @@ namespace {
 const std::string kBunny = "/usr/share/glmark2/models/bunny.obj";
 const std::string kBox = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
 const std::string kEngine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+const std::string kStl = "/usr/share/assimp/models/STL/";
+const std::string kPly = "/usr/share/assimp/models/PLY/";
 
 Model load(const std::string& path) {
     ModelLoadOptions options;
@@ -44,7 +47,11 @@ protected:
     }
 
     // The accuracy claim at every view: interior max |error| <= 2/255 and PSNR >= 45 dB, no MSAA, bilinear.
-    static void expectAccurate(const Model& model, int minInteriorPixels) {
+    // `crackShare`: the share of interior pixels that may be off by more than 2/255 where the file's
+    // surface has cracks (edges of one face, or of three) that the reference counts as one surface:
+    // a pinhole there is open or shut as each rasterizer snaps. One such pixel off by 114/255 among
+    // 4,731 costs the PSNR 15 dB, so these files are held to 40 dB instead of 45.
+    static void expectAccurate(const Model& model, int minInteriorPixels, double crackShare = 0.0) {
         Renderer renderer(display_, {&model});
         const int side = 256;
         const std::vector<ModelView> views = modelAccuracyViews(model.bounds, side, side);
@@ -63,8 +70,14 @@ protected:
             std::printf("%s\n", line.c_str());  // the measured figures, for docs/accuracy.md
             SCOPED_TRACE(line);
             EXPECT_GE(e.interior.pixels, static_cast<std::size_t>(minInteriorPixels));
-            EXPECT_LE(e.interior.maxAbs, 2.0 / 255 + 1e-9);
-            EXPECT_GE(e.interior.psnrDb, 45.0);
+            if (e.interior.pixels > 0) {
+                if (crackShare == 0.0) {
+                    EXPECT_LE(e.interior.maxAbs, 2.0 / 255 + 1e-9);
+                } else {
+                    EXPECT_LE(e.interior.over2, crackShare);
+                }
+                EXPECT_GE(e.interior.psnrDb, crackShare == 0.0 ? 45.0 : 40.0);
+            }
         }
     }
 
@@ -87,6 +100,46 @@ TEST_F(ModelReferenceGLTest, EngineGlbMatchesTheReferenceOverEveryView) {
     // highlights from their roughness: node transforms and per-primitive materials, as loaded.
     // Many small parts and seams: the far view keeps about 440 interior pixels.
     expectAccurate(*engine_, 300);
+}
+
+TEST_F(ModelReferenceGLTest, StlSamplesMatchTheReferenceOverEveryView) {
+    // Welded and split at the crease: a CAD export (3DSMaxExport, 2,000 triangles of thin parts
+    // whose creases leave few pixels away from an edge: 12 at the far view), a figure (Wuson)
+    // and an open surface (sphereWithHole).
+    expectAccurate(load(kStl + "3DSMaxExport.STL"), 10);
+    // Wuson.stl has 412 edges of one face once welded (cracks the exporter left, where the back
+    // shows through by a pixel or not, as each rasterizer snaps): 2 of 2,662 interior pixels at
+    // the front view are 3.9/255 off there.
+    expectAccurate(load(kStl + "Wuson.stl"), 500, 0.002);
+    expectAccurate(load(kStl + "sphereWithHole.stl"), 1000);
+}
+
+TEST_F(ModelReferenceGLTest, TdsSamplesMatchTheReferenceOverEveryView) {
+    // Smoothing groups onto normals (glmark2's horse and cat), materials with highlights and
+    // textures found without regard to case (assimp's test1.3ds).
+    // glmark2's files give no smoothing groups: smoothed within the crease angle. The horse has 24
+    // edges of three faces and the cat 330 of one (cracks in the files): a few pinholes each.
+    expectAccurate(load("/usr/share/glmark2/models/horse.3ds"), 300, 0.0005);
+    expectAccurate(load("/usr/share/glmark2/models/cat.3ds"), 500, 0.0005);
+    expectAccurate(load("/usr/share/assimp/models/3DS/test1.3ds"), 1000);
+}
+
+TEST_F(ModelReferenceGLTest, PlySamplesMatchTheReferenceOverEveryView) {
+    // ASCII, flat-shaded: a vertex per face corner with its face's normal, so every triangle is a
+    // surface of its own and only pixels inside one triangle count as interior (none at the far view).
+    expectAccurate(load(kPly + "Wuson.ply"), 0);
+    expectAccurate(load(kPly + "cube_binary.ply"), 1000);
+}
+
+TEST_F(ModelReferenceGLTest, VertexColoursMatchTheReferenceOverEveryView) {
+    // A sphere whose vertex colours run with its position: the tint of the ambient and diffuse
+    // terms, interpolated per fragment (Phong) and per vertex (Gouraud), on both paths.
+    Model sphere = sphereModel(4);
+    for (Primitive& p : sphere.primitives) {
+        p.colors.clear();
+        for (const glm::vec3& v : p.positions) p.colors.push_back(glm::vec3(0.5f) + 0.5f * glm::normalize(v));
+    }
+    expectAccurate(sphere, 1000);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "codec/image_decode.h"
+#include "codec/png_codec.h"
 #include "model/paper_mesh.h"
 #include "server/model_catalog.h"
 
@@ -23,7 +25,10 @@ struct Folder {
         std::error_code ec;
         fs::remove_all(path, ec);
     }
-    void write(const std::string& name, const std::string& text) const { std::ofstream(path / name) << text; }
+    void write(const std::string& name, const std::string& text) const {
+        fs::create_directories((path / name).parent_path());
+        std::ofstream(path / name, std::ios::binary) << text;
+    }
 };
 
 const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";  // 108 GPU bytes
@@ -69,6 +74,32 @@ TEST(ModelCatalog, TheGpuBudgetCoversAllModelsTogether) {
     ASSERT_EQ(c.refused().size(), 1u);
     const std::string limit = "over the limit of " + std::to_string(options.limits.maxGpuBytes) + " (--max-gpu-bytes)";
     EXPECT_NE(c.refused()[0].reason.find(limit), std::string::npos) << c.refused()[0].reason;
+}
+
+TEST(ModelCatalog, AModelMayNameFilesAnywhereBelowItsModelsFolderButNotOutside) {
+    // Exporters put textures in a sibling folder (../textures/x.png): inside the --models folder it loads.
+    Folder f;
+    Image red(1, 1, 4);
+    red.pixels = {200, 10, 10, 255};
+    const std::string png = encodePng(red);
+    f.write("textures/t.png", png);
+    f.write("materials/m.mtl", "newmtl red\nKd 1 1 1\nmap_Kd ../textures/t.png\n");
+    const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl red\nf 1/1 2/2 3/3\n";
+    f.write("objects/a.obj", "mtllib ../materials/m.mtl\n" + triangle);
+    f.write("objects/out.obj", "mtllib ../../outside.mtl\n" + triangle);
+    ModelLoadOptions options;
+    options.decodeImage = textureImageDecoder();
+    const ModelCatalog c = load({f.path.string()}, options);
+    ASSERT_TRUE(c.find("objects/a")) << (c.refused().empty() ? "" : c.refused()[0].reason);
+    const Model& a = c.entries()[std::size_t(*c.find("objects/a"))]->model;
+    ASSERT_EQ(a.textures.size(), 1u);
+    EXPECT_EQ(a.textures[0].image.pixels, red.pixels);
+    ASSERT_EQ(c.refused().size(), 1u);
+    EXPECT_NE(c.refused()[0].reason.find("resolves outside the models folder"), std::string::npos) << c.refused()[0].reason;
+    // Named on its own (not found below a --models folder), the file's folder is its root.
+    const ModelCatalog alone = load({(f.path / "objects/a.obj").string()}, options);
+    ASSERT_EQ(alone.refused().size(), 1u);
+    EXPECT_NE(alone.refused()[0].reason.find("it leaves the model's folder"), std::string::npos) << alone.refused()[0].reason;
 }
 
 TEST(ModelCatalog, AFileNameIsDataMadePrintable) {

@@ -181,8 +181,9 @@ TEST(HostileModels, NoRootNodeIsRefused) {
     EXPECT_HAS(refusal(kAssimp + "glTF2/TestNoRootNode/SceneWithoutNodes.gltf"), "scene 0 has no nodes: nothing to draw");
 }
 
-TEST(HostileModels, DracoIsRefused) {
-    EXPECT_HAS(refusal(kAssimp + "glTF2/draco/2CylinderEngine.gltf"), "not valid glTF");
+TEST(HostileModels, DracoIsRefusedNamingDraco) {
+    // Its accessors have no bufferView: tinygltf would trip over the first one; the reason is Draco.
+    EXPECT_HAS(refusal(kAssimp + "glTF2/draco/2CylinderEngine.gltf"), "its meshes are Draco-compressed (KHR_draco_mesh_compression)");
 }
 
 TEST(HostileModels, BoxLongLineLoadsWithItsRepeatedCornersDropped) {

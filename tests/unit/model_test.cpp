@@ -423,13 +423,76 @@ TEST(GltfLoader, RefusesDeeplyNestedJsonBeforeTinygltfRecursesIntoIt) {
     EXPECT_HAS(loadError(dir.write("t.gltf", text)), "JSON nested deeper than 64 levels");
 }
 
-TEST(GltfLoader, RefusesRequiredExtensions) {
+TEST(GltfLoader, RefusesRequiredExtensionsItCannotReadNamingEach) {
     TempDir dir;
     Gltf g;
     g.triangleScene(kTriangle);
     g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
     g.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "requires extensions glserve does not support: KHR_draco_mesh_compression");
+    // A Draco file's accessors have no bufferView: the reason must be Draco, not the accessor tinygltf trips over.
+    g.doc["accessors"][0].erase("bufferView");
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "its meshes are Draco-compressed (KHR_draco_mesh_compression)");
+    g.doc["extensionsRequired"] = {"KHR_texture_basisu"};
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "KTX2/Basis Universal (KHR_texture_basisu)");
+    Gltf other;
+    other.triangleScene(kTriangle);
+    other.doc["extensionsRequired"] = {"EXT_made_up", "KHR_lights_punctual"};
+    EXPECT_HAS(loadError(dir.write("t.gltf", other.text())), "requires extensions glserve does not support: EXT_made_up");
+}
+
+TEST(GltfLoader, RequiredExtensionsThatChangeNoPixelOfOursAreIgnoredAndSaid) {
+    // Blender lists KHR_lights_punctual as required when a scene has lights; glserve lights every model itself.
+    TempDir dir;
+    Gltf g;
+    g.triangleScene(kTriangle);
+    g.doc["extensionsRequired"] = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+    g.doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
+    const Model m = loadModel(dir.write("t.gltf", g.text()));
+    EXPECT_EQ(m.triangleCount(), 1u);
+    EXPECT_TRUE(hasWarning(m, "its lights (KHR_lights_punctual) are ignored"));
+    EXPECT_TRUE(hasWarning(m, "emission (KHR_materials_emissive_strength) is ignored"));
+}
+
+TEST(GltfLoader, QuantizedAttributesReadAsTheFloatsTheyStandFor) {
+    // KHR_mesh_quantization as gltfpack writes it: positions as unnormalized shorts scaled back by
+    // the node, normals as normalized bytes. The same triangle as kTriangle with +z normals.
+    TempDir dir;
+    Gltf g;
+    const std::int16_t packed[] = {0, 0, 0, 1000, 0, 0, 0, 1000, 0};
+    const std::int8_t normals[] = {0, 0, 127, 0, 0, 0, 127, 0, 0, 0, 127, 0};  // 4 bytes a normal: x, y, z, padding
+    const int pv = g.view({reinterpret_cast<const char*>(packed), sizeof packed});
+    g.doc["accessors"].push_back({{"bufferView", pv}, {"componentType", 5122}, {"count", 3}, {"type", "VEC3"}});
+    const int nv = g.view({reinterpret_cast<const char*>(normals), sizeof normals});
+    g.doc["bufferViews"][nv]["byteStride"] = 4;
+    g.doc["accessors"].push_back(
+        {{"bufferView", nv}, {"componentType", 5120}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}});
+    g.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}}}}}};
+    g.doc["nodes"] = {{{"mesh", 0}, {"scale", {0.001, 0.001, 0.001}}}};
+    g.doc["scenes"] = {{{"nodes", {0}}}};
+    g.doc["scene"] = 0;
+    g.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
+    g.doc["extensionsRequired"] = {"KHR_mesh_quantization"};
+    const Model m = loadModel(dir.write("q.gltf", g.text()));
+    ASSERT_EQ(m.triangleCount(), 1u);
+    const Primitive& p = m.primitives[0];
+    for (std::size_t v = 0; v < 3; ++v) {
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.positions[v][k], kTriangle[3 * v + std::size_t(k)], 1e-6) << v;
+        EXPECT_NEAR(p.normals[v].z, 1.0f, 1e-6f);
+    }
+    // Without the extension, integer positions are not glTF 2.0: refused naming the accessor.
+    g.doc.erase("extensionsUsed");
+    g.doc.erase("extensionsRequired");
+    EXPECT_HAS(loadError(dir.write("q.gltf", g.text())), "accessor 0 (POSITION of mesh 0 primitive 0): componentType 5122 is not allowed here");
+}
+
+TEST(GltfLoader, AGltf1FileIsToldToConvert) {
+    TempDir dir;
+    Gltf g;
+    g.triangleScene(kTriangle);
+    g.doc["asset"] = {{"version", 1}};  // glTF 1.0 files wrote a number
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "glTF 1.0 is not supported; convert it to glTF 2.0");
+    g.doc["asset"] = {{"version", "1.0"}};
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "glTF 1.0 is not supported");
 }
 
 TEST(GltfLoader, ChecksTheGlbChunkTable) {
@@ -511,6 +574,17 @@ TEST(ObjLoader, MapsMtlDirectlyAndReadsMapKdInsideTheFolder) {
     const std::string e = loadError(dir.write("m.obj", obj + "usemtl bad\nf 1 2 3\n"));
     EXPECT_HAS(e, "m.obj: line 10: map_Kd \"../outside.png\" is refused: it leaves the model's folder");
     EXPECT_HAS(loadError(dir.write("m.obj", "mtllib /etc/passwd\n")), "mtllib \"/etc/passwd\" is refused: it is an absolute path");
+}
+
+TEST(ObjLoader, AMissingMaterialFileIsAWarningAndItsMaterialsWhite) {
+    // 3 of 10 OBJ files from packages no test here uses name an .mtl they do not ship; every viewer draws them.
+    const TempDir dir;
+    const Model m = loadModel(dir.write("m.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n"), withCodecs());
+    EXPECT_EQ(m.triangleCount(), 1u);
+    EXPECT_TRUE(hasWarning(m, "m.obj: line 1: mtllib \"gone.mtl\" cannot be read: No such file or directory; its materials are drawn white"));
+    EXPECT_EQ(m.materials.at(0).diffuse, glm::dvec3(1.0));
+    // Refused names stay refusals: a reference is hostile until it resolves inside the folder.
+    EXPECT_HAS(loadError(dir.write("m.obj", "mtllib ../gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")), "is refused");
 }
 
 TEST(ObjLoader, RepairsAndSaysWhatItSkipped) {
