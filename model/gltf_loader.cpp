@@ -745,6 +745,11 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     if (gltf.asset.version.rfind("2.", 0) != 0)
         throw ModelError(name + ": asset.version is \"" + gltf.asset.version + "\"; only glTF 2.0 is read");
     for (const std::string& e : ignoredExtensions) model.warnings.push_back(name + ": " + e);
+    // Used but not required: a viewer may ignore it, but gltfpack's quantized texture coordinates
+    // rely on it to be mapped back, and glserve draws them untransformed.
+    if (std::find(gltf.extensionsUsed.begin(), gltf.extensionsUsed.end(), "KHR_texture_transform") != gltf.extensionsUsed.end() &&
+        std::find(gltf.extensionsRequired.begin(), gltf.extensionsRequired.end(), "KHR_texture_transform") == gltf.extensionsRequired.end())
+        model.warnings.push_back(name + ": texture transforms (KHR_texture_transform) are ignored: textures are drawn untransformed");
     if (const std::string w = firstLine(warn); !w.empty()) model.warnings.push_back(name + ": tinygltf: " + w);
     const GltfReader reader(gltf, name);
     Flattener(reader, options, model).run();

@@ -112,7 +112,8 @@ std::uint64_t Model::gpuBytes() const {
         for (const LodLevel& lod : p.lods) {
             bytes += lod.indices.size() * 4ull + lod.normals.size() * 12ull;
             // A normal-mapped level: its RGBA8 map and its own vertices (GpuModel's MappedVertex, 40 bytes).
-            if (lod.normalMap) bytes += lod.normalMap->texels.size() * 4ull + lod.indices.size() * 40ull;
+            if (lod.normalMap)
+                bytes += lod.normalMap->texels.size() * 4ull + lod.indices.size() * (40ull + (p.colors.empty() ? 0ull : 12ull));
         }
     }
     for (const ModelTexture& t : textures) bytes += detail::textureGpuBytes(t.image.width, t.image.height);
@@ -143,6 +144,12 @@ void finishModel(Model& model, const ModelLimits& limits) {
         throw ModelError(name + ": " + std::to_string(model.triangleCount()) + " triangles, over the limit of " +
                          std::to_string(limits.maxTriangles));
     if (model.materials.empty()) model.materials.push_back(PhongMaterial{.name = "default"});
+    for (const PhongMaterial& m : model.materials) {
+        const bool finiteColours = std::isfinite(m.ambient.x + m.ambient.y + m.ambient.z + m.diffuse.x + m.diffuse.y + m.diffuse.z +
+                                                 m.specular.x + m.specular.y + m.specular.z);
+        if (!finiteColours || !std::isfinite(m.shininess))  // the loaders check; this guards the shaders
+            throw ModelError(name + ": material \"" + m.name + "\" has a coefficient that is not a finite number");
+    }
 
     std::size_t computed = 0, repaired = 0, renormalized = 0;
     for (std::size_t i = 0; i < model.primitives.size(); ++i) {

@@ -344,6 +344,9 @@ private:
         try {
             const auto bytes = readNamed(file, "map_Kd");
             model_.textures.push_back(detail::decodeTexture(bytes, "\"" + file + "\"", options_, budget_));
+        } catch (const MissingFileError& e) {  // as a missing .mtl: said, and drawn without it
+            model_.warnings.push_back(src_.error(line, e.what()).what() + std::string("; drawn untextured"));
+            return textureOf_[file] = -1;
         } catch (const ModelError& e) {
             throw src_.error(line, e.what());
         }

@@ -238,18 +238,14 @@ VertexLayout layoutOf(const Element& vertex) {
 // (Blender's PLY does), which would leave every triangle a surface of its own to the LOD
 // simplifier, the collision BVH and the culling's closed-surface test. Lossless: the picture is the same.
 std::size_t weldEqualVertices(Primitive& p) {
-    struct Key {
-        std::array<float, 11> v;
+    struct Key {  // bit patterns, -0 made +0: equal keys hash alike
+        std::array<std::uint32_t, 11> v;
         bool operator==(const Key&) const = default;
     };
     struct Hash {
         std::size_t operator()(const Key& k) const {
             std::uint64_t h = 0xcbf29ce484222325ull;
-            for (float f : k.v) {
-                std::uint32_t bits;
-                std::memcpy(&bits, &f, 4);
-                h = (h ^ bits) * 0x100000001b3ull;
-            }
+            for (std::uint32_t bits : k.v) h = (h ^ bits) * 0x100000001b3ull;
             return static_cast<std::size_t>(h);
         }
     };
@@ -262,7 +258,11 @@ std::size_t weldEqualVertices(Primitive& p) {
         const glm::vec3 n = p.normals.empty() ? glm::vec3(0) : p.normals[i];
         const glm::vec2 t = p.texCoords.empty() ? glm::vec2(0) : p.texCoords[i];
         const glm::vec3 c = p.colors.empty() ? glm::vec3(0) : p.colors[i];
-        k.v = {p.positions[i].x + 0.0f, p.positions[i].y + 0.0f, p.positions[i].z + 0.0f, n.x, n.y, n.z, t.x, t.y, c.x, c.y, c.z};
+        const float fields[11] = {p.positions[i].x, p.positions[i].y, p.positions[i].z, n.x, n.y, n.z, t.x, t.y, c.x, c.y, c.z};
+        for (std::size_t f = 0; f < 11; ++f) {
+            const float v = fields[f] + 0.0f;  // -0 + 0 is +0
+            std::memcpy(&k.v[f], &v, 4);
+        }
         const auto [it, fresh] = first.try_emplace(k, static_cast<std::uint32_t>(out.positions.size()));
         if (fresh) {
             out.positions.push_back(p.positions[i]);
@@ -352,6 +352,9 @@ Model parsePly(std::span<const std::uint8_t> bytes, const std::string& name, con
                     }
                 }
                 const auto at = [&](int k) { return record[std::size_t(k)]; };
+                for (std::size_t i = 0; i < record.size(); ++i)  // past float's range, a conversion is undefined
+                    if (!(std::abs(record[i]) <= 1e30)) values.fail("vertex " + std::to_string(r) + ": " + e.properties[i].name +
+                                                                 " is not a finite number within 1e30");
                 const glm::dvec3 position(at(layout.position[0]), at(layout.position[1]), at(layout.position[2]));
                 if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z)) ++nonFinite;
                 p.positions.emplace_back(position);

@@ -123,10 +123,20 @@ private:
         const float x = number(), y = number();
         return {x, y, number()};
     }
+    // A facet normal is only checked against the winding: exporters write "nan" for degenerate
+    // facets, read as none (zero). A corner must be a finite number.
+    float lenientNumber() {
+        const std::string_view word = words_.next();
+        double v = 0.0;
+        const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
+        if (error != std::errc() || end != word.data() + word.size()) fail("\"" + std::string(word.substr(0, 40)) + "\" is not a number");
+        return std::isfinite(v) && std::abs(v) <= 1e30 ? static_cast<float>(v) : 0.0f;
+    }
     Facet facet() {
         Facet f;
         expect("normal");
-        f.normal = vector();
+        const float x = lenientNumber(), y = lenientNumber();
+        f.normal = {x, y, lenientNumber()};
         expect("outer");
         expect("loop");
         for (glm::vec3& corner : f.corners) {

@@ -156,9 +156,14 @@ public:
         : r_(bytes, name), bytes_(bytes), folder_(folder), name_(name), options_(options), budget_(options.limits.maxGpuBytes) {}
 
     Model load() {
-        const std::vector<Chunk> top = r_.children(0, bytes_.size());
-        if (top.size() != 1 || top[0].id != kMain) r_.fail(0, "not a 3D Studio file (no main chunk 0x4D4D)");
-        for (const Chunk& c : r_.children(top[0].begin, top[0].end)) {
+        if (bytes_.size() < 6 || r_.u16(0) != kMain) r_.fail(0, "not a 3D Studio file (no main chunk 0x4D4D)");
+        const std::uint32_t length = r_.u32(2);
+        if (length < 6 || length > bytes_.size())
+            r_.fail(0, "the main chunk claims " + std::to_string(length) + " bytes; the file has " + std::to_string(bytes_.size()));
+        // Some exporters pad the file past the main chunk: what follows it is not read.
+        if (length < bytes_.size())
+            model_.warnings.push_back(name_ + ": " + std::to_string(bytes_.size() - length) + " bytes after the main chunk ignored");
+        for (const Chunk& c : r_.children(6, length)) {
             if (c.id == kEditor) editor(c);
             else if (c.id == kKeyframer) keyframer_ = true;
         }
@@ -180,8 +185,9 @@ private:
         for (const Chunk& c : r_.children(parent.begin, parent.end)) {
             if (c.id == kColorFloat || c.id == kColorFloatGamma) {
                 r_.fits(c.begin, c.end, 3, 4, "a colour");
-                const glm::dvec3 v(r_.f32(c.begin), r_.f32(c.begin + 4), r_.f32(c.begin + 8));
-                (c.id == kColorFloat ? linear : gamma) = glm::clamp(v, 0.0, 1.0);
+                glm::dvec3 v(r_.f32(c.begin), r_.f32(c.begin + 4), r_.f32(c.begin + 8));
+                for (int k = 0; k < 3; ++k) v[k] = std::isfinite(v[k]) ? std::clamp(v[k], 0.0, 1.0) : 0.0;  // clamp keeps a NaN
+                (c.id == kColorFloat ? linear : gamma) = v;
             } else if (c.id == kColorBytes || c.id == kColorBytesGamma) {
                 r_.fits(c.begin, c.end, 3, 1, "a colour");
                 const glm::dvec3 v(r_.u8(c.begin) / 255.0, r_.u8(c.begin + 1) / 255.0, r_.u8(c.begin + 2) / 255.0);
@@ -196,8 +202,12 @@ private:
 
     double percent(const Chunk& parent) {
         for (const Chunk& c : r_.children(parent.begin, parent.end)) {
-            if (c.id == kPercentInt) return std::clamp(static_cast<std::int16_t>(r_.u16(c.begin)) / 100.0, 0.0, 1.0);
+            if (c.id == kPercentInt) {
+                r_.fits(c.begin, c.end, 1, 2, "a percentage");
+                return std::clamp(static_cast<std::int16_t>(r_.u16(c.begin)) / 100.0, 0.0, 1.0);
+            }
             if (c.id == kPercentFloat) {
+                r_.fits(c.begin, c.end, 1, 4, "a percentage");
                 const float v = r_.f32(c.begin);
                 return std::isfinite(v) ? std::clamp(v / 100.0, 0.0, 1.0) : 0.0;
             }
@@ -206,6 +216,8 @@ private:
     }
 
     void material(const Chunk& m) {
+        if (materials_.size() >= options_.limits.maxPrimitives)
+            r_.fail(m.begin, "more than " + std::to_string(options_.limits.maxPrimitives) + " materials, the limit of primitives");
         MaterialSpec spec;
         spec.phong.specular = glm::dvec3(0.0);
         std::string materialName;
@@ -244,11 +256,14 @@ private:
     }
 
     void mesh(const std::string& objectName, const Chunk& m) {
+        if (meshes_.size() >= options_.limits.maxPrimitives)
+            r_.fail(m.begin, "more than " + std::to_string(options_.limits.maxPrimitives) + " mesh objects, the limit of primitives");
         Mesh out;
         out.name = objectName;
         for (const Chunk& c : r_.children(m.begin, m.end)) {
             switch (c.id) {
                 case kVertices: {
+                    r_.fits(c.begin, c.end, 1, 2, "a vertex count");
                     const std::uint16_t n = r_.u16(c.begin);
                     r_.fits(c.begin + 2, c.end, n, 12, "vertices");
                     charge(n * 32ull, "vertices of " + objectName);
@@ -260,6 +275,7 @@ private:
                     break;
                 }
                 case kTexCoords: {
+                    r_.fits(c.begin, c.end, 1, 2, "a texture coordinate count");
                     const std::uint16_t n = r_.u16(c.begin);
                     r_.fits(c.begin + 2, c.end, n, 8, "texture coordinates");
                     out.texCoords.resize(n);
@@ -290,6 +306,7 @@ private:
     }
 
     void faces(const Chunk& c, Mesh& out) {
+        r_.fits(c.begin, c.end, 1, 2, "a face count");
         const std::uint16_t n = r_.u16(c.begin);
         r_.fits(c.begin + 2, c.end, n, 8, "faces");
         triangles_ += n;
@@ -308,6 +325,7 @@ private:
                 out.smoothingGroups = true;
             } else if (s.id == kFaceMaterial) {
                 const auto [materialName, at] = r_.name(s.begin, s.end);
+                r_.fits(at, s.end, 1, 2, "a material's face count");
                 const std::uint16_t count = r_.u16(at);
                 r_.fits(at + 2, s.end, count, 2, "faces of a material");
                 const auto it = materialIndex_.find(materialName);
@@ -359,17 +377,20 @@ private:
         return slot;
     }
 
-    std::string caseInsensitiveMatch(const std::string& file) const {
+    std::string caseInsensitiveMatch(const std::string& file) {
         if (folder_.empty() || file.find('/') != std::string::npos || file.find('\\') != std::string::npos) return "";
         const auto lower = [](std::string s) {
             std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
             return s;
         };
-        const std::string wanted = lower(file);
-        std::error_code ec;
-        for (const auto& entry : std::filesystem::directory_iterator(folder_, ec))
-            if (lower(entry.path().filename().string()) == wanted) return entry.path().filename().string();
-        return "";
+        if (!listed_) {  // once a load: a file may name many maps
+            listed_ = true;
+            std::error_code ec;
+            for (const auto& entry : std::filesystem::directory_iterator(folder_, ec))
+                lowerNames_.emplace(lower(entry.path().filename().string()), entry.path().filename().string());
+        }
+        const auto it = lowerNames_.find(lower(file));
+        return it == lowerNames_.end() ? "" : it->second;
     }
 
     // Normals by smoothing group, as 3D Studio shades: a corner takes the
@@ -391,6 +412,18 @@ private:
             faceNormal[f] = glm::cross(b - a, c - a) * (mirrored ? -1.0 : 1.0);
             for (std::uint16_t k : v) facesOf[k].push_back(static_cast<std::uint32_t>(f));
         }
+        // Each corner looks at every face around its vertex: bounded, so that one
+        // vertex shared by 65,535 faces cannot cost minutes (real models: a few dozen).
+        std::uint64_t work = 0;
+        for (const auto& around : facesOf) work += std::uint64_t(around.size()) * around.size();
+        smoothingWork_ += work;
+        if (smoothingWork_ > kMaxSmoothingWork)
+            throw ModelError(name_ + ": object \"" + mesh.name + "\": its vertices are shared by so many faces that smoothing them " +
+                             "would take over " + std::to_string(kMaxSmoothingWork) + " face pairs (a vertex of " +
+                             std::to_string(std::max_element(facesOf.begin(), facesOf.end(), [](const auto& a, const auto& b) {
+                                 return a.size() < b.size();
+                             })->size()) +
+                             " faces)");
         std::map<int, Primitive> byMaterial;
         std::map<std::pair<int, std::uint16_t>, std::vector<std::pair<glm::vec3, std::uint32_t>>> made;  // (material, vertex)
         for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -495,9 +528,12 @@ private:
     std::map<std::string, int> textureOf_;
     std::set<std::string> unknownMaterials_, ignored_;
     std::vector<Mesh> meshes_;
-    std::uint64_t triangles_ = 0, namedBytes_ = 0;
+    std::uint64_t triangles_ = 0, namedBytes_ = 0, smoothingWork_ = 0;
+    static constexpr std::uint64_t kMaxSmoothingWork = 64'000'000;  // face pairs around vertices, all objects together
     int cameras_ = 0, lights_ = 0, mirroredObjects_ = 0, ungroupedObjects_ = 0;
     bool keyframer_ = false;
+    bool listed_ = false;
+    std::map<std::string, std::string> lowerNames_;  // the folder's file names, lower-cased: as they are
     Model model_;
 };
 

@@ -32,7 +32,9 @@ struct RenderError : std::invalid_argument {
 struct RenderedFrame {
     Image image;                     // RGBA8 (empty for a float frame)
     std::vector<float> floatPixels;      // RGBA32F, rows top to bottom, when FrameSpec::floatColor
-    std::vector<float> unclampedPixels;  // the same before the shader's clamp: NaN and Inf show here
+    // The same before the shader's clamp, where NaN and Inf show: written only by programs with an
+    // output at location 1 (testing/shader_variants.h's tap); undefined with the built-in shaders.
+    std::vector<float> unclampedPixels;
     double drawMs = 0.0;      // clear + draw, until the GPU finished
     double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -189,7 +191,7 @@ TEST(TdsLoader, EveryLengthAndCountIsCheckedAgainstItsChunk) {
     object = cat({object, chunk(0x4100, chunk(0x4110, vertices))});
     const std::string counted = refusal(file(chunk(0x4000, object)));
     EXPECT_NE(counted.find("vertices: 5000 of 12 bytes each, but the chunk holds 12"), std::string::npos) << counted;
-    EXPECT_NE(refusal(Bytes{1, 2, 3}).find("fewer than a chunk header's 6"), std::string::npos);
+    EXPECT_NE(refusal(Bytes{1, 2, 3}).find("not a 3D Studio file"), std::string::npos);
     EXPECT_NE(refusal(chunk(0x1234, {})).find("not a 3D Studio file"), std::string::npos);
     Bytes badFace = file(foldedMesh(1, 1));
     // The first face's first index (after the vertex chunk): vertex 9 of 4.
@@ -200,6 +202,39 @@ TEST(TdsLoader, EveryLengthAndCountIsCheckedAgainstItsChunk) {
     putName(camera, "cam");
     camera = cat({camera, chunk(0x4700, Bytes(32, 0))});
     EXPECT_NE(refusal(file(chunk(0x4000, camera))).find("no mesh to draw; the file holds 1 camera(s) only"), std::string::npos);
+}
+
+TEST(TdsLoader, AVertexSharedByEveryFaceIsRefusedBeforeItIsSmoothed) {
+    // A fan of 65,535 faces around vertex 0 (1.3 MB): each corner looks at every face around its
+    // vertex, 4.3e9 pairs; refused at once instead of taking minutes.
+    const std::uint16_t n = 65535;
+    Bytes vertices;
+    put16(vertices, n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const float a = 6.2831853f * float(i) / n;
+        for (float v : {i == 0 ? 0.f : std::cos(a), i == 0 ? 0.f : std::sin(a), 0.f}) putFloat(vertices, v);
+    }
+    Bytes faces;
+    put16(faces, n);
+    for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint16_t v : {std::uint16_t(0), std::uint16_t(1 + i % (n - 1)), std::uint16_t(1 + (i + 1) % (n - 1)), std::uint16_t(0)})
+            put16(faces, v);
+    Bytes object;
+    putName(object, "fan");
+    object = cat({object, chunk(0x4100, cat({chunk(0x4110, vertices), chunk(0x4120, faces)}))});
+    const auto start = std::chrono::steady_clock::now();
+    const std::string reason = refusal(file(chunk(0x4000, object)));
+    EXPECT_NE(reason.find("shared by so many faces that smoothing them would take over 64000000 face pairs"), std::string::npos) << reason;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
+TEST(TdsLoader, ANanColourIsNoColour) {
+    Bytes name;
+    putName(name, "m");
+    Bytes nan = {0, 0, 0xc0, 0x7f, 0, 0, 0x80, 0x3f, 0, 0, 0x80, 0x3f};  // NaN, 1, 1
+    const Bytes material = chunk(0xAFFF, cat({chunk(0xA000, name), chunk(0xA020, chunk(0x0010, nan))}));
+    const Model m = parse(file(cat({material, foldedMesh(1, 1, {}, "m")})));
+    EXPECT_EQ(m.materials.at(0).diffuse, glm::dvec3(0, 1, 1));
 }
 
 // Debian's samples: each renders or is refused with its reason.
