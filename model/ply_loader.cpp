@@ -5,6 +5,7 @@
 #include <array>
 #include <bit>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -315,6 +316,8 @@ Model parsePly(std::span<const std::uint8_t> bytes, const std::string& name, con
         throw ModelError(name + ": no faces: a point cloud of " + std::to_string(vertex->count) +
                          " vertices, and glserve draws surfaces");
     if (indexProperty < 0) throw ModelError(name + ": the face element has no vertex_indices (or vertex_index) list");
+    if (!isInteger(face->properties[std::size_t(indexProperty)].type))
+        throw ModelError(name + ": the face element's vertex indices are not of an integer type");
     for (const Element& e : h.elements) {
         // Every count against the bytes left: a header cannot make us allocate past the file.
         if (e.properties.empty() && e.count > 0) throw ModelError(name + ": element \"" + e.name + "\" has no properties");
@@ -387,9 +390,12 @@ Model parsePly(std::span<const std::uint8_t> bytes, const std::string& name, con
                     std::uint32_t first = 0, previous = 0;
                     for (std::size_t k = 0; k < corners; ++k) {
                         const double v = values.next(prop.type);
-                        if (!(v >= 0.0) || v >= double(vertex->count))
-                            values.fail("face " + std::to_string(r) + ": vertex index " + std::to_string(static_cast<long long>(v)) +
-                                        " is out of range (" + std::to_string(vertex->count) + " vertices)");
+                        if (!(v >= 0.0) || v >= double(vertex->count)) {
+                            char shown[32];  // any double, as the file gave it: a cast of 1e62 to an integer is undefined
+                            std::snprintf(shown, sizeof shown, "%.17g", v);
+                            values.fail("face " + std::to_string(r) + ": vertex index " + shown + " is out of range (" +
+                                        std::to_string(vertex->count) + " vertices)");
+                        }
                         const auto index = static_cast<std::uint32_t>(v);
                         if (k == 0) first = index;
                         if (k >= 2) {  // a fan: polygons are convex in the files that have them

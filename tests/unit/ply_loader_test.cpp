@@ -137,6 +137,15 @@ TEST(PlyLoader, EachMalformedFileIsRefusedWithOneLineNamingWhere) {
     std::string notANumber = kAsciiQuad;
     notANumber.replace(notANumber.find("end_header\n0") + 11, 1, "x");
     EXPECT_NE(refusal(text(notANumber)).find("\"x\" is not a number"), std::string::npos) << refusal(text(notANumber));
+    // An index past any integer is said as the file gave it (found by fuzz_ply: its cast was undefined).
+    const std::string triangle = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 ";
+    EXPECT_NE(refusal(text(triangle + "3" + std::string(62, '0') + "\n")).find("vertex index 3e+62 is out of range"),
+              std::string::npos)
+        << refusal(text(triangle + "3" + std::string(62, '0') + "\n"));
+    std::string floatIndices = triangle + "2\n";
+    floatIndices.replace(floatIndices.find("uchar int"), 9, "uchar float");
+    EXPECT_NE(refusal(text(floatIndices)).find("vertex indices are not of an integer type"), std::string::npos) << refusal(text(floatIndices));
     EXPECT_NE(refusal(text("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
                            "end_header\n0 0 0\n"))
                   .find("no faces: a point cloud of 1 vertices"),
