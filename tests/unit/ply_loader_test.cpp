@@ -9,6 +9,7 @@
 #include <string>
 
 #include "model/model.h"
+#include "tests/support/loader_expect.h"
 
 namespace glserve {
 namespace {
@@ -20,19 +21,7 @@ Bytes text(const std::string& s) { return Bytes(s.begin(), s.end()); }
 Model parse(const Bytes& bytes) { return parsePly(bytes, "test.ply", {}); }
 
 std::string refusal(const Bytes& bytes) {
-    try {
-        parse(bytes);
-    } catch (const ModelError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no ModelError";
-    return "";
-}
-
-std::string allOf(const std::vector<std::string>& lines) {
-    std::string out;
-    for (const auto& l : lines) out += l + "\n";
-    return out;
+    return test_support::refusalOf([&] { parse(bytes); });
 }
 
 // A quad (two triangles as one polygon) with colours and texture coordinates, an element the
@@ -94,7 +83,7 @@ void expectTheQuad(const Model& m) {
     ASSERT_EQ(p.texCoords.size(), 4u);
     EXPECT_EQ(p.texCoords[2], glm::vec2(1, 1));
     EXPECT_EQ(p.normals.size(), 4u);  // computed: the file has none
-    EXPECT_NE(allOf(m.warnings).find("1 polygon(s) of more than 3 corners drawn as fans"), std::string::npos) << allOf(m.warnings);
+    EXPECT_NE(test_support::joined(m.warnings).find("1 polygon(s) of more than 3 corners drawn as fans"), std::string::npos) << test_support::joined(m.warnings);
 }
 
 TEST(PlyLoader, AsciiAndBothBinaryByteOrdersReadTheSameQuad) {
@@ -171,7 +160,7 @@ TEST(PlyLoader, DebiansSamplesLoadOrAreRefusedWithTheirReason) {
     EXPECT_EQ(colour.primitives[0].colors[0], glm::vec3(0, 0, 1));  // float colours, alpha ignored
     const Model wuson = loadModel(sample("Wuson.ply"));  // Blender 2.4's banner line in the header: said, read as a comment
     EXPECT_EQ(wuson.triangleCount(), 3732u);
-    EXPECT_NE(allOf(wuson.warnings).find("no PLY keyword; read as a comment"), std::string::npos) << allOf(wuson.warnings);
+    EXPECT_NE(test_support::joined(wuson.warnings).find("no PLY keyword; read as a comment"), std::string::npos) << test_support::joined(wuson.warnings);
     for (const char* cloud : {"points.ply", "pond.0.ply"}) {
         try {
             loadModel(sample(cloud));

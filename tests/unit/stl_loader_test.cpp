@@ -10,6 +10,7 @@
 
 #include "model/closed_surface.h"
 #include "model/model.h"
+#include "tests/support/loader_expect.h"
 
 namespace glserve {
 namespace {
@@ -61,32 +62,20 @@ std::vector<Triangle> cube() {
 Model parse(const Bytes& bytes, ModelLoadOptions options = {}) { return parseStl(bytes, "test.stl", options); }
 
 std::string refusal(const Bytes& bytes, ModelLoadOptions options = {}) {
-    try {
-        parse(bytes, options);
-    } catch (const ModelError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no ModelError";
-    return "";
-}
-
-std::string allOf(const std::vector<std::string>& lines) {
-    std::string out;
-    for (const auto& l : lines) out += l + "\n";
-    return out;
+    return test_support::refusalOf([&] { parse(bytes, options); });
 }
 
 TEST(StlLoader, ABinaryFileIsKnownByItsSizeEvenWhenItsHeaderSaysSolid) {
     const Model m = parse(binary(cube(), "solid exported by a CAD program"));
     EXPECT_EQ(m.triangleCount(), 12u);
-    EXPECT_NE(allOf(m.info).find("binary STL"), std::string::npos) << allOf(m.info);
+    EXPECT_NE(test_support::joined(m.info).find("binary STL"), std::string::npos) << test_support::joined(m.info);
 }
 
 TEST(StlLoader, TheCubeWeldsIntoEightPointsAndKeepsItsEdgesSharp) {
     const Model m = parse(binary(cube()));
     ASSERT_EQ(m.primitives.size(), 1u);
     const Primitive& p = m.primitives[0];
-    EXPECT_NE(allOf(m.info).find("36 corners welded into 8 points"), std::string::npos) << allOf(m.info);
+    EXPECT_NE(test_support::joined(m.info).find("36 corners welded into 8 points"), std::string::npos) << test_support::joined(m.info);
     // Every edge of the cube is 90 degrees, past the 30-degree crease: each face has its own four vertices.
     EXPECT_EQ(p.positions.size(), 24u);
     for (std::size_t t = 0; t < p.indices.size(); t += 3) {
@@ -120,22 +109,22 @@ TEST(StlLoader, SeveralAsciiSolidsAreOneModel) {
                                "solid second\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 1\n   vertex 1 0 1\n   vertex 0 1 1\n"
                                "  endloop\n endfacet\nendsolid second\n"));
     EXPECT_EQ(m.triangleCount(), 2u);
-    EXPECT_NE(allOf(m.info).find("ASCII STL"), std::string::npos);
-    EXPECT_TRUE(m.warnings.empty()) << allOf(m.warnings);
+    EXPECT_NE(test_support::joined(m.info).find("ASCII STL"), std::string::npos);
+    EXPECT_TRUE(m.warnings.empty()) << test_support::joined(m.warnings);
 }
 
 TEST(StlLoader, AFacetNormalAgainstTheWindingIsSaidAndTheWindingWins) {
     const Model m = parse(text("solid s\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
                                "endloop\nendfacet\nendsolid s\n"));
-    EXPECT_NE(allOf(m.warnings).find("1 facet normal(s) point against their triangle's winding"), std::string::npos)
-        << allOf(m.warnings);
+    EXPECT_NE(test_support::joined(m.warnings).find("1 facet normal(s) point against their triangle's winding"), std::string::npos)
+        << test_support::joined(m.warnings);
     EXPECT_GT(m.primitives[0].normals[0].z, 0.99f);  // counter-clockwise from +z: the front faces +z
 }
 
 TEST(StlLoader, ZeroAreaTrianglesAreDroppedAndSaid) {
     const Model m = parse(binary({{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}, {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}}}));
     EXPECT_EQ(m.triangleCount(), 1u);
-    EXPECT_NE(allOf(m.warnings).find("1 triangle(s) of zero area dropped"), std::string::npos) << allOf(m.warnings);
+    EXPECT_NE(test_support::joined(m.warnings).find("1 triangle(s) of zero area dropped"), std::string::npos) << test_support::joined(m.warnings);
 }
 
 TEST(StlLoader, EachMalformedFileIsRefusedWithOneLine) {
@@ -189,8 +178,8 @@ TEST(StlLoader, DebiansSamplesLoad) {
     // spider is wound clockwise): said, and the winding decides (the material is two-sided anyway).
     const Model binarySpider = sample("Spider_binary.stl"), asciiSpider = sample("Spider_ascii.stl");
     EXPECT_EQ(binarySpider.triangleCount(), 1312u);
-    EXPECT_NE(allOf(binarySpider.warnings).find("56 triangle(s) of zero area dropped"), std::string::npos);
-    EXPECT_NE(allOf(binarySpider.warnings).find("1312 facet normal(s) point against"), std::string::npos);
+    EXPECT_NE(test_support::joined(binarySpider.warnings).find("56 triangle(s) of zero area dropped"), std::string::npos);
+    EXPECT_NE(test_support::joined(binarySpider.warnings).find("1312 facet normal(s) point against"), std::string::npos);
     EXPECT_EQ(asciiSpider.triangleCount(), binarySpider.triangleCount());
     EXPECT_EQ(asciiSpider.vertexCount(), binarySpider.vertexCount());
     for (int k = 0; k < 3; ++k) {  // the same numbers, as printed decimals and as floats
@@ -198,7 +187,7 @@ TEST(StlLoader, DebiansSamplesLoad) {
         EXPECT_NEAR(asciiSpider.bounds.max[k], binarySpider.bounds.max[k], 1e-5);
     }
     const Model max = sample("3DSMaxExport.STL");  // binary, its header begins with "solid"
-    EXPECT_NE(allOf(max.info).find("binary STL"), std::string::npos) << allOf(max.info);
+    EXPECT_NE(test_support::joined(max.info).find("binary STL"), std::string::npos) << test_support::joined(max.info);
     EXPECT_EQ(max.triangleCount(), 2000u);
     EXPECT_EQ(sample("triangle_with_two_solids.stl").triangleCount(), 2u);
     EXPECT_EQ(sample("triangle_with_empty_solid.stl").triangleCount(), 1u);

@@ -18,6 +18,7 @@
 #include "codec/image_decode.h"
 #include "codec/png_codec.h"
 #include "model/model.h"
+#include "tests/support/loader_expect.h"
 
 namespace glserve {
 namespace {
@@ -97,19 +98,7 @@ Model parse(const Bytes& bytes, const std::string& folder = "") {
 }
 
 std::string refusal(const Bytes& bytes) {
-    try {
-        parse(bytes);
-    } catch (const ModelError& e) {
-        return e.what();
-    }
-    ADD_FAILURE() << "no ModelError";
-    return "";
-}
-
-std::string allOf(const std::vector<std::string>& lines) {
-    std::string out;
-    for (const auto& l : lines) out += l + "\n";
-    return out;
+    return test_support::refusalOf([&] { parse(bytes); });
 }
 
 TEST(TdsLoader, FacesInOneSmoothingGroupShareANormalAndFacesInNoneAreFlat) {
@@ -142,7 +131,7 @@ TEST(TdsLoader, AMirroringLocalMatrixReversesTheFaces) {
     EXPECT_EQ(faceNormal(a, 0), glm::vec3(0, 0, 1));
     EXPECT_EQ(faceNormal(b, 0), glm::vec3(0, 0, -1));  // wound the other way
     EXPECT_EQ(b.normals[b.indices[0]], glm::vec3(0, 0, -1));  // and its normals with it
-    EXPECT_NE(allOf(mirrored.info).find("1 mirrored object(s)"), std::string::npos) << allOf(mirrored.info);
+    EXPECT_NE(test_support::joined(mirrored.info).find("1 mirrored object(s)"), std::string::npos) << test_support::joined(mirrored.info);
 }
 
 TEST(TdsLoader, MaterialsAndATextureNamedInAnotherCase) {
@@ -258,7 +247,7 @@ TEST(TdsLoader, EverySampleOfGlmark2AndAssimpLoadsOrSaysWhy) {
                 EXPECT_FALSE(refusedFor.count(name)) << name << " loaded; expected: " << refusedFor.at(name);
                 EXPECT_GT(m.triangleCount(), 0u) << name;
                 if (withCameras.count(name)) {
-                    EXPECT_NE(allOf(m.warnings).find("camera(s) and"), std::string::npos) << name << ": " << allOf(m.warnings);
+                    EXPECT_NE(test_support::joined(m.warnings).find("camera(s) and"), std::string::npos) << name << ": " << test_support::joined(m.warnings);
                 }
                 std::printf("  %s: %zu triangles, %zu primitives, %zu materials, %zu textures%s\n", name.c_str(), m.triangleCount(),
                             m.primitives.size(), m.materials.size(), m.textures.size(), m.warnings.empty() ? "" : "; warns");
