@@ -142,7 +142,7 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model
             } else {
                 attribute(kNormalAttribute, 3, sizeof(GpuVertex), offsetof(GpuVertex, normal));
             }
-            if (gp.colors) {  // else the attribute reads the constant white the renderer set
+            if (gp.colors) {  // else the shaders do not read it (u_vertexColors off)
                 glBindBuffer(GL_ARRAY_BUFFER, gp.colors->id());
                 attribute(kColorAttribute, 3, sizeof(glm::vec3), 0);
             }

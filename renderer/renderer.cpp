@@ -44,9 +44,6 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
       phongMapped_(Shading::Phong, shaders, NormalSource::Mapped), fxaa_(PostProgram::Pass::Fxaa),
       downsample_(PostProgram::Pass::Downsample), builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
     if (models.empty()) throw RenderError("a renderer needs at least one model to draw", "model");
-    // What a_color reads where a model has no vertex colours: white, no tint. A
-    // current attribute value is the context's, not a vertex array's: set once.
-    glVertexAttrib3f(kColorAttribute, 1.0f, 1.0f, 1.0f);
     models_.reserve(models.size());
     for (const Model* model : models) models_.emplace_back(*model, context_.hasExtension("GL_OES_texture_float_linear"));
     maxSamples_ = glInteger(GL_MAX_SAMPLES);

@@ -16,7 +16,7 @@ enum AttributeLocation : GLuint {
     kNormalAttribute = 1,
     kTexCoordAttribute = 2,
     kNormalCoordAttribute = 3,  // a level's normal-map coordinates (the normal-mapped Phong program only)
-    kColorAttribute = 4,        // a vertex colour; where a model has none, the constant white Renderer sets
+    kColorAttribute = 4,        // a vertex colour, read only where u_vertexColors says the primitive has them
 };
 
 // The texture unit a normal-mapped program reads its map from (unit 0 is the base texture).

@@ -7,7 +7,7 @@
 in vec3 a_position;
 in vec3 a_normal;
 in vec2 a_texCoord;
-in vec3 a_color;  // the vertex colour; a constant white where the model has none
+in vec3 a_color;  // the vertex colour, where the primitive has them (u_vertexColors)
 
 uniform mat4 u_modelView;
 uniform mat4 u_projection;

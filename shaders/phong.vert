@@ -4,7 +4,7 @@
 in vec3 a_position;   // model space
 in vec3 a_normal;     // model space, any non-zero length
 in vec2 a_texCoord;
-in vec3 a_color;      // the vertex colour; a constant white where the model has none
+in vec3 a_color;      // the vertex colour, where the primitive has them (u_vertexColors)
 #ifdef GLSERVE_NORMAL_MAP
 in vec2 a_normalCoord;  // where the vertex lies in its level's normal map (model/normal_map.h)
 #endif
