@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -147,7 +148,7 @@ std::vector<std::string> checkHeader(const detail::GltfHeader& h, const std::str
         else if (e == "KHR_materials_emissive_strength")
             ignored.push_back("emission (KHR_materials_emissive_strength) is ignored, as all emission is");
         else if (e == "KHR_texture_transform")
-            ignored.push_back("texture transforms (KHR_texture_transform) are ignored: textures are drawn untransformed");
+            continue;  // applied to the base colour texture's coordinates at load
         else if (e == "KHR_draco_mesh_compression")
             throw ModelError(name + ": its meshes are Draco-compressed (KHR_draco_mesh_compression), which glserve does not "
                                     "decode; export it without Draco");
@@ -165,6 +166,8 @@ std::vector<std::string> checkHeader(const detail::GltfHeader& h, const std::str
     if (!unsupported.empty()) throw ModelError(name + ": requires extensions glserve does not support: " + unsupported);
     return ignored;
 }
+
+std::optional<glm::dmat3> textureTransform(const tinygltf::ExtensionMap& extensions);
 
 // ---------------------------------------------------------------- [SECTION] accessors
 
@@ -641,6 +644,13 @@ private:
         if (det < 0.0)
             for (std::size_t t = 0; t < out.indices.size(); t += 3) std::swap(out.indices[t + 1], out.indices[t + 2]);
         out.material = material(prim.material, where);
+        if (prim.material >= 0 && !out.texCoords.empty())
+            if (const auto t = transforms_.find(prim.material); t != transforms_.end())
+                for (glm::vec2& uv : out.texCoords) {
+                    // In glTF's uv (v down), then back to GL's t.
+                    const glm::dvec3 moved = t->second * glm::dvec3(uv.x, 1.0 - double(uv.y), 1.0);
+                    uv = glm::vec2(glm::dvec2(moved.x, 1.0 - moved.y));
+                }
         const PhongMaterial& m = model_.materials[out.material];
         if (m.baseTexture >= 0 && out.texCoords.empty())
             model_.warnings.push_back(reader_.name() + ": " + where + " has a textured material but no TEXCOORD_0; drawn untextured");
@@ -667,6 +677,7 @@ private:
             if (base.index >= 0) {
                 phong.baseTexture = textures_.texture(base.index, "material " + std::to_string(index));
                 if (base.texCoord != 0) ignored_.insert("texture coordinate sets other than TEXCOORD_0");
+                if (const auto t = textureTransform(base.extensions)) transforms_[index] = *t;
             }
             if (m.normalTexture.index >= 0) ignored_.insert("normal textures");
             if (m.occlusionTexture.index >= 0) ignored_.insert("occlusion textures");
@@ -687,11 +698,34 @@ private:
     detail::LoadBudget budget_;  // vertices and indices of every instance, and textures, before they are allocated
     TextureTable textures_;
     std::vector<int> materialIndex_;  // glTF material -> Model material, -1 until used
+    std::map<int, glm::dmat3> transforms_;  // glTF material -> its base texture's KHR_texture_transform
     int defaultMaterial_ = -1;
     std::size_t triangles_ = 0;      // so far, over every instance
     std::set<std::string> ignored_;   // said once each, in one warning
     std::string skipped_;             // primitives not drawn, and why
 };
+
+// KHR_texture_transform on a texture reference, as its specification's matrix
+// (offset + rotation * scale, in glTF's uv, v down); nullopt without one.
+// Numbers that are not finite are refused by the caller's checks of the result.
+std::optional<glm::dmat3> textureTransform(const tinygltf::ExtensionMap& extensions) {
+    const auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end() || !it->second.IsObject()) return std::nullopt;
+    const tinygltf::Value& t = it->second;
+    const auto pair = [&](const char* key, glm::dvec2 fallback) {
+        if (!t.Has(key)) return fallback;
+        const tinygltf::Value& v = t.Get(key);
+        if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber()) return fallback;
+        return glm::dvec2(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble());
+    };
+    const glm::dvec2 offset = pair("offset", glm::dvec2(0.0)), scale = pair("scale", glm::dvec2(1.0));
+    const double r = t.Has("rotation") && t.Get("rotation").IsNumber() ? t.Get("rotation").GetNumberAsDouble() : 0.0;
+    // Columns, as the specification's GLSL writes them.
+    const glm::dmat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+    const glm::dmat3 rotation(std::cos(r), std::sin(r), 0, -std::sin(r), std::cos(r), 0, 0, 0, 1);
+    const glm::dmat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+    return translation * rotation * scaling;
+}
 
 std::string firstLine(const std::string& text) {
     const std::size_t start = text.find_first_not_of(" \n");
@@ -745,11 +779,6 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     if (gltf.asset.version.rfind("2.", 0) != 0)
         throw ModelError(name + ": asset.version is \"" + gltf.asset.version + "\"; only glTF 2.0 is read");
     for (const std::string& e : ignoredExtensions) model.warnings.push_back(name + ": " + e);
-    // Used but not required: a viewer may ignore it, but gltfpack's quantized texture coordinates
-    // rely on it to be mapped back, and glserve draws them untransformed.
-    if (std::find(gltf.extensionsUsed.begin(), gltf.extensionsUsed.end(), "KHR_texture_transform") != gltf.extensionsUsed.end() &&
-        std::find(gltf.extensionsRequired.begin(), gltf.extensionsRequired.end(), "KHR_texture_transform") == gltf.extensionsRequired.end())
-        model.warnings.push_back(name + ": texture transforms (KHR_texture_transform) are ignored: textures are drawn untransformed");
     if (const std::string w = firstLine(warn); !w.empty()) model.warnings.push_back(name + ": tinygltf: " + w);
     const GltfReader reader(gltf, name);
     Flattener(reader, options, model).run();

@@ -485,6 +485,36 @@ TEST(GltfLoader, QuantizedAttributesReadAsTheFloatsTheyStandFor) {
     EXPECT_HAS(loadError(dir.write("q.gltf", g.text())), "accessor 0 (POSITION of mesh 0 primitive 0): componentType 5122 is not allowed here");
 }
 
+TEST(GltfLoader, ATextureTransformMovesTheTextureCoordinates) {
+    // KHR_texture_transform (gltfpack maps quantized coordinates back with it): offset (0.5, 0),
+    // scale (2, 1), then glTF's v down turned into GL's t up.
+    TempDir dir;
+    Gltf g;
+    Image white(1, 1, 4);
+    white.pixels = {255, 255, 255, 255};
+    const std::string png = encodePng(white);
+    const int positions = g.floats(kTriangle, "VEC3"), uvs = g.floats({0, 0, 1, 0, 0, 1}, "VEC2");
+    g.doc["images"] = {{{"uri", "data:image/png;base64," + base64(png)}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    g.doc["materials"] = {{{"pbrMetallicRoughness",
+                            {{"baseColorTexture",
+                              {{"index", 0},
+                               {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0.0}}, {"scale", {2.0, 1.0}}}}}}}}}}}};
+    g.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", positions}, {"TEXCOORD_0", uvs}}}, {"material", 0}}}}}};
+    g.doc["nodes"] = {{{"mesh", 0}}};
+    g.doc["scenes"] = {{{"nodes", {0}}}};
+    g.doc["scene"] = 0;
+    g.doc["extensionsUsed"] = {"KHR_texture_transform"};
+    g.doc["extensionsRequired"] = {"KHR_texture_transform"};
+    const Model m = loadModel(dir.write("t.gltf", g.text()), withCodecs());
+    const std::vector<glm::vec2>& t = m.primitives.at(0).texCoords;
+    ASSERT_EQ(t.size(), 3u);
+    EXPECT_EQ(t[0], glm::vec2(0.5f, 1.0f));  // uv (0, 0) -> (0.5, 0) -> t = 1
+    EXPECT_EQ(t[1], glm::vec2(2.5f, 1.0f));  // uv (1, 0) -> (2.5, 0)
+    EXPECT_EQ(t[2], glm::vec2(0.5f, 0.0f));  // uv (0, 1) -> (0.5, 1) -> t = 0
+    for (const auto& w : m.warnings) EXPECT_EQ(w.find("KHR_texture_transform"), std::string::npos) << w;
+}
+
 TEST(GltfLoader, AGltf1FileIsToldToConvert) {
     TempDir dir;
     Gltf g;
