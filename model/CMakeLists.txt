@@ -18,6 +18,7 @@ add_library(model
   paper_mesh.cpp
   mip_chain.cpp
   model.cpp
+  model_codec.cpp
   model_files.cpp
   normal_map.cpp
   obj_loader.cpp

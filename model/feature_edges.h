@@ -56,6 +56,7 @@ public:
     void appendVisible(std::size_t level, const glm::dvec3& eye, bool backFacesCulled, EdgeLines& out) const;
 
 private:
+    friend struct ModelCodec;  // the baked file writes and reads these parts as they are
     struct Edge {
         std::uint32_t a = 0, b = 0;           // welded points
         std::uint32_t face0 = 0, face1 = 0;   // its two faces (a boundary's one twice; of three or more, kAnyFace)

@@ -1,6 +1,7 @@
 // What one frame needs, and nothing else: camera matrices, light, material, size, quality.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string_view>
 
@@ -9,6 +10,8 @@
 #include "camera.h"
 
 namespace glserve {
+
+struct Model;
 
 // One point light, in eye space (the paper's eye sits at the origin).
 struct Light {
@@ -89,8 +92,11 @@ struct FrameSpec {
     // The request's built-in texture on every textured primitive. Empty: each
     // material's own (a model's base texture; the house's brick).
     std::optional<TextureName> texture;
-    // Which scene: an index into the renderer's models (Renderer's constructor order).
+    // Which scene: an index into the renderer's models (Renderer's constructor order),
     int model = 0;
+    // or, when set, this one (an uploaded model): the renderer uploads it on
+    // first use and keeps it while it is among the most recently used.
+    std::shared_ptr<const Model> stored;
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
     Antialiasing antialiasing = Antialiasing::Msaa;

@@ -753,7 +753,7 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     checkJsonDepth(json, name);
     const std::vector<std::string> ignoredExtensions = checkHeader(detail::readGltfHeader(json), name);
 
-    const ModelFolder modelFolder(folder, options.root);
+    const ModelFolder modelFolder(folder, options.root, &options.fileRead);
     FileAccess access{&modelFolder, options.limits.maxFileBytes, 0, {}};
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &access});

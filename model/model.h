@@ -133,6 +133,8 @@ using ImageDecoder = std::function<Image(std::span<const std::uint8_t> bytes, co
 // The feature edges of every level of `primitive` (level 0, then its lods), for Primitive::edges.
 FeatureEdges featureEdges(const Primitive& primitive);
 
+using FileReadObserver = std::function<void(const std::string& path, const std::vector<std::uint8_t>* bytes)>;
+
 // Sizes past which a file is refused, so that no file costs unbounded memory or time.
 struct ModelLimits {
     std::uint64_t maxFileBytes = 256ull << 20;  // each file read: the model, its buffers, images, MTL
@@ -150,6 +152,10 @@ struct ModelLoadOptions {
     // a sibling folder's textures (../textures/x.png) load. Empty: the file's folder.
     std::string root;
     ImageDecoder decodeImage;  // empty: textures are dropped (with a warning), the model draws untextured
+    // Told of every file the model names as it is read (its resolved path and
+    // bytes; null bytes: not there), so that a cache of the baked model knows
+    // what it depends on. Empty: nobody asks.
+    FileReadObserver fileRead;
     bool buildLod = true;      // loadModel builds every primitive's level-of-detail chain (model/lod.h)
     // STL, which has no normals to share: where two faces meet at more than this,
     // the edge stays sharp (each side its own normal); below it, shading is smooth.

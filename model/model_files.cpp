@@ -70,7 +70,8 @@ struct Fd {
 
 }  // namespace
 
-ModelFolder::ModelFolder(std::string folder, std::string root) : folder_(std::move(folder)) {
+ModelFolder::ModelFolder(std::string folder, std::string root, const FileReadObserver* observer)
+    : folder_(std::move(folder)), observer_(observer && *observer ? observer : nullptr) {
     if (!folder_.empty()) real_ = realPath(folder_);
     root_ = real_;
     if (!real_.empty() && !root.empty()) {
@@ -92,14 +93,19 @@ std::vector<std::uint8_t> ModelFolder::read(std::string_view name, std::uint64_t
     const std::string target = realPath(joined);
     if (target.empty()) {
         const int error = errno;
-        if (error == ENOENT) throw MissingFileError(shown + " cannot be read: " + std::strerror(error));
+        if (error == ENOENT) {
+            if (observer_) (*observer_)(lexical, nullptr);
+            throw MissingFileError(shown + " cannot be read: " + std::strerror(error));
+        }
         throw ModelError(shown + " cannot be read: " + std::strerror(error));
     }
     // Resolved, it must still lie below the root: a symlink or a `..` may point anywhere.
     if (target.compare(0, root_.size() + 1, root_ + "/") != 0) throw ModelError(outside);
     Fd file{::open(target.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK)};
     if (file.fd < 0) throw ModelError(shown + " cannot be opened: " + std::strerror(errno));
-    return readOpen(file.fd, shown, maxBytes);
+    auto bytes = readOpen(file.fd, shown, maxBytes);
+    if (observer_) (*observer_)(target, &bytes);
+    return bytes;
 }
 
 std::vector<std::uint8_t> readWithin(const ModelFolder& folder, std::string_view name, std::uint64_t maxBytes,

@@ -23,7 +23,8 @@ public:
     // `folder` empty: every read is refused (a model parsed from memory).
     // `root`: the folder names may reach (the --models folder the model was
     // found in), which holds `folder`; empty, or not holding it: `folder` itself.
-    explicit ModelFolder(std::string folder, std::string root = {});
+    // `observer` (may be null or empty) is told of every read (ModelLoadOptions::fileRead).
+    explicit ModelFolder(std::string folder, std::string root = {}, const FileReadObserver* observer = nullptr);
 
     // Reads `name` (relative to the folder, '/'-separated). Refused with a
     // ModelError naming `what` and the reason: an empty, absolute or
@@ -39,6 +40,7 @@ private:
     std::string folder_;  // as given, for messages
     std::string real_;    // realpath of the folder, "" when it has none
     std::string root_;    // realpath of the root: real_, or a folder above it
+    const FileReadObserver* observer_;
 };
 
 // Reads `name` from `folder` as one of the files a model names, which may

@@ -291,7 +291,7 @@ private:
 
     // A file the OBJ names: together they may hold what one model file may (limits.maxFileBytes).
     std::vector<std::uint8_t> readNamed(const std::string& file, const char* what) {
-        return readWithin(ModelFolder(folder_, options_.root), file, options_.limits.maxFileBytes, namedBytes_, what);
+        return readWithin(ModelFolder(folder_, options_.root, &options_.fileRead), file, options_.limits.maxFileBytes, namedBytes_, what);
     }
 
     // A material file that is not there is a warning, and its materials white, as every viewer

@@ -73,6 +73,7 @@ public:
     double sweep(const glm::dvec3& from, const glm::dvec3& to, double clearance) const;
 
 private:
+    friend struct ModelCodec;  // the baked file writes and reads these parts as they are
     struct Node {
         glm::vec3 min{0.0f}, max{0.0f};
         std::uint32_t first = 0;  // leaf: its first triangle; inner: its right child (the left one is the next node)

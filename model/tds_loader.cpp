@@ -357,7 +357,7 @@ private:
             ignored_.insert("textures (no image decoder)");
             return slot;
         }
-        const ModelFolder folder(folder_, options_.root);
+        const ModelFolder folder(folder_, options_.root, &options_.fileRead);
         std::vector<std::uint8_t> bytes;
         try {
             try {

@@ -131,12 +131,32 @@ void Renderer::validate(const FrameSpec& frame) const {
                                   ", beyond this GL's " + std::to_string(maxSide_) + " per side; ask for a smaller frame",
                               "width");
     }
-    if (frame.model < 0 || frame.model >= static_cast<int>(models_.size()))
+    if (!frame.stored && (frame.model < 0 || frame.model >= static_cast<int>(models_.size())))
         throw RenderError("model " + std::to_string(frame.model) + " is not loaded (" + std::to_string(models_.size()) +
                           " models)",
                           "model");
     if (frame.floatColor && !context_.hasExtension("GL_EXT_color_buffer_float"))
         throw RenderError("float frames need GL_EXT_color_buffer_float, which this GL lacks", "floatColor");
+}
+
+const GpuModel& Renderer::modelFor(const FrameSpec& frame, double* uploadMs) {
+    if (!frame.stored) return models_[static_cast<std::size_t>(frame.model)];
+    for (auto it = resident_.begin(); it != resident_.end(); ++it)
+        if (it->model == frame.stored) {
+            resident_.splice(resident_.begin(), resident_, it);
+            return resident_.front().gpu;
+        }
+    const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t bytes = frame.stored->gpuBytes();
+    // Room first: GL frees the names at once, so the budget holds at every moment.
+    while (!resident_.empty() && residentBytes_ + bytes > residentBudget_) {
+        residentBytes_ -= resident_.back().bytes;
+        resident_.pop_back();
+    }
+    resident_.push_front(Resident{frame.stored, GpuModel(*frame.stored, context_.hasExtension("GL_OES_texture_float_linear")), bytes});
+    residentBytes_ += bytes;
+    if (uploadMs) *uploadMs = millisecondsSince(start);
+    return resident_.front().gpu;
 }
 
 OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
@@ -148,8 +168,9 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
 
 AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame) const {
     if (frame.antialiasing != Antialiasing::Auto) return {frame.antialiasing, frame.msaaSamples};
-    if (frame.model >= 0 && frame.model < static_cast<int>(models_.size()) &&
-        models_[static_cast<std::size_t>(frame.model)].autoGpaa())
+    if (frame.stored ? frame.stored->autoGpaa
+                     : frame.model >= 0 && frame.model < static_cast<int>(models_.size()) &&
+                           models_[static_cast<std::size_t>(frame.model)].autoGpaa())
         return {Antialiasing::Gpaa, 0};
     return {Antialiasing::Msaa, std::min(4, maxSamples_)};
 }
@@ -180,7 +201,7 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     RenderedFrame out;
     const bool edgePass = target.method() == Antialiasing::Gpaa;
     edgeScratch_.clear();
-    out.draw = models_[static_cast<std::size_t>(frame.model)].draw(
+    out.draw = modelFor(frame, &out.uploadMs).draw(
         program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, builtins_, edgePass ? &edgeScratch_ : nullptr);
     glFinish();
     gl::checkError("Renderer::render()");

@@ -1,6 +1,8 @@
 // Renders a FrameSpec into an Image on one GL context; owns everything that context holds.
 #pragma once
 
+#include <cstdint>
+#include <list>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -40,6 +42,7 @@ struct RenderedFrame {
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
     AntialiasingChoice antialiasing;  // the method drawn (Auto resolved: gpaa or MSAA 4), with the samples GL gave
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
+    double uploadMs = 0.0;    // uploading FrameSpec::stored to this context first (0: it was resident)
     DrawStats draw;           // levels and triangles drawn, primitives culled
 };
 
@@ -72,9 +75,17 @@ public:
     void setMaxEdgeLines(std::size_t lines) { edgeScratch_.maxLines = lines; }
     // Render targets allocated so far: switching between cached shapes adds none.
     long targetAllocations() const { return targets_.allocations(); }
+    // The most GPU bytes (Model::gpuBytes) the stored models resident here may
+    // hold together; the least recently drawn leave first, the one a frame
+    // draws never does (a model larger than the budget stays alone).
+    void setResidentBudget(std::uint64_t bytes) { residentBudget_ = bytes; }
+    std::size_t residentModels() const { return resident_.size(); }
+    std::uint64_t residentBytes() const { return residentBytes_; }
 
 private:
     RenderedFrame renderResolved(const FrameSpec& frame, Image reuse);
+    // The frame's model here: models_[frame.model], or frame.stored made resident (timed in `uploadMs`).
+    const GpuModel& modelFor(const FrameSpec& frame, double* uploadMs = nullptr);
     void validate(const FrameSpec& frame) const;
     OffscreenTarget& targetFor(const FrameSpec& frame);
 
@@ -96,6 +107,14 @@ private:
     EdgeLines edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept up to a point)
     BuiltinTextures builtins_;
     std::vector<GpuModel> models_;
+    struct Resident {
+        std::shared_ptr<const Model> model;  // held: the key's address stays its own while resident
+        GpuModel gpu;
+        std::uint64_t bytes = 0;
+    };
+    std::list<Resident> resident_;  // most recently drawn first
+    std::uint64_t residentBytes_ = 0;
+    std::uint64_t residentBudget_ = 1ull << 30;
     TargetCache targets_;  // by size, samples, format and method: a quality switch reallocates nothing
     int maxSamples_ = 0, maxSide_ = 0;
     int maxTextureSamples_ = 0;  // GL_MAX_COLOR_TEXTURE_SAMPLES, 0 below GLES 3.1

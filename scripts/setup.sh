@@ -26,6 +26,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
   libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
   libyaml-cpp-dev                                       # docs/openapi.yaml, served as GET /openapi.json
+  libssl-dev                                            # SHA-256 (OpenSSL): model ids, baked-file checksums
   libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev                                       # the glTF loader (its header only; OBJ has our own parser)
   libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)

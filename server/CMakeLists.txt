@@ -26,6 +26,8 @@ glserve_render_version("${CMAKE_CURRENT_BINARY_DIR}/generated/render_version.h"
 add_library(server
   access_control.cpp
   api_json.cpp
+  bake_child.cpp
+  bake_command.cpp
   cli.cpp
   connection_loop.cpp
   encode_gate.cpp
@@ -36,6 +38,9 @@ add_library(server
   log.cpp
   metrics.cpp
   model_catalog.cpp
+  model_registry.cpp
+  model_upload.cpp
+  multipart_body.cpp
   openapi_document.cpp
   render_command.cpp
   render_pool.cpp
@@ -51,7 +56,7 @@ target_include_directories(server
   PUBLIC "${PROJECT_SOURCE_DIR}"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(server
-  PUBLIC renderer codec model nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC renderer codec store model nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::HTTPLIB PkgConfig::YAMLCPP)
 
 add_executable(glserve main.cpp)

@@ -66,6 +66,27 @@ void addCommon(Handlers& handlers, CommonOptions& common) {
     };
 }
 
+// $XDG_DATA_HOME/glserve, else ~/.local/share/glserve (the XDG base directory rule), else none.
+std::string defaultStorePath() {
+    if (const char* data = std::getenv("XDG_DATA_HOME"); data && *data == '/') return std::string(data) + "/glserve";
+    if (const char* home = std::getenv("HOME"); home && *home == '/') return std::string(home) + "/.local/share/glserve";
+    return "none";
+}
+
+void addBakeLimits(Handlers& handlers, BakeLimits& limits) {
+    handlers["--bake-timeout-s"] = [&](const std::string& v) { limits.timeoutSeconds = parseInt("--bake-timeout-s", v, 1, 3600); };
+    handlers["--bake-cpu-s"] = [&](const std::string& v) { limits.cpuSeconds = parseInt("--bake-cpu-s", v, 1, 3600); };
+    handlers["--bake-memory-bytes"] = [&](const std::string& v) {
+        limits.memoryBytes = static_cast<std::uint64_t>(parseLong("--bake-memory-bytes", v, 64LL << 20, 1LL << 40));
+    };
+    handlers["--test-bake-fault"] = [&](const std::string& v) {
+        if (v == "crash") limits.fault = BakeLimits::Fault::Crash;
+        else if (v == "hang") limits.fault = BakeLimits::Fault::Hang;
+        else if (v == "allocate") limits.fault = BakeLimits::Fault::Allocate;
+        else throw UsageError("--test-bake-fault wants crash, hang or allocate, not \"" + v + "\"");
+    };
+}
+
 RenderCommand parseRender(const std::vector<std::string>& args) {
     RenderCommand command;
     Handlers handlers;
@@ -138,7 +159,33 @@ ServeCommand parseServe(const std::vector<std::string>& args) {
         if (!e) throw UsageError("--png-engine wants fast, libdeflate or libpng, not \"" + v + "\"");
         command.policy.png.engine = *e;
     };
+    command.storePath = defaultStorePath();
+    handlers["--store"] = [&](const std::string& v) {
+        if (v.empty()) throw UsageError("--store wants a folder, or none");
+        command.storePath = v;
+    };
+    handlers["--max-upload-bytes"] = [&](const std::string& v) {
+        command.maxUploadBytes = static_cast<std::uint64_t>(parseLong("--max-upload-bytes", v, 1024, 1LL << 36));
+    };
+    handlers["--max-store-bytes"] = [&](const std::string& v) {
+        command.maxStoreBytes = static_cast<std::uint64_t>(parseLong("--max-store-bytes", v, 1, 1LL << 50));
+    };
+    addBakeLimits(handlers, command.bake);
     parseFlags(args, 1, handlers);
+    return command;
+}
+
+BakeCommand parseBake(const std::vector<std::string>& args) {
+    BakeCommand command;
+    Handlers handlers;
+    addCommon(handlers, command.common);
+    addBakeLimits(handlers, command.limits);
+    handlers["--parts"] = [&](const std::string& v) { command.partsFolder = v; };
+    handlers["--main"] = [&](const std::string& v) { command.mainPart = v; };
+    handlers["--out"] = [&](const std::string& v) { command.outPath = v; };
+    parseFlags(args, 1, handlers);
+    if (command.partsFolder.empty() || command.mainPart.empty() || command.outPath.empty())
+        throw UsageError("bake needs --parts FOLDER --main NAME --out FILE (a server runs it; see POST /models)");
     return command;
 }
 
@@ -161,12 +208,14 @@ std::string usageText() {
     return R"(glserve: renders the paper's Phong-shaded, textured house in headless OpenGL ES and serves PNG frames.
 
 Usage:
-  glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /models, /healthz, /metrics, /openapi.json)
+  glserve serve  [flags]                      serve HTTP (POST/GET /render, GET /, /models, POST /models, /healthz, /metrics, /openapi.json)
   glserve render --request FILE|- --out FILE.png|FILE.jpg [--model FILE] [flags]
                                               render one frame from a JSON request (docs/api.md);
                                               --model: of a .gltf, .glb, .obj, .3ds, .stl or .ply file instead of the house
   glserve texture brick|wood|none --out FILE.png
                                               write a built-in texture (row 0 of the file is t = 1)
+  glserve bake --parts FOLDER --main NAME --out FILE
+                                              bake one upload (what serve runs as a child for POST /models)
   glserve --help
 
 Flags for both:
@@ -217,9 +266,22 @@ Flags for serve:
   --png-engine E       fast (default: our SIMD encoder for level 1 + filter none, other levels and
                        filters go to libdeflate), libdeflate (own filter pass + libdeflate) or libpng
 
+  --store DIR|none     where uploaded models (POST /models) and the baked --models files are kept
+                       (default $XDG_DATA_HOME/glserve, else ~/.local/share/glserve); none: no uploads
+                       (POST /models answers 404) and every start bakes the --models files again
+  --max-upload-bytes N largest upload body (default 67108864); past it 413 at once
+  --max-store-bytes N  most the stored models may hold together (default 8589934592); past it an
+                       upload is 507 (nothing stored is deleted to make room)
+  --bake-timeout-s N   an upload's bake (a child process) may take N s of wall time (default 60)
+  --bake-cpu-s N       and N s of CPU (RLIMIT_CPU, default 60)
+  --bake-memory-bytes N  and N bytes of address space (RLIMIT_AS, default 2147483648); past any
+                       of them the upload is answered 422 with the reason
+
 Flags for testing serve (faults injected on purpose; never in production):
   --fault-every N      every Nth render fails as a lost GL context would
   --fault-rebuild fail and rebuilding the context fails too (the worker retires)
+  --test-bake-fault crash|hang|allocate   every upload's bake child crashes, hangs, or
+                       allocates until its memory limit stops it
 )";
 }
 
@@ -230,7 +292,8 @@ Command parseCommandLine(const std::vector<std::string>& args) {
     if (args[0] == "render") return parseRender(args);
     if (args[0] == "serve") return parseServe(args);
     if (args[0] == "texture") return parseTexture(args);
-    throw UsageError("unknown command \"" + args[0] + "\" (commands: serve, render, texture; see glserve --help)");
+    if (args[0] == "bake") return parseBake(args);
+    throw UsageError("unknown command \"" + args[0] + "\" (commands: serve, render, texture, bake; see glserve --help)");
 }
 
 }  // namespace glserve

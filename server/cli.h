@@ -1,6 +1,7 @@
 // Command-line parsing for `glserve render` and `glserve serve`, and the --help text.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -22,6 +23,16 @@ struct CommonOptions {
     EglPlatform eglPlatform = EglPlatform::Auto;
     std::string meshPath;  // empty: the built-in house
     ModelLimits modelLimits;  // --max-model-bytes, --max-triangles, --max-texture-side, --max-node-depth, --max-gpu-bytes
+};
+
+// What a bake child may use; past any of it the child is stopped and the upload answered 422.
+struct BakeLimits {
+    int timeoutSeconds = 60;                   // wall clock, from its start (--bake-timeout-s)
+    std::uint64_t memoryBytes = 2ull << 30;    // RLIMIT_AS (--bake-memory-bytes)
+    int cpuSeconds = 60;                       // RLIMIT_CPU (--bake-cpu-s)
+    // Test hook (--test-bake-fault): the child crashes (SIGSEGV), hangs, or
+    // allocates until its memory limit stops it, instead of baking.
+    enum class Fault { None, Crash, Hang, Allocate } fault = Fault::None;
 };
 
 struct RenderCommand {
@@ -71,6 +82,24 @@ struct ServeCommand {
     int cacheMaxAgeSeconds = 3600;
     int faultEvery = 0;       // test hook: every Nth render fails as if the GL context were lost
     bool faultRebuild = false;  // test hook: and the context cannot be rebuilt after it
+    // Uploaded models and the baked --models files live here (docs/operations
+    // in docs/api.md); "none": no uploads (POST /models is 404) and no bake
+    // cache. Default: $XDG_DATA_HOME/glserve, else ~/.local/share/glserve.
+    std::string storePath;
+    std::uint64_t maxUploadBytes = 64ull << 20;  // an upload's body; past it 413, as soon as it is passed
+    std::uint64_t maxStoreBytes = 8ull << 30;    // the store's models together; an upload past it is 507
+    BakeLimits bake;
+};
+
+// `glserve bake`: what a server runs as a child to turn an upload into a
+// baked file, under limits of its own, so that a hostile file can cost only
+// the child. Not for people: the server passes every flag.
+struct BakeCommand {
+    CommonOptions common;
+    std::string partsFolder;  // the upload's parts, the only files the model may name
+    std::string mainPart;     // the model file among them
+    std::string outPath;      // the baked file to write
+    BakeLimits limits;
 };
 
 // Writes a built-in texture as PNG (for peers and people who want to see it).
@@ -83,7 +112,7 @@ struct HelpCommand {
     std::string text;
 };
 
-using Command = std::variant<RenderCommand, ServeCommand, TextureCommand, HelpCommand>;
+using Command = std::variant<RenderCommand, ServeCommand, TextureCommand, BakeCommand, HelpCommand>;
 
 // Throws UsageError with a message that says which flag is wrong.
 Command parseCommandLine(const std::vector<std::string>& args);

@@ -47,11 +47,11 @@ void describeAddress(const sockaddr_storage& address, socklen_t length, std::str
 }
 
 // An answer the edge writes itself (a refusal, a timeout): JSON like every other error, then close.
-std::string edgeAnswer(int status, const std::string& error) {
+std::string edgeAnswer(int status, const std::string& error, const std::string& headers = {}) {
     const std::string body = nlohmann::json{{"error", error}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     return "HTTP/1.1 " + std::to_string(status) + " " + reasonPhrase(status) +
            "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
-           "\r\nConnection: close\r\n\r\n" + body;
+           "\r\n" + headers + "Connection: close\r\n\r\n" + body;
 }
 
 std::chrono::milliseconds atRate(std::uint64_t bytes, std::size_t bytesPerSecond) {
@@ -166,6 +166,7 @@ struct ConnectionLoop::Impl {
         RequestHeadParser head;
         RequestHead parsedHead;
         std::optional<RequestBodyReader> body;
+        std::shared_ptr<BodyFile> bodyFile;  // where body streams, when its route said so; removed if the connection goes first
         std::string out;
         std::size_t sent = 0;
         bool closeAfterWrite = false;
@@ -284,10 +285,19 @@ struct ConnectionLoop::Impl {
             if (state == RequestHeadParser::State::Complete) {
                 c.parsedHead = c.head.takeHead();
                 c.head = RequestHeadParser();  // for the next request of the connection
-                const auto framing = bodyFramingOf(c.parsedHead, limits.maxBody);
+                std::size_t maxBody = limits.maxBody;
+                if (limits.bodyRoute) {
+                    auto route = limits.bodyRoute(c.parsedHead);
+                    if (auto* refusal = std::get_if<WireRefusal>(&route)) return refuse(id, c, std::move(*refusal));
+                    if (auto* streamed = std::get_if<StreamedBody>(&route)) {
+                        c.bodyFile = std::move(streamed->file);
+                        maxBody = streamed->maxBytes;
+                    }
+                }
+                const auto framing = bodyFramingOf(c.parsedHead, maxBody);
                 if (const auto* refusal = std::get_if<WireRefusal>(&framing)) return refuse(id, c, *refusal);
                 const BodyFraming f = std::get<BodyFraming>(framing);
-                c.body.emplace(f, limits.maxBody);
+                c.body.emplace(f, maxBody, c.bodyFile ? c.bodyFile->fd() : -1);
                 c.phase = Phase::Body;
                 c.phaseStart = now;
                 c.progress = 0;
@@ -328,6 +338,8 @@ struct ConnectionLoop::Impl {
         request.head = std::move(c.parsedHead);
         request.body = c.body->takeBody();
         c.body.reset();
+        if (c.bodyFile) c.bodyFile->finish();
+        request.bodyFile = std::move(c.bodyFile);
         request.closeAfter = closesAfter(request.head) || stopping || c.served + 1 >= limits.maxRequestsPerConnection;
         request.peerIp = c.peerIp;
         request.peerPort = c.peerPort;
@@ -340,7 +352,8 @@ struct ConnectionLoop::Impl {
         if (events.refused) events.refused(refusal);
         c.in.clear();
         c.body.reset();
-        startWriting(id, c, edgeAnswer(refusal.status, refusal.error), true);
+        c.bodyFile.reset();
+        startWriting(id, c, edgeAnswer(refusal.status, refusal.error, refusal.headers), true);
     }
 
     // --- writing -----------------------------------------------------------
@@ -439,6 +452,7 @@ struct ConnectionLoop::Impl {
                     if (events.closed) events.closed(head ? EdgeClose::HeadTimeout : EdgeClose::BodyTimeout);
                     const auto limit = head ? limits.headTimeout : limits.bodyTimeout;
                     c.body.reset();
+                    c.bodyFile.reset();
                     c.in.clear();
                     startWriting(id, c,
                                  edgeAnswer(408, std::string(head ? "the request head" : "the request body") +

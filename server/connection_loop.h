@@ -9,9 +9,23 @@
 #include <memory>
 #include <string>
 
+#include <variant>
+
+#include "request_body.h"
 #include "request_head.h"
 
 namespace glserve {
+
+// A body that streams to a file rather than memory (an upload), with its own limit.
+struct StreamedBody {
+    std::shared_ptr<BodyFile> file;
+    std::size_t maxBytes = 0;
+};
+
+// Chooses, from a whole head, where its body goes: memory under maxBody
+// (monostate), a file (StreamedBody), or nowhere: refused at once, before
+// a byte of it is read (an upload without its token, or with uploads off).
+using BodyRoute = std::function<std::variant<std::monostate, StreamedBody, WireRefusal>(const RequestHead&)>;
 
 // The limits of the edge. Every phase of a connection has a deadline from
 // its first byte, so a client's pace cannot hold anything for longer: a head
@@ -29,12 +43,14 @@ struct EdgeLimits {
     std::size_t maxBody = 64 * 1024;                // decoded bytes, whatever the framing; past it 413
     std::size_t maxRequestsPerConnection = 1000;
     int handlerThreads = 16;
+    BodyRoute bodyRoute;  // empty: every body in memory
 };
 
 // A request as the edge read it: one head, one decoded body.
 struct EdgeRequest {
     RequestHead head;
-    std::string body;
+    std::string body;                    // empty where it streamed to bodyFile
+    std::shared_ptr<BodyFile> bodyFile;  // the whole body, when its route streamed it (BodyRoute)
     bool closeAfter = false;  // the connection closes after this answer (the client asked, its last request, or stopping)
     std::string peerIp, localIp;
     int peerPort = 0, localPort = 0;

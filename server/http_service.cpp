@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 
+#include <cerrno>
 #include <chrono>
 #include <ctime>
 #include <random>
@@ -17,6 +18,8 @@
 #include "frame_etag.h"
 #include "httplib_bridge.h"
 #include "log.h"
+#include "multipart_body.h"
+#include "store/durable_file.h"
 #include "openapi_document.h"
 #include "render_version.h"
 
@@ -115,10 +118,15 @@ std::string antialiasingHeader(const AntialiasingChoice& drawn) {
     return "msaa" + std::to_string(drawn.msaaSamples) + (drawn.method == Antialiasing::MsaaShader ? "-shader" : "");
 }
 
-std::string serverTiming(double queueMs, const RenderedFrame& frame, double encodeMs) {
-    char text[200];
-    std::snprintf(text, sizeof text, "queue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
-                  queueMs, frame.drawMs, frame.resolveMs, frame.readbackMs, encodeMs);
+// `load`, only where the frame waited for it: reading a stored model's baked file (`loadMs`) and its
+// upload to the worker's GPU (in the draw, not counted in render).
+std::string serverTiming(double queueMs, double loadMs, const RenderedFrame& frame, double encodeMs) {
+    char text[240];
+    const double load = loadMs + frame.uploadMs;
+    char loadText[40] = "";
+    if (load > 0.0) std::snprintf(loadText, sizeof loadText, "load;dur=%.3f, ", load);
+    std::snprintf(text, sizeof text, "%squeue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
+                  loadText, queueMs, frame.drawMs - frame.uploadMs, frame.resolveMs, frame.readbackMs, encodeMs);
     return text;
 }
 
@@ -148,12 +156,23 @@ std::string lodHeader(const DrawStats& draw) {
     return out;
 }
 
+// The streamed body of the request this thread answers (POST /models), set around its routing.
+thread_local BodyFile* t_uploadBody = nullptr;
+
+struct UploadBodyScope {
+    explicit UploadBodyScope(BodyFile* body) { t_uploadBody = body; }
+    ~UploadBodyScope() { t_uploadBody = nullptr; }
+};
+
+std::string pathOf(const std::string& target) { return target.substr(0, target.find('?')); }
+
 }  // namespace
 
-HttpService::HttpService(const ServeCommand& options, const ModelCatalog& catalog, RenderPool& pool)
+HttpService::HttpService(const ServeCommand& options, ModelRegistry& registry, ModelUploads* uploads, RenderPool& pool)
     : options_(options),
       rendererIdentity_(pool.glRenderer() + " " + pool.glVersion()),
-      catalog_(catalog),
+      registry_(registry),
+      uploads_(uploads),
       pool_(pool),
       encodeGate_(options.heavyEncodes, options.heavyEncodeMs),
       requestIdPrefix_(std::random_device{}()),
@@ -184,7 +203,16 @@ HttpService::HttpService(const ServeCommand& options, const ModelCatalog& catalo
         if (reason == EdgeClose::HeadTimeout || reason == EdgeClose::BodyTimeout || reason == EdgeClose::WriteTimeout)
             logWarning(std::string("closed a connection: ") + edgeCloseName(reason));
     };
-    edge_ = std::make_unique<ConnectionLoop>(limits, [this](EdgeRequest& request) { return server_->answer(request); }, events);
+    limits.bodyRoute = [this](const RequestHead& head) { return routeBody(head); };
+    edge_ = std::make_unique<ConnectionLoop>(
+        limits,
+        [this](EdgeRequest& request) {
+            // cpp-httplib's request carries no file: the upload route finds
+            // its body here, on the thread that answers it.
+            const UploadBodyScope scope(request.bodyFile.get());
+            return server_->answer(request);
+        },
+        events);
     installRoutes();
 }
 
@@ -229,14 +257,15 @@ bool HttpService::screen(const httplib::Request& request, httplib::Response& res
             return true;
         }
         response.status = 204;
-        response.set_header("Access-Control-Allow-Methods", "GET, POST");
+        response.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE");
         response.set_header("Access-Control-Allow-Headers", "Content-Type, Authorization, If-None-Match");
         response.set_header("Access-Control-Max-Age", "600");
         return true;
     }
     // Everything but the page, its script and style, and /healthz (for load balancers): the model
     // list tells what the server holds, which is the token holder's to know.
-    const bool guarded = request.path == "/render" || request.path == "/metrics" || request.path == "/models";
+    const bool guarded = request.path == "/render" || request.path == "/metrics" || request.path == "/models" ||
+                         request.path.rfind("/models/", 0) == 0;
     if (guarded && !bearerAuthorized(request.get_header_value("Authorization"), options_.authToken)) {
         response.set_header("WWW-Authenticate", "Bearer realm=\"glserve\"");
         sendError(response, 401, "this server needs \"Authorization: Bearer <token>\" (its --auth-token) for " + request.path);
@@ -265,9 +294,10 @@ void HttpService::installRoutes() {
         response.set_content(openApiJson(), "application/json");
         response.set_header("Cache-Control", "no-cache");
     });
-    s.Get("/models", [this](const httplib::Request&, httplib::Response& response) {
-        response.set_content(catalog_.toJson(), "application/json");
-    });
+    s.Get("/models", [this](const httplib::Request&, httplib::Response& response) { handleModelList(response); });
+    s.Post("/models", [this](const httplib::Request& request, httplib::Response& response) { handleUpload(request, response); });
+    s.Get("/models/([^/]+)", [this](const httplib::Request& request, httplib::Response& response) { handleModel(request, response); });
+    s.Delete("/models/([^/]+)", [this](const httplib::Request& request, httplib::Response& response) { handleModel(request, response); });
     s.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
         response.set_content(metrics_.render(pool_.queueDepth(), pool_.capacity(), pool_.workers()),
                              "text/plain; version=0.0.4");
@@ -283,7 +313,13 @@ void HttpService::installRoutes() {
             sendError(response, 405, request.method + " is not allowed on " + request.path + " (allowed: " + allow + ")");
         };
     };
-    for (const char* path : {"/", "/app.js", "/style.css", "/models", "/healthz", "/metrics", "/openapi.json"}) {
+    s.Put("/models", notAllowed("GET, POST"));
+    s.Delete("/models", notAllowed("GET, POST"));
+    s.Patch("/models", notAllowed("GET, POST"));
+    s.Post("/models/([^/]+)", notAllowed("GET, DELETE"));
+    s.Put("/models/([^/]+)", notAllowed("GET, DELETE"));
+    s.Patch("/models/([^/]+)", notAllowed("GET, DELETE"));
+    for (const char* path : {"/", "/app.js", "/style.css", "/healthz", "/metrics", "/openapi.json"}) {
         s.Post(path, notAllowed("GET"));
         s.Put(path, notAllowed("GET"));
         s.Delete(path, notAllowed("GET"));
@@ -342,6 +378,88 @@ void HttpService::handleHealth(httplib::Response& response) const {
     response.set_content(jsonText(body), "application/json");
 }
 
+std::variant<std::monostate, StreamedBody, WireRefusal> HttpService::routeBody(const RequestHead& head) const {
+    if (head.method != "POST" || pathOf(head.target) != "/models") return std::monostate{};
+    if (!uploads_) return WireRefusal(404, "uploads are off on this server (it runs with --store none)");
+    const auto authorization = head.values("Authorization");
+    if (!bearerAuthorized(authorization.empty() ? std::string_view() : authorization.front(), options_.authToken))
+        return WireRefusal(401, "this server needs \"Authorization: Bearer <token>\" (its --auth-token) for /models",
+                           "WWW-Authenticate: Bearer realm=\"glserve\"\r\n");
+    const auto types = head.values("Content-Type");
+    const std::string type = types.empty() ? std::string() : std::string(types.front());
+    bool multipart = false;
+    try {
+        multipart = multipartBoundary(type).has_value();
+    } catch (const MultipartError& e) {
+        return WireRefusal(400, e.what());
+    }
+    const std::string media = type.substr(0, type.find(';'));
+    if (!multipart && !extensionForContentType(type) && media != "application/octet-stream")
+        return WireRefusal(415, "Content-Type \"" + quotedForError(type) +
+                                    "\" is not a model type: send model/gltf-binary, model/gltf+json, model/obj, model/stl, "
+                                    "model/x-ply, application/x-3ds, application/octet-stream with ?filename=, or "
+                                    "multipart/form-data with the model and its files");
+    try {
+        return StreamedBody{std::make_shared<BodyFile>(uploads_->temporaryBodyPath()), options_.maxUploadBytes};
+    } catch (const std::exception& e) {
+        logError(std::string("upload: cannot create its file: ") + e.what());
+        return WireRefusal(507, "the server cannot store an upload now (its store cannot be written)");
+    }
+}
+
+void HttpService::handleModelList(httplib::Response& response) const {
+    nlohmann::json listing = registry_.catalog().listing();
+    if (const ModelStore* store = registry_.store())
+        for (const StoredModel& stored : store->list()) listing["models"].push_back(ModelUploads::entryOf(stored));
+    response.set_content(jsonText(listing), "application/json");
+}
+
+void HttpService::handleUpload(const httplib::Request& request, httplib::Response& response) {
+    if (!uploads_) return sendError(response, 404, "uploads are off on this server (it runs with --store none)");
+    if (!t_uploadBody) return sendInternalError(response, response.get_header_value(kRequestIdHeader), "uploading", "no streamed body");
+    for (const auto& [name, value] : request.params)
+        if (name != "filename" && name != "name")
+            return sendError(response, 400, "POST /models takes ?filename= and ?name=, not ?" + printable(name), name);
+    const std::string label = request.get_param_value("name");
+    if (label.size() > 256) return sendError(response, 400, "name is longer than 256 bytes", "name");
+    UploadAnswer answer;
+    try {
+        answer = uploads_->upload(*t_uploadBody, request.get_header_value("Content-Type"), request.get_param_value("filename"), label);
+    } catch (const StoreError& e) {
+        if (e.errorNumber == ENOSPC || e.errorNumber == EDQUOT) return sendError(response, 507, "the store's disk is full");
+        return sendInternalError(response, response.get_header_value(kRequestIdHeader), "storing the upload", e.what());
+    }
+    if (answer.status != 200 && answer.status != 201) return sendError(response, answer.status, answer.error);
+    response.status = answer.status;
+    response.set_header("Location", "/models/" + answer.id);
+    response.set_content(jsonText(answer.entry), "application/json");
+}
+
+void HttpService::handleModel(const httplib::Request& request, httplib::Response& response) {
+    const std::string key = request.matches.size() > 1 ? std::string(request.matches[1]) : std::string();
+    if (const auto index = registry_.catalog().find(key)) {
+        if (request.method == "DELETE") {
+            response.set_header("Allow", "GET");
+            return sendError(response, 405, "\"" + key + "\" is " + (*index == 0 ? "the built-in house" : "a --models entry") +
+                                                 ": only uploaded models can be deleted");
+        }
+        const auto& entry = registry_.catalog().entries()[static_cast<std::size_t>(*index)];
+        return response.set_content(jsonText(modelEntryJson(entry->name, entry->model)), "application/json");
+    }
+    const ModelStore* store = registry_.store();
+    const auto stored = store ? store->find(key) : std::nullopt;
+    if (!stored) return sendError(response, 404, "no model \"" + printable(key) + "\" (GET /models lists the names and ids)");
+    if (request.method == "DELETE") {
+        const bool removed = store->remove(key);
+        registry_.forget(key);
+        if (!removed) return sendError(response, 404, "no model \"" + printable(key) + "\" (deleted meanwhile)");
+        logInfo("model " + key + " deleted");
+        response.status = 204;
+        return;
+    }
+    response.set_content(jsonText(ModelUploads::entryOf(*stored)), "application/json");
+}
+
 void HttpService::handleRender(const httplib::Request& request, httplib::Response& response) {
     const auto start = Clock::now();
     RenderRequest parsed;
@@ -358,10 +476,20 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
         return sendError(response, 400, e.what(), e.field);
     }
 
-    const auto found = catalog_.find(parsed.model);
-    if (!found) return sendError(response, 400, "unknown model \"" + parsed.model + "\"; GET /models lists the names", "model");
-    const int index = *found;
-    const Model& model = catalog_.entries()[static_cast<std::size_t>(index)]->model;
+    const auto deadline = start + std::chrono::milliseconds(options_.deadlineMs);
+    std::optional<ModelRegistry::Found> found;
+    try {
+        found = registry_.find(parsed.model, deadline);
+    } catch (const ModelRegistry::LoadTimeout& e) {
+        response.set_header("Retry-After", "1");
+        return sendError(response, 503, e.what());
+    } catch (const ModelError& e) {
+        return sendInternalError(response, response.get_header_value(kRequestIdHeader), "loading model " + printable(parsed.model), e.what());
+    }
+    if (!found)
+        return sendError(response, 400, "unknown model \"" + parsed.model + "\"; GET /models lists the names and ids", "model");
+    const int index = found->index;
+    const Model& model = *found->model;
     const View view = resultingView(parsed, model);
     // Identical requests render identical bytes, so a client that holds this
     // frame is told so before anything is rendered.
@@ -383,7 +511,9 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
                              " allowed; this one is estimated at " + std::to_string(int(estimatedEncodeMs(parsed))) +
                              " ms: a lower png level, no \"all\" filter or fewer pixels is cheaper); retry shortly");
     }
-    auto future = pool_.submit(frameSpecFor(parsed, view, model, index), start + std::chrono::milliseconds(options_.deadlineMs));
+    FrameSpec frame = frameSpecFor(parsed, view, model, index);
+    frame.stored = found->stored;
+    auto future = pool_.submit(frame, deadline);
     if (!future) {
         response.set_header("Retry-After", "1");
         return sendError(response, 503, "render queue full (" + std::to_string(pool_.capacity()) + " waiting); retry shortly");
@@ -417,7 +547,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     metrics_.countFrame();
     metrics_.countDraw(outcome.frame.draw.triangles, outcome.frame.draw.primitivesCulled, outcome.frame.draw.levels);
 
-    response.set_header("Server-Timing", serverTiming(outcome.queueMs, outcome.frame, encodeMs));
+    response.set_header("Server-Timing", serverTiming(outcome.queueMs, found->loadMs, outcome.frame, encodeMs));
     response.set_header("X-LOD", lodHeader(outcome.frame.draw));
     // What the frame was anti-aliased with: "auto" resolved (gpaa for the house, msaa4 for the others),
     // and MSAA by the samples GL allocated (msaa2 is drawn with 4 on llvmpipe).

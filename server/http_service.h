@@ -9,7 +9,10 @@
 #include "cli.h"
 #include "encode_gate.h"
 #include "metrics.h"
+#include "connection_loop.h"
 #include "model_catalog.h"
+#include "model_registry.h"
+#include "model_upload.h"
 #include "render_pool.h"
 
 namespace httplib {
@@ -24,8 +27,8 @@ class RouterServer;
 
 class HttpService {
 public:
-    // `catalog` and `pool` must outlive the service.
-    HttpService(const ServeCommand& options, const ModelCatalog& catalog, RenderPool& pool);
+    // `registry`, `uploads` (null: --store none, no uploads) and `pool` must outlive the service.
+    HttpService(const ServeCommand& options, ModelRegistry& registry, ModelUploads* uploads, RenderPool& pool);
     ~HttpService();
 
     // Binds host:port (port 0: any free one); throws if it cannot.
@@ -44,11 +47,17 @@ private:
     // Unique per process and, by its random prefix, across restarts and replicas.
     std::string nextRequestId();
     void handleRender(const httplib::Request& request, httplib::Response& response);
+    void handleUpload(const httplib::Request& request, httplib::Response& response);
+    void handleModel(const httplib::Request& request, httplib::Response& response);
+    void handleModelList(httplib::Response& response) const;
+    // Where a request's body goes (EdgeLimits::bodyRoute): an upload to a file in the store, checked first.
+    std::variant<std::monostate, StreamedBody, WireRefusal> routeBody(const RequestHead& head) const;
     void handleHealth(httplib::Response& response) const;
 
     ServeCommand options_;
     std::string rendererIdentity_;  // GL_RENDERER and GL_VERSION, part of every ETag
-    const ModelCatalog& catalog_;
+    ModelRegistry& registry_;
+    ModelUploads* uploads_;
     RenderPool& pool_;
     EncodeGate encodeGate_;
     Metrics metrics_;

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "bake_command.h"
 #include "cli.h"
 #include "codec/png_codec.h"
 #include "renderer/heap_tuning.h"
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
         }
         if (const auto* render = std::get_if<RenderCommand>(&command)) return runRenderCommand(*render);
         if (const auto* texture = std::get_if<TextureCommand>(&command)) return runTextureCommand(*texture);
+        if (const auto* bake = std::get_if<BakeCommand>(&command)) return runBakeCommand(*bake);
         return runServeCommand(std::get<ServeCommand>(command));
     } catch (const UsageError& e) {
         std::cerr << "glserve: " << e.what() << "\n";

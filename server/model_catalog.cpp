@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "log.h"
+#include "store/bake_cache.h"
 
 namespace glserve {
 namespace {
@@ -60,7 +61,7 @@ std::string printableName(std::string_view raw) {
 }
 
 void ModelCatalog::add(const std::string& name, const std::string& path, const std::string& shownPath,
-                       const ModelLoadOptions& options, std::uint64_t& gpuBytes) {
+                       const ModelLoadOptions& options, const BakeCache* cache, std::uint64_t& gpuBytes) {
     // What GET /models says names the file by `shownPath` only: the server's own folders are not the client's to know.
     auto refuse = [&](const std::string& reason) {
         std::string shown = reason;
@@ -71,7 +72,16 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
     };
     if (find(name)) return refuse(path + ": the name \"" + name + "\" is taken; rename the file");
     try {
-        auto entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, loadModel(path, options)});
+        std::unique_ptr<CatalogEntry> entry;
+        std::string baked;  // how the bake cache answered, for the log line
+        if (cache) {
+            BakeCache::Loaded loaded = cache->load(path, options);
+            baked = loaded.fromCache ? "read from its baked file in " + std::to_string(static_cast<long long>(loaded.milliseconds)) + " ms"
+                                     : "baked into the cache (" + loaded.why + ")";
+            entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, std::move(loaded.model)});
+        } else {
+            entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, loadModel(path, options)});
+        }
         const Model& m = entry->model;
         if (gpuBytes + m.gpuBytes() > options.limits.maxGpuBytes)
             return refuse(path + ": needs " + std::to_string(m.gpuBytes()) + " bytes of GPU memory; with the models before it " +
@@ -89,7 +99,8 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
                 " ms), collision BVH of " +
                 std::to_string(m.surface.nodeCount()) + " nodes in " + std::to_string(static_cast<long long>(m.surface.buildMilliseconds())) +
                 " ms, " + std::to_string(m.edgeBuild.edges) + " feature edges (gpaa) in " +
-                std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms, from " + path);
+                std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms, from " + path +
+                (baked.empty() ? "" : "; " + baked));
         entries_.push_back(std::move(entry));
     } catch (const ModelError& e) {
         refuse(e.what());
@@ -97,7 +108,7 @@ void ModelCatalog::add(const std::string& name, const std::string& path, const s
 }
 
 ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const std::vector<std::string>& paths,
-                                const ModelLoadOptions& options) {
+                                const ModelLoadOptions& options, const BakeCache* cache) {
     ModelCatalog catalog;
     std::uint64_t gpuBytes = house.gpuBytes();
     catalog.entries_.push_back(std::make_unique<CatalogEntry>(CatalogEntry{"house", housePath, std::move(house)}));
@@ -121,14 +132,24 @@ ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const
                 const fs::path relative = fs::relative(file, root);
                 // Named by its path below the folder, made printable (a Latin-1 "caf\xE9.obj" is "caf\\xE9").
                 const std::string name = printableName(fs::path(relative).replace_extension().generic_string());
-                catalog.add(name, file.string(), printableName(relative.generic_string()), within, gpuBytes);
+                catalog.add(name, file.string(), printableName(relative.generic_string()), within, cache, gpuBytes);
             }
         } else {
             catalog.add(printableName(fs::path(root).stem().string()), root, printableName(fs::path(root).filename().string()), options,
-                        gpuBytes);
+                        cache, gpuBytes);
         }
     }
     return catalog;
+}
+
+nlohmann::json modelEntryJson(const std::string& name, const Model& m) {
+    return {{"name", name},
+            {"triangles", m.triangleCount()},
+            {"primitives", m.primitives.size()},
+            {"materials", m.materials.size()},
+            {"textures", m.textures.size()},
+            {"bounds", boundsJson(m.bounds)},
+            {"gpu_bytes", m.gpuBytes()}};
 }
 
 std::optional<int> ModelCatalog::find(std::string_view name) const {
@@ -144,24 +165,21 @@ std::vector<const Model*> ModelCatalog::models() const {
 }
 
 std::string ModelCatalog::toJson() const {
+    // A name or a reason may hold a file name's invalid UTF-8: replaced, never thrown over.
+    return listing().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+nlohmann::json ModelCatalog::listing() const {
     using nlohmann::json;
     json models = json::array();
     for (const auto& e : entries_) {
-        const Model& m = e->model;
-        json entry = {{"name", e->name},
-                      {"triangles", m.triangleCount()},
-                      {"primitives", m.primitives.size()},
-                      {"materials", m.materials.size()},
-                      {"textures", m.textures.size()},
-                      {"bounds", boundsJson(m.bounds)},
-                      {"gpu_bytes", m.gpuBytes()}};
+        json entry = modelEntryJson(e->name, e->model);
         if (models.empty()) entry["default"] = true;  // the house: what a request without "model" draws
         models.push_back(std::move(entry));
     }
     json refused = json::array();
     for (const auto& r : refused_) refused.push_back({{"path", r.path}, {"reason", r.reason}});
-    // A name or a reason may hold a file name's invalid UTF-8: replaced, never thrown over.
-    return json{{"models", models}, {"refused", refused}}.dump(-1, ' ', false, json::error_handler_t::replace);
+    return json{{"models", models}, {"refused", refused}};
 }
 
 }  // namespace glserve

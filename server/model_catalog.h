@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "model/model.h"
 
 namespace glserve {
@@ -15,6 +17,11 @@ namespace glserve {
 // every control character written as \xNN, so that the name is printable,
 // fits in JSON and still tells two files apart.
 std::string printableName(std::string_view raw);
+
+class BakeCache;
+
+// A model's entry in GET /models: its name, triangles, primitives, materials, textures, bounds and GPU bytes.
+nlohmann::json modelEntryJson(const std::string& name, const Model& model);
 
 struct CatalogEntry {
     std::string name;  // what a request's "model" says
@@ -39,8 +46,10 @@ public:
     // order. A file that fails is refused with its reason and skipped; so is
     // a name already taken ("house" always is) and a model past
     // limits.maxGpuBytes for all models together. Logs one line per model and per refusal.
+    // With `cache`, each file is read from its baked file there when it has
+    // one that still matches, else loaded and baked into it (store/bake_cache.h).
     static ModelCatalog load(Model house, const std::string& housePath, const std::vector<std::string>& paths,
-                             const ModelLoadOptions& options);
+                             const ModelLoadOptions& options, const BakeCache* cache = nullptr);
 
     const std::vector<std::unique_ptr<CatalogEntry>>& entries() const { return entries_; }
     const std::vector<RefusedModel>& refused() const { return refused_; }
@@ -52,10 +61,12 @@ public:
     // triangles, primitives, materials, textures, bounds, GPU bytes), and
     // every refused file with its reason.
     std::string toJson() const;
+    // The same as JSON: {"models": [...], "refused": [...]}.
+    nlohmann::json listing() const;
 
 private:
     void add(const std::string& name, const std::string& path, const std::string& shownPath, const ModelLoadOptions& options,
-             std::uint64_t& gpuBytes);
+             const BakeCache* cache, std::uint64_t& gpuBytes);
 
     std::vector<std::unique_ptr<CatalogEntry>> entries_;  // stable addresses: renderers hold Model pointers
     std::vector<RefusedModel> refused_;

@@ -34,9 +34,9 @@ std::future<RenderOutcome> noWorkersNow() {
 }  // namespace
 
 RenderPool::RenderPool(std::shared_ptr<EglDisplay> display, std::vector<const Model*> models, int workers, int capacity,
-                       int faultEvery, bool faultRebuild)
+                       int faultEvery, bool faultRebuild, std::uint64_t residentBudget)
     : display_(std::move(display)), models_(std::move(models)), capacity_(capacity), faultEvery_(faultEvery),
-      faultRebuild_(faultRebuild) {
+      faultRebuild_(faultRebuild), residentBudget_(residentBudget) {
     if (workers > 1) sibling_ = EglDisplay::openSibling(*display_);
     for (int i = 0; i < workers; ++i) {
         std::promise<void> ready;
@@ -118,6 +118,12 @@ RenderOutcome RenderPool::run(Renderer& renderer, Job& job, Image reuse) {
 // Odd workers take the sibling display when there is one (render_pool.h),
 // unless its renderer is not worker 0's: every worker must give the same bytes.
 std::unique_ptr<Renderer> RenderPool::makeRenderer(int index) {
+    auto renderer = makeRendererOn(index);
+    renderer->setResidentBudget(residentBudget_);
+    return renderer;
+}
+
+std::unique_ptr<Renderer> RenderPool::makeRendererOn(int index) {
     if (index % 2 == 1 && sibling_ && siblingMatches_) {
         try {
             auto renderer = std::make_unique<Renderer>(sibling_, models_);

@@ -39,8 +39,9 @@ public:
     // worker to its context, FrameSpec::model indexes them) must outlive the pool.
     // Test hooks: `faultEvery`, every Nth render throws as a lost GL context
     // would; `faultRebuild`, rebuilding the context after it throws too.
+    // `residentBudget`: the GPU bytes each worker's uploaded models (FrameSpec::stored) may hold (Renderer::setResidentBudget).
     RenderPool(std::shared_ptr<EglDisplay> display, std::vector<const Model*> models, int workers, int capacity,
-               int faultEvery = 0, bool faultRebuild = false);
+               int faultEvery = 0, bool faultRebuild = false, std::uint64_t residentBudget = 1ull << 30);
     ~RenderPool();
     RenderPool(const RenderPool&) = delete;
     RenderPool& operator=(const RenderPool&) = delete;
@@ -77,6 +78,7 @@ private:
     void retire();
     RenderOutcome run(Renderer& renderer, Job& job, Image reuse);
     std::unique_ptr<Renderer> makeRenderer(int index);
+    std::unique_ptr<Renderer> makeRendererOn(int index);  // on the display its index gives it
 
     std::shared_ptr<EglDisplay> display_;
     // On llvmpipe, workers on one display rasterize in turn; odd workers use
@@ -87,6 +89,7 @@ private:
     const int capacity_;
     const int faultEvery_;
     const bool faultRebuild_;
+    const std::uint64_t residentBudget_;
     std::atomic<long> rendersStarted_{0};
     std::atomic<int> alive_{0};
     mutable std::mutex mutex_;

@@ -1,7 +1,13 @@
 #include "request_body.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
 
 namespace glserve {
 namespace {
@@ -10,16 +16,32 @@ std::string kib(std::size_t bytes) { return std::to_string(bytes / 1024) + " KiB
 
 }  // namespace
 
-RequestBodyReader::RequestBodyReader(BodyFraming framing, std::size_t maxBody)
+BodyFile::BodyFile(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
+}
+
+BodyFile::~BodyFile() {
+    finish();
+    if (!released_) ::unlink(path_.c_str());
+}
+
+void BodyFile::finish() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+}
+
+RequestBodyReader::RequestBodyReader(BodyFraming framing, std::size_t maxBody, int sinkFd)
     : framing_(framing),
       maxBody_(maxBody),
       // Generous for any real client (curl's chunks are 64 KiB; a browser's a few KiB), small against the body.
       framingBudget_(16 * 1024 + maxBody / 8),
       step_(framing.kind == BodyFraming::Kind::Chunked ? Step::SizeLine : Step::Data),
-      chunkLeft_(framing.kind == BodyFraming::Kind::Length ? framing.length : 0) {
+      chunkLeft_(framing.kind == BodyFraming::Kind::Length ? framing.length : 0),
+      sinkFd_(sinkFd) {
     if (framing.kind == BodyFraming::Kind::None || (framing.kind == BodyFraming::Kind::Length && framing.length == 0))
         state_ = State::Complete;
-    else if (framing.kind == BodyFraming::Kind::Length)
+    else if (framing.kind == BodyFraming::Kind::Length && sinkFd_ < 0)
         body_.reserve(static_cast<std::size_t>(framing.length));
 }
 
@@ -33,9 +55,29 @@ RequestBodyReader::State RequestBodyReader::feed(std::string_view& input) {
     return framing_.kind == BodyFraming::Kind::Length ? feedLength(input) : feedChunked(input);
 }
 
+bool RequestBodyReader::keep(std::string_view data) {
+    received_ += data.size();
+    if (sinkFd_ < 0) {
+        body_.append(data);
+        return true;
+    }
+    while (!data.empty()) {
+        const ssize_t n = ::write(sinkFd_, data.data(), data.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int error = n < 0 ? errno : EIO;
+            refuse(error == ENOSPC || error == EDQUOT ? 507 : 500,
+                   std::string("the server cannot store the body: ") + std::strerror(error));
+            return false;
+        }
+        data.remove_prefix(static_cast<std::size_t>(n));
+    }
+    return true;
+}
+
 RequestBodyReader::State RequestBodyReader::feedLength(std::string_view& input) {
     const std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(chunkLeft_, input.size()));
-    body_.append(input.data(), take);
+    if (!keep(input.substr(0, take))) return state_;
     input.remove_prefix(take);
     chunkLeft_ -= take;
     return chunkLeft_ == 0 ? state_ = State::Complete : state_;
@@ -85,13 +127,13 @@ RequestBodyReader::State RequestBodyReader::acceptSizeLine() {
     const std::size_t significant = size.size() - std::min(size.find_first_not_of('0'), size.size());
     const std::uint64_t length = significant > 15 ? UINT64_MAX : std::stoull(std::string(size), nullptr, 16);
     line_.clear();
-    if (length > maxBody_ - body_.size()) return refuse(413, "request body over the " + kib(maxBody_) + " limit");
+    if (length > maxBody_ - received_) return refuse(413, "request body over the " + kib(maxBody_) + " limit");
     if (length == 0) {
         step_ = Step::Trailers;
         return state_;
     }
     chunkLeft_ = length;
-    body_.reserve(body_.size() + static_cast<std::size_t>(length));
+    if (sinkFd_ < 0) body_.reserve(body_.size() + static_cast<std::size_t>(length));
     step_ = Step::Data;
     return state_;
 }
@@ -116,7 +158,7 @@ RequestBodyReader::State RequestBodyReader::feedChunked(std::string_view& input)
                 break;
             case Step::Data: {
                 const std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(chunkLeft_, input.size()));
-                body_.append(input.data(), take);
+                if (!keep(input.substr(0, take))) break;
                 input.remove_prefix(take);
                 chunkLeft_ -= take;
                 if (chunkLeft_ == 0) step_ = Step::DataEnd;

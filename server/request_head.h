@@ -13,8 +13,11 @@ namespace glserve {
 
 // What to answer instead of serving the request; the connection closes after.
 struct WireRefusal {
+    WireRefusal() = default;
+    WireRefusal(int s, std::string e, std::string h = {}) : status(s), error(std::move(e)), headers(std::move(h)) {}
     int status = 400;
     std::string error;  // one line, for the JSON body and the log
+    std::string headers;  // extra header lines, each ending in CRLF (WWW-Authenticate on a 401)
 };
 
 // The largest request line plus headers; longer heads are answered 431.

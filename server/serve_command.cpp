@@ -6,6 +6,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "codec/image_decode.h"
@@ -13,8 +15,13 @@
 #include "log.h"
 #include "renderer/heap_tuning.h"
 #include "model_catalog.h"
+#include "model_registry.h"
+#include "model_upload.h"
 #include "render_pool.h"
 #include "scene_setup.h"
+#include "render_version.h"
+#include "store/bake_cache.h"
+#include "store/model_store.h"
 
 namespace glserve {
 namespace {
@@ -42,6 +49,22 @@ void installStopHandlers() {
     std::signal(SIGPIPE, SIG_IGN);  // a client that hung up must not kill the server
 }
 
+// The store (--store), its leftovers swept; null for --store none.
+std::unique_ptr<ModelStore> openStore(const ServeCommand& command) {
+    if (command.storePath == "none") {
+        logInfo("store: none (--store none): uploads are off and --models files are baked at every start");
+        return nullptr;
+    }
+    auto store = std::make_unique<ModelStore>(command.storePath, command.maxStoreBytes);
+    const std::vector<std::string> swept = store->sweep();
+    std::string names;
+    for (const auto& name : swept) names += (names.empty() ? "" : ", ") + name;
+    logInfo("store: " + command.storePath + " (" + std::to_string(store->list().size()) + " uploaded models, " +
+            std::to_string(store->usedBytes()) + " of " + std::to_string(store->maxBytes()) + " bytes used)" +
+            (swept.empty() ? "" : "; swept " + std::to_string(swept.size()) + " leftover(s) of interrupted uploads: " + names));
+    return store;
+}
+
 }  // namespace
 
 int runServeCommand(const ServeCommand& command) {
@@ -56,23 +79,33 @@ int runServeCommand(const ServeCommand& command) {
     ModelLoadOptions modelOptions;
     modelOptions.limits = command.common.modelLimits;
     modelOptions.decodeImage = textureImageDecoder();
+    std::unique_ptr<ModelStore> store = openStore(command);
+    std::optional<BakeCache> bakeCache;
+    if (store) bakeCache.emplace(store->root() + "/cache", std::string(kRenderVersion));
     const ModelCatalog catalog =
         ModelCatalog::load(loadHouse(command.common.meshPath, modelOptions.limits),
-                           command.common.meshPath.empty() ? "built-in" : command.common.meshPath, command.modelPaths, modelOptions);
+                           command.common.meshPath.empty() ? "built-in" : command.common.meshPath, command.modelPaths, modelOptions,
+                           bakeCache ? &*bakeCache : nullptr);
     if (!command.modelPaths.empty())
         logInfo("models: " + std::to_string(catalog.entries().size() - 1) + " loaded beside the house, " +
                 std::to_string(catalog.refused().size()) + " refused (GET /models lists them)");
     if (stopRequestedDuringStartUp()) return 0;
     const auto startupBegin = std::chrono::steady_clock::now();
     RenderPool pool(openDisplay(command.common.eglPlatform), catalog.models(), command.workers, command.queue,
-                    command.faultEvery, command.faultRebuild);
+                    command.faultEvery, command.faultRebuild, command.common.modelLimits.maxGpuBytes);
     if (command.faultEvery > 0) logWarning("--fault-every " + std::to_string(command.faultEvery) + ": renders will fail on purpose (testing)");
     const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();
     logInfo("GL_RENDERER " + pool.glRenderer() + ", GL_VERSION " + pool.glVersion() + "; " +
             std::to_string(pool.workers()) + " worker(s) ready in " + std::to_string(static_cast<int>(startupMs)) + " ms");
 
     if (stopRequestedDuringStartUp()) return 0;
-    HttpService service(command, catalog, pool);
+    ModelRegistry registry(catalog, store.get(), std::string(kRenderVersion), command.common.modelLimits.maxGpuBytes);
+    std::unique_ptr<ModelUploads> uploads;
+    if (store) {
+        uploads = std::make_unique<ModelUploads>(*store, registry, command.common.modelLimits, command.bake, std::string(kRenderVersion));
+        registry.setRebake([&uploads](const std::string& id) { uploads->rebake(id); });
+    }
+    HttpService service(command, registry, uploads.get(), pool);
     const int port = service.bind();
     // Parseable: with --port 0 this is how a supervisor or a test learns the port.
     logInfo("listening on " + command.host + " port " + std::to_string(port));

@@ -1,5 +1,7 @@
 #include "server_process.h"
 
+#include <algorithm>
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -76,6 +78,10 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
     // its dead server's port probed for 30 s.
     std::ofstream(logPath_, std::ios::trunc);
     std::vector<std::string> args = {"serve", "--port", "0"};
+    // One store for the suites that name none: its bake cache spares each
+    // start the sample models' bake (tests of uploads give their own).
+    if (std::find_if(flags.begin(), flags.end(), [](const std::string& f) { return f.rfind("--store", 0) == 0; }) == flags.end())
+        args.insert(args.end(), {"--store", GLSERVE_TEST_OUTPUT_DIR "/store"});
     args.insert(args.end(), flags.begin(), flags.end());
     pid_ = spawnGlserve(args, environment, logPath_);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);

@@ -10,7 +10,8 @@ namespace glserve::testing {
 
 class ServerProcess {
 public:
-    // Starts glserve with `flags` (after `serve --port 0`) and extra NAME=VALUE
+    // Starts glserve with `flags` (after `serve --port 0`, and `--store` the
+    // suites' shared one unless `flags` name one) and extra NAME=VALUE
     // `environment`, and waits until /healthz answers.
     explicit ServerProcess(std::vector<std::string> flags = {}, std::vector<std::string> environment = {});
     ~ServerProcess();
