@@ -156,12 +156,12 @@ std::string lodHeader(const DrawStats& draw) {
     return out;
 }
 
-// The streamed body of the request this thread answers (POST /models), set around its routing.
-thread_local BodyFile* t_uploadBody = nullptr;
+// The streamed request this thread answers (POST /models), set around its routing.
+thread_local const EdgeRequest* t_streamed = nullptr;
 
 struct UploadBodyScope {
-    explicit UploadBodyScope(BodyFile* body) { t_uploadBody = body; }
-    ~UploadBodyScope() { t_uploadBody = nullptr; }
+    explicit UploadBodyScope(const EdgeRequest& request) { t_streamed = request.bodyFile ? &request : nullptr; }
+    ~UploadBodyScope() { t_streamed = nullptr; }
 };
 
 std::string pathOf(const std::string& target) { return target.substr(0, target.find('?')); }
@@ -209,7 +209,7 @@ HttpService::HttpService(const ServeCommand& options, ModelRegistry& registry, M
         [this](EdgeRequest& request) {
             // cpp-httplib's request carries no file: the upload route finds
             // its body here, on the thread that answers it.
-            const UploadBodyScope scope(request.bodyFile.get());
+            const UploadBodyScope scope(request);
             return server_->answer(request);
         },
         events);
@@ -416,7 +416,8 @@ void HttpService::handleModelList(httplib::Response& response) const {
 
 void HttpService::handleUpload(const httplib::Request& request, httplib::Response& response) {
     if (!uploads_) return sendError(response, 404, "uploads are off on this server (it runs with --store none)");
-    if (!t_uploadBody) return sendInternalError(response, response.get_header_value(kRequestIdHeader), "uploading", "no streamed body");
+    if (!t_streamed) return sendInternalError(response, response.get_header_value(kRequestIdHeader), "uploading", "no streamed body");
+    const auto types = t_streamed->head.values("Content-Type");
     for (const auto& [name, value] : request.params)
         if (name != "filename" && name != "name")
             return sendError(response, 400, "POST /models takes ?filename= and ?name=, not ?" + printable(name), name);
@@ -424,7 +425,8 @@ void HttpService::handleUpload(const httplib::Request& request, httplib::Respons
     if (label.size() > 256) return sendError(response, 400, "name is longer than 256 bytes", "name");
     UploadAnswer answer;
     try {
-        answer = uploads_->upload(*t_uploadBody, request.get_header_value("Content-Type"), request.get_param_value("filename"), label);
+        answer = uploads_->upload(*t_streamed->bodyFile, types.empty() ? std::string_view() : types.front(),
+                                  request.get_param_value("filename"), label);
     } catch (const StoreError& e) {
         if (e.errorNumber == ENOSPC || e.errorNumber == EDQUOT) return sendError(response, 507, "the store's disk is full");
         return sendInternalError(response, response.get_header_value(kRequestIdHeader), "storing the upload", e.what());

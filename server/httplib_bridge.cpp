@@ -55,8 +55,12 @@ std::string canonicalRequest(const EdgeRequest& request) {
     std::string out;
     out.reserve(head.bytes + request.body.size() + 32);
     out += head.method + " " + head.target + " " + head.version + "\r\n";
+    // A body that streamed to a file reaches its route by that file, not here;
+    // its Content-Type stays out too, or cpp-httplib would parse a multipart
+    // body it never gets (the route reads the type from the head).
     for (const auto& [name, value] : head.fields)
-        if (!isFramingField(name)) out += name + ": " + value + "\r\n";
+        if (!isFramingField(name) && !(request.bodyFile && strcasecmp(name.c_str(), "Content-Type") == 0))
+            out += name + ": " + value + "\r\n";
     // Always a length, even 0: without one, cpp-httplib would read a POST's body to the end of the stream.
     out += "Content-Length: " + std::to_string(request.body.size()) + "\r\n\r\n";
     out += request.body;

@@ -22,7 +22,8 @@ public:
 // The request in the one form cpp-httplib is given: the request line as
 // read, each field as "Name: value", the framing fields replaced by the
 // decoded body's Content-Length (Expect, answered by the edge, and the
-// hop-by-hop Connection, decided by it, left out).
+// hop-by-hop Connection, decided by it, left out; so is a streamed body's
+// Content-Type, which its route reads from the head).
 std::string canonicalRequest(const EdgeRequest& request);
 
 }  // namespace glserve

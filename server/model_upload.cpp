@@ -231,7 +231,7 @@ UploadAnswer ModelUploads::store(const std::string& staged, const std::vector<st
             slots_.release();
             if (!baked.ok) {
                 logWarning("upload " + id + " (" + main + ") refused: " + baked.error);
-                return refusal(422, main + ": " + baked.error);
+                return refusal(422, baked.error.find(main) == std::string::npos ? main + ": " + baked.error : baked.error);
             }
             auto model = std::make_shared<const Model>(readBakedFile(staged + "/model.bake", identity_, UINT64_MAX).model);
             const std::string shownName = label.empty() ? stemOf(main) : label;

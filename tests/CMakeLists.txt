@@ -70,7 +70,9 @@ glserve_test(unit_tests
   unit/lod_test.cpp
   unit/mip_chain_test.cpp
   unit/model_catalog_test.cpp
+  unit/baked_model_test.cpp
   unit/model_samples_test.cpp
+  unit/model_store_test.cpp
   unit/model_test.cpp
   unit/normal_map_test.cpp
   unit/phong_model_test.cpp
@@ -139,6 +141,7 @@ glserve_test(http_tests
   integration/raw_client.cpp
   integration/server_process.cpp
   integration/service_http_test.cpp
+  integration/upload_http_test.cpp
   integration/wire_test.cpp)
 target_link_libraries(http_tests PRIVATE PkgConfig::HTTPLIB)
 target_include_directories(http_tests PRIVATE integration)
