@@ -25,3 +25,6 @@ target_link_libraries(glserve-collision PRIVATE server codec testing)
 
 add_executable(glserve-stl stl_bench.cpp)
 target_link_libraries(glserve-stl PRIVATE model)
+
+add_executable(glserve-bake bake_bench.cpp)
+target_link_libraries(glserve-bake PRIVATE store codec renderer model)

@@ -107,7 +107,7 @@ paths:
       tags: [service]
       operationId: listModels
       summary: The catalog
-      description: The house and each model of `--models`, and each refused file with its reason, named relative to the `--models` argument it came from.
+      description: The house, each model of `--models` and each uploaded model (with its `id`), and each refused file with its reason, named relative to the `--models` argument it came from.
       responses:
         "200":
           description: The catalog.
@@ -116,6 +116,97 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Catalog"}
         "401": {$ref: "#/components/responses/Unauthorized"}
+    post:
+      tags: [service]
+      operationId: uploadModel
+      summary: Upload a model
+      description: |
+        One model file typed by its Content-Type (or `application/octet-stream`
+        with `?filename=`), or `multipart/form-data` with the model and the files
+        it names (a `.gltf` with its `.bin` and images, an `.obj` with its `.mtl`
+        and images). A name inside the model resolves only to a part of the same
+        upload. The body streams to the store; the model is baked in a child
+        process under limits and stored whole. Its id is the SHA-256 of the
+        upload's canonical form: for each part in byte order of their names, the
+        name's length as 8 bytes little-endian, the name, the part's length as 8
+        bytes little-endian, its bytes. A single file is one part named by
+        `filename`, or `model.EXT` by its type. The same upload twice is one model.
+      parameters:
+        - {name: filename, in: query, schema: {type: string}, description: "The file's name (its extension says its format); required with application/octet-stream."}
+        - {name: name, in: query, schema: {type: string, maxLength: 256}, description: "A label for listings; not the key."}
+      requestBody:
+        required: true
+        content:
+          model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+          model/gltf+json: {schema: {type: string, contentMediaType: model/gltf+json}}
+          model/obj: {schema: {type: string, contentMediaType: model/obj}}
+          model/stl: {schema: {type: string, contentMediaType: model/stl}}
+          model/x-ply: {schema: {type: string, contentMediaType: model/x-ply}}
+          application/x-3ds: {schema: {type: string, contentMediaType: application/x-3ds}}
+          application/octet-stream: {schema: {type: string, contentMediaType: application/octet-stream}}
+          multipart/form-data:
+            schema:
+              type: object
+              properties:
+                file:
+                  description: Each part with a filename is a file of the upload (the model and what it names), whatever its field's name.
+                  oneOf:
+                    - {type: string, contentMediaType: application/octet-stream}
+                    - {type: array, items: {type: string, contentMediaType: application/octet-stream}}
+                name: {type: string, maxLength: 256}
+      responses:
+        "201":
+          description: Stored now.
+          headers:
+            X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}
+            Location: {schema: {type: string}, description: "`/models/{id}`"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CatalogModel"}
+        "200":
+          description: Stored before (the same upload); the same id.
+          headers:
+            X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}
+            Location: {schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CatalogModel"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/UploadsOff"}
+        "413": {$ref: "#/components/responses/EdgeRefusal"}
+        "415": {$ref: "#/components/responses/Refused"}
+        "422": {$ref: "#/components/responses/Refused"}
+        "500": {$ref: "#/components/responses/InternalError"}
+        "507": {$ref: "#/components/responses/Refused"}
+  /models/{id}:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}, description: "An upload's id (64 hex digits), or a catalog name"}
+    get:
+      tags: [service]
+      operationId: getModel
+      summary: One model's entry
+      responses:
+        "200":
+          description: The model's entry, as `GET /models` lists it.
+          headers: {X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/CatalogModel"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/Refused"}
+    delete:
+      tags: [service]
+      operationId: deleteModel
+      summary: Delete an uploaded model
+      description: Gone at once for every replica that shares the store. The house and `--models` entries cannot be deleted (405).
+      responses:
+        "204":
+          description: Deleted.
+          headers: {X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/Refused"}
+        "405": {$ref: "#/components/responses/Refused"}
   /healthz:
     get:
       tags: [service]
@@ -282,6 +373,17 @@ components:
       content:
         application/json:
           schema: {$ref: "#/components/schemas/Error"}
+    Refused:
+      description: The request is refused; `error` says why.
+      headers: {X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    UploadsOff:
+      description: The server runs with `--store none`.
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
     EdgeRefusal:
       description: Refused while the request was read, on any route (framing, size, pace; 400, 408, 413, 414, 431, 501, 505); the connection is closed after it.
       content:
@@ -441,6 +543,8 @@ components:
         textures: {type: integer}
         bounds: {$ref: "#/components/schemas/Bounds"}
         gpu_bytes: {type: integer}
+        id: {type: string, description: "An upload's id: the SHA-256 of its canonical form; `model` in a render request takes it."}
+        stored_bytes: {type: integer, description: "An upload's bytes in the store: its parts, baked file and metadata."}
     Catalog:
       type: object
       additionalProperties: false

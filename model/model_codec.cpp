@@ -1,5 +1,7 @@
 #include "model_codec.h"
 
+#include <sys/mman.h>
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -12,6 +14,23 @@ static_assert(std::endian::native == std::endian::little, "the baked format is w
 static_assert(sizeof(glm::vec2) == 8 && sizeof(glm::vec3) == 12 && sizeof(glm::dvec3) == 24);
 static_assert(sizeof(Cluster) == 52, "Cluster gained a field or padding: extend ModelCodec and bump the format");
 static_assert(sizeof(SurfaceBvh::Triangle) == 36);
+
+// A large array's fresh pages, faulted in by one call rather than one fault
+// at a time as they are first written: on a virtual machine a fault can
+// cost 9 us (a 4 KiB page), a batched one under 1, which is most of reading
+// a model of tens of MB (bench/results/upload.md). Where the kernel cannot, the copy faults them as before.
+void prefault(void* data, std::size_t bytes) {
+#if defined(MADV_POPULATE_WRITE)
+    constexpr std::size_t kPage = 4096, kWorthIt = 256 * 1024;
+    if (bytes < kWorthIt) return;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kPage - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#else
+    (void)data;
+    (void)bytes;
+#endif
+}
 
 // Friend of FeatureEdges and SurfaceBvh: their parts are written as they are.
 struct ModelCodec {
@@ -65,8 +84,11 @@ struct ModelCodec {
         template <class T>
         std::vector<T> getVector(const char* what) {
             const std::size_t n = static_cast<std::size_t>(count(sizeof(T), what));
-            std::vector<T> values(n);
-            if (n != 0) std::memcpy(values.data(), bytes_.data() + at_, n * sizeof(T));
+            std::vector<T> values;
+            values.reserve(n);
+            prefault(values.data(), n * sizeof(T));
+            const auto* first = reinterpret_cast<const T*>(bytes_.data() + at_);
+            if (n != 0) values.assign(first, first + n);  // trivially copyable: one memcpy, no zero-fill first
             at_ += n * sizeof(T);
             return values;
         }

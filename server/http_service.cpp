@@ -418,6 +418,11 @@ void HttpService::handleUpload(const httplib::Request& request, httplib::Respons
     if (!uploads_) return sendError(response, 404, "uploads are off on this server (it runs with --store none)");
     if (!t_streamed) return sendInternalError(response, response.get_header_value(kRequestIdHeader), "uploading", "no streamed body");
     const auto types = t_streamed->head.values("Content-Type");
+    // Whatever the answer, the body's file is gone before it is written.
+    struct Discard {
+        BodyFile& file;
+        ~Discard() { file.discard(); }
+    } discard{*t_streamed->bodyFile};
     for (const auto& [name, value] : request.params)
         if (name != "filename" && name != "name")
             return sendError(response, 400, "POST /models takes ?filename= and ?name=, not ?" + printable(name), name);

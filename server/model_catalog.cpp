@@ -1,6 +1,8 @@
 #include "model_catalog.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cmath>
 #include <filesystem>
 
@@ -60,57 +62,68 @@ std::string printableName(std::string_view raw) {
     return out;
 }
 
-void ModelCatalog::add(const std::string& name, const std::string& path, const std::string& shownPath,
-                       const ModelLoadOptions& options, const BakeCache* cache, std::uint64_t& gpuBytes) {
-    // What GET /models says names the file by `shownPath` only: the server's own folders are not the client's to know.
-    auto refuse = [&](const std::string& reason) {
-        std::string shown = reason;
-        for (std::size_t at = shown.find(path); !path.empty() && at != std::string::npos; at = shown.find(path, at + shownPath.size()))
-            shown.replace(at, path.size(), shownPath);
-        refused_.push_back({shownPath, printableName(shown)});
-        logWarning("model refused: " + printableName(reason));
-    };
-    if (find(name)) return refuse(path + ": the name \"" + name + "\" is taken; rename the file");
+ModelCatalog::Loaded ModelCatalog::loadOne(const Pending& job, const BakeCache* cache) {
+    Loaded out;
     try {
-        std::unique_ptr<CatalogEntry> entry;
-        std::string baked;  // how the bake cache answered, for the log line
         if (cache) {
-            BakeCache::Loaded loaded = cache->load(path, options);
-            baked = loaded.fromCache ? "read from its baked file in " + std::to_string(static_cast<long long>(loaded.milliseconds)) + " ms"
-                                     : "baked into the cache (" + loaded.why + ")";
-            entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, std::move(loaded.model)});
+            BakeCache::Loaded loaded = cache->load(job.path, job.options);
+            out.how = loaded.fromCache ? "read from its baked file in " + std::to_string(static_cast<long long>(loaded.milliseconds)) + " ms"
+                                       : "baked into the cache (" + loaded.why + ")";
+            out.fromCache = loaded.fromCache;
+            out.model = std::move(loaded.model);
         } else {
-            entry = std::make_unique<CatalogEntry>(CatalogEntry{name, shownPath, loadModel(path, options)});
+            out.model = loadModel(job.path, job.options);
         }
-        const Model& m = entry->model;
-        if (gpuBytes + m.gpuBytes() > options.limits.maxGpuBytes)
-            return refuse(path + ": needs " + std::to_string(m.gpuBytes()) + " bytes of GPU memory; with the models before it " +
-                          "that is over the limit of " + std::to_string(options.limits.maxGpuBytes) + " (--max-gpu-bytes)");
-        gpuBytes += m.gpuBytes();
-        for (const auto& w : m.warnings) logWarning("model " + name + ": " + w);
-        for (const auto& line : m.info) logInfo("model " + name + ": " + line);
-        logInfo("model " + name + ": " + std::to_string(m.triangleCount()) + " triangles, " +
-                std::to_string(m.primitives.size()) + " primitives, " + std::to_string(m.materials.size()) + " materials, " +
-                std::to_string(m.textures.size()) + " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, " +
-                std::to_string(m.lodBuild.levels) + " LOD levels in " + std::to_string(m.lodBuild.primitivesWithLevels) +
-                " primitives built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms (" +
-                std::to_string(m.lodBuild.normalMaps) + " normal maps, " + std::to_string(m.lodBuild.normalMapTexels) +
-                " texels, baked in " + std::to_string(static_cast<long long>(m.lodBuild.normalMapMilliseconds)) +
-                " ms), collision BVH of " +
-                std::to_string(m.surface.nodeCount()) + " nodes in " + std::to_string(static_cast<long long>(m.surface.buildMilliseconds())) +
-                " ms, " + std::to_string(m.edgeBuild.edges) + " feature edges (gpaa) in " +
-                std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms, from " + path +
-                (baked.empty() ? "" : "; " + baked));
-        entries_.push_back(std::move(entry));
     } catch (const ModelError& e) {
-        refuse(e.what());
+        out.error = e.what();
     }
+    return out;
+}
+
+void ModelCatalog::refuse(const Pending& job, const std::string& reason) {
+    // What GET /models says names the file by `shownPath` only: the server's own folders are not the client's to know.
+    std::string shown = reason;
+    for (std::size_t at = shown.find(job.path); !job.path.empty() && at != std::string::npos;
+         at = shown.find(job.path, at + job.shownPath.size()))
+        shown.replace(at, job.path.size(), job.shownPath);
+    refused_.push_back({job.shownPath, printableName(shown)});
+    logWarning("model refused: " + printableName(reason));
+}
+
+void ModelCatalog::admit(const Pending& job, Loaded loaded, std::uint64_t& gpuBytes) {
+    if (!loaded.error.empty()) return refuse(job, loaded.error);
+    auto entry = std::make_unique<CatalogEntry>(CatalogEntry{job.name, job.shownPath, std::move(*loaded.model)});
+    const Model& m = entry->model;
+    if (gpuBytes + m.gpuBytes() > job.options.limits.maxGpuBytes)
+        return refuse(job, job.path + ": needs " + std::to_string(m.gpuBytes()) + " bytes of GPU memory; with the models before it " +
+                               "that is over the limit of " + std::to_string(job.options.limits.maxGpuBytes) + " (--max-gpu-bytes)");
+    gpuBytes += m.gpuBytes();
+    const std::string& name = job.name;
+    for (const auto& w : m.warnings) logWarning("model " + name + ": " + w);
+    for (const auto& line : m.info) logInfo("model " + name + ": " + line);
+    // A model read from its baked file took no time to build: say how it came instead.
+    const std::string built =
+        loaded.fromCache ? ""
+                         : " built in " + std::to_string(static_cast<long long>(m.lodBuild.milliseconds)) + " ms (" +
+                               std::to_string(m.lodBuild.normalMaps) + " normal maps baked in " +
+                               std::to_string(static_cast<long long>(m.lodBuild.normalMapMilliseconds)) + " ms), BVH in " +
+                               std::to_string(static_cast<long long>(m.surface.buildMilliseconds())) + " ms, edges in " +
+                               std::to_string(static_cast<long long>(m.edgeBuild.milliseconds)) + " ms,";
+    logInfo("model " + name + ": " + std::to_string(m.triangleCount()) + " triangles, " + std::to_string(m.primitives.size()) +
+            " primitives, " + std::to_string(m.materials.size()) + " materials, " + std::to_string(m.textures.size()) +
+            " textures, " + std::to_string(m.gpuBytes()) + " GPU bytes, " + std::to_string(m.lodBuild.levels) + " LOD levels in " +
+            std::to_string(m.lodBuild.primitivesWithLevels) + " primitives (" + std::to_string(m.lodBuild.normalMaps) + " normal maps, " +
+            std::to_string(m.lodBuild.normalMapTexels) + " texels), collision BVH of " + std::to_string(m.surface.nodeCount()) +
+            " nodes, " + std::to_string(m.edgeBuild.edges) + " feature edges (gpaa);" + built + " from " + job.path +
+            (loaded.how.empty() ? "" : "; " + loaded.how));
+    entries_.push_back(std::move(entry));
 }
 
 ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const std::vector<std::string>& paths,
                                 const ModelLoadOptions& options, const BakeCache* cache) {
     ModelCatalog catalog;
     std::uint64_t gpuBytes = house.gpuBytes();
+    std::vector<Pending> pending;
     catalog.entries_.push_back(std::make_unique<CatalogEntry>(CatalogEntry{"house", housePath, std::move(house)}));
     for (const std::string& root : paths) {
         std::error_code ec;
@@ -132,14 +145,36 @@ ModelCatalog ModelCatalog::load(Model house, const std::string& housePath, const
                 const fs::path relative = fs::relative(file, root);
                 // Named by its path below the folder, made printable (a Latin-1 "caf\xE9.obj" is "caf\\xE9").
                 const std::string name = printableName(fs::path(relative).replace_extension().generic_string());
-                catalog.add(name, file.string(), printableName(relative.generic_string()), within, cache, gpuBytes);
+                catalog.queue(pending, name, file.string(), printableName(relative.generic_string()), within);
             }
         } else {
-            catalog.add(printableName(fs::path(root).stem().string()), root, printableName(fs::path(root).filename().string()), options,
-                        cache, gpuBytes);
+            catalog.queue(pending, printableName(fs::path(root).stem().string()), root, printableName(fs::path(root).filename().string()),
+                          options);
         }
     }
+    // Loaded (or read from the cache) two at a time, then admitted in their order, so
+    // that the budget and the names go as they would one by one.
+    std::vector<std::optional<Loaded>> loaded(pending.size());
+    std::atomic<std::size_t> next{0};
+    const auto work = [&] {
+        for (std::size_t i; (i = next.fetch_add(1)) < pending.size();) loaded[i] = loadOne(pending[i], cache);
+    };
+    {
+        std::vector<std::jthread> threads;
+        const unsigned helpers = std::min<unsigned>(pending.size() > 1 ? 1 : 0, std::max(1u, std::thread::hardware_concurrency()) - 1);
+        for (unsigned t = 0; t < helpers; ++t) threads.emplace_back(work);
+        work();
+    }
+    for (std::size_t i = 0; i < pending.size(); ++i) catalog.admit(pending[i], std::move(*loaded[i]), gpuBytes);
     return catalog;
+}
+
+void ModelCatalog::queue(std::vector<Pending>& pending, const std::string& name, const std::string& path,
+                         const std::string& shownPath, const ModelLoadOptions& options) {
+    Pending job{name, path, shownPath, options};
+    const bool taken = name == "house" || std::any_of(pending.begin(), pending.end(), [&](const Pending& p) { return p.name == name; });
+    if (taken) return refuse(job, path + ": the name \"" + name + "\" is taken; rename the file");
+    pending.push_back(std::move(job));
 }
 
 nlohmann::json modelEntryJson(const std::string& name, const Model& m) {

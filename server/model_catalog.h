@@ -65,8 +65,21 @@ public:
     nlohmann::json listing() const;
 
 private:
-    void add(const std::string& name, const std::string& path, const std::string& shownPath, const ModelLoadOptions& options,
-             const BakeCache* cache, std::uint64_t& gpuBytes);
+    struct Pending {  // a file to load, under the name it will have
+        std::string name, path, shownPath;
+        ModelLoadOptions options;
+    };
+    struct Loaded {
+        std::optional<Model> model;
+        std::string error;  // the loader's refusal, when no model
+        std::string how;    // what the bake cache did, for the log
+        bool fromCache = false;
+    };
+    void queue(std::vector<Pending>& pending, const std::string& name, const std::string& path, const std::string& shownPath,
+               const ModelLoadOptions& options);
+    static Loaded loadOne(const Pending& job, const BakeCache* cache);
+    void admit(const Pending& job, Loaded loaded, std::uint64_t& gpuBytes);
+    void refuse(const Pending& job, const std::string& reason);
 
     std::vector<std::unique_ptr<CatalogEntry>> entries_;  // stable addresses: renderers hold Model pointers
     std::vector<RefusedModel> refused_;

@@ -31,8 +31,12 @@ std::shared_ptr<const Model> ModelRegistry::read(const std::string& id) const {
 std::optional<ModelRegistry::Found> ModelRegistry::find(const std::string& nameOrId, Clock::time_point deadline) {
     if (const auto index = catalog_.find(nameOrId)) {
         Found found;
-        found.index = *index;
+        found.index = 0;
         found.model = &catalog_.entries()[static_cast<std::size_t>(*index)]->model;
+        // Every model but the house reaches a worker's GPU on its first frame there
+        // (FrameSpec::stored), so that a start uploads nothing a request may never
+        // draw. The catalog outlives every request and worker: a pointer that owns nothing.
+        if (*index != 0) found.stored = std::shared_ptr<const Model>(std::shared_ptr<const Model>(), found.model);
         return found;
     }
     if (!store_ || !isSha256Hex(nameOrId)) return std::nullopt;

@@ -30,8 +30,8 @@ public:
     void setRebake(Rebake rebake) { rebake_ = std::move(rebake); }
 
     struct Found {
-        int index = -1;                       // the catalog's entry, or -1 for an upload
-        std::shared_ptr<const Model> stored;  // the upload
+        int index = -1;                       // the renderer's model (FrameSpec::model): 0, the house, or -1 for an upload
+        std::shared_ptr<const Model> stored;  // the model made resident on first use (FrameSpec::stored): every one but the house
         const Model* model = nullptr;         // either way
         std::string id;                       // the upload's id
         double loadMs = 0.0;                  // what this request waited for its baked file (0: in memory)

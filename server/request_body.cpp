@@ -21,9 +21,12 @@ BodyFile::BodyFile(std::string path) : path_(std::move(path)) {
     if (fd_ < 0) throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
 }
 
-BodyFile::~BodyFile() {
+BodyFile::~BodyFile() { discard(); }
+
+void BodyFile::discard() {
     finish();
     if (!released_) ::unlink(path_.c_str());
+    released_ = true;
 }
 
 void BodyFile::finish() {

@@ -30,6 +30,8 @@ public:
     void finish();
     // The file is someone else's now (moved away): nothing is removed.
     void release() { released_ = true; }
+    // Removes it now (once its route is done with it), before the answer goes out.
+    void discard();
 
 private:
     std::string path_;

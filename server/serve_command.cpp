@@ -91,7 +91,8 @@ int runServeCommand(const ServeCommand& command) {
                 std::to_string(catalog.refused().size()) + " refused (GET /models lists them)");
     if (stopRequestedDuringStartUp()) return 0;
     const auto startupBegin = std::chrono::steady_clock::now();
-    RenderPool pool(openDisplay(command.common.eglPlatform), catalog.models(), command.workers, command.queue,
+    // The house only: every other model is uploaded to a worker on its first frame there.
+    RenderPool pool(openDisplay(command.common.eglPlatform), {&catalog.entries().front()->model}, command.workers, command.queue,
                     command.faultEvery, command.faultRebuild, command.common.modelLimits.maxGpuBytes);
     if (command.faultEvery > 0) logWarning("--fault-every " + std::to_string(command.faultEvery) + ": renders will fail on purpose (testing)");
     const auto startupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - startupBegin).count();

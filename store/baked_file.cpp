@@ -126,13 +126,14 @@ BakedModel parseBakedFile(std::span<const std::uint8_t> bytes, std::string_view 
 }
 
 BakedModel readBakedFile(const std::string& path, std::string_view buildIdentity, std::uint64_t maxBytes) {
-    std::vector<std::uint8_t> bytes;
     try {
-        bytes = readWholeFile(path, maxBytes);
+        // Mapped, its pages taken from the page cache in one batch: a copy
+        // into fresh memory first would fault each page in on its own.
+        const MappedFile mapped(path, maxBytes);
+        return parseBakedFile(mapped.bytes(), buildIdentity, path);
     } catch (const StoreError& e) {
         throw BakedFileError(e.what(), false);
     }
-    return parseBakedFile(bytes, buildIdentity, path);
 }
 
 }  // namespace glserve

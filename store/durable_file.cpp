@@ -1,6 +1,7 @@
 #include "durable_file.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -96,6 +97,26 @@ std::vector<std::uint8_t> readWholeFile(const std::string& path, std::uint64_t m
     }
     bytes.resize(got);
     return bytes;
+}
+
+MappedFile::MappedFile(const std::string& path, std::uint64_t maxBytes) {
+    Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+    if (file.fd < 0) fail("cannot open", path, errno);
+    struct stat info {};
+    if (::fstat(file.fd, &info) != 0) fail("cannot stat", path, errno);
+    if (!S_ISREG(info.st_mode)) throw StoreError(path + " is not a regular file", EINVAL);
+    if (static_cast<std::uint64_t>(info.st_size) > maxBytes)
+        throw StoreError(path + " holds " + std::to_string(info.st_size) + " bytes, over the limit of " + std::to_string(maxBytes),
+                         EFBIG);
+    size_ = static_cast<std::size_t>(info.st_size);
+    if (size_ == 0) return;
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0);
+    if (p == MAP_FAILED) fail("cannot map", path, errno);
+    data_ = static_cast<const std::uint8_t*>(p);
+}
+
+MappedFile::~MappedFile() {
+    if (data_) ::munmap(const_cast<std::uint8_t*>(data_), size_);
 }
 
 void makeFolders(const std::string& path) {

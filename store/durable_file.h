@@ -30,6 +30,21 @@ bool renameDurably(const std::string& from, const std::string& to);
 // A regular file's bytes, at most maxBytes (StoreError past it).
 std::vector<std::uint8_t> readWholeFile(const std::string& path, std::uint64_t maxBytes);
 
+// A regular file mapped read-only (private) with its pages populated up
+// front, at most maxBytes; StoreError otherwise. Unmapped when it goes.
+class MappedFile {
+public:
+    MappedFile(const std::string& path, std::uint64_t maxBytes);
+    ~MappedFile();
+    MappedFile(const MappedFile&) = delete;
+    MappedFile& operator=(const MappedFile&) = delete;
+    std::span<const std::uint8_t> bytes() const { return {data_, size_}; }
+
+private:
+    const std::uint8_t* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
 // Creates the folder and those above it; throws StoreError if it cannot.
 void makeFolders(const std::string& path);
 

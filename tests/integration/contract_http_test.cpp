@@ -66,8 +66,10 @@ TEST_F(ContractTest, TheDocumentIsOpenApi31AndListsEveryRoute) {
     EXPECT_EQ(document_.at("openapi"), "3.1.0");
     std::set<std::string> paths;
     for (const auto& [path, _] : document_.at("paths").items()) paths.insert(path);
-    EXPECT_EQ(paths, (std::set<std::string>{"/", "/app.js", "/style.css", "/render", "/models", "/healthz", "/metrics", "/openapi.json"}));
-    for (const std::string& path : paths) {
+    EXPECT_EQ(paths, (std::set<std::string>{"/", "/app.js", "/style.css", "/render", "/models", "/models/{id}", "/healthz", "/metrics",
+                                            "/openapi.json"}));
+    for (std::string path : paths) {
+        if (const auto at = path.find("{id}"); at != std::string::npos) path.replace(at, 4, "house");
         const auto res = server_->client().Get(path);
         ASSERT_TRUE(res) << path;
         EXPECT_EQ(res->status, 200) << path << " is in the document but does not answer";

@@ -49,7 +49,10 @@ class ContractProxyTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         ASSERT_TRUE(std::filesystem::exists(kPrism)) << kPrism << " is missing: scripts/setup.sh --with-browser installs it";
-        server_ = new ServerProcess();
+        // A store of its own: the uploads below must not show in another suite's catalog.
+        storePath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/contract-store-" + std::to_string(::getpid());
+        std::filesystem::remove_all(storePath_);
+        server_ = new ServerProcess({"--store", storePath_});
         port_ = freePort();
         logPath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/prism-" + std::to_string(::getpid()) + ".log";
         pid_ = testing::spawnProcess({kPrism, "proxy", kDocument, "http://127.0.0.1:" + std::to_string(server_->port()),
@@ -75,6 +78,7 @@ protected:
         }
         delete server_;
         server_ = nullptr;
+        std::filesystem::remove_all(storePath_);
     }
     static std::string prismLog() {
         std::ifstream in(logPath_);
@@ -96,12 +100,37 @@ protected:
     }
     static inline ServerProcess* server_ = nullptr;
     static inline int pid_ = -1, port_ = 0;
-    static inline std::string logPath_;
+    static inline std::string logPath_, storePath_;
 };
 
 TEST_F(ContractProxyTest, EveryRouteAnswersAsDocumented) {
     for (const char* path : {"/", "/app.js", "/style.css", "/healthz", "/models", "/metrics", "/openapi.json"})
         expectConforming(proxy().Get(path), 200, path);
+}
+
+TEST_F(ContractProxyTest, UploadsAndTheirRoutesAnswerAsDocumented) {
+    const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    const auto created = proxy().Post("/models?name=tetrahedron", obj, "model/obj");
+    expectConforming(created, 201, "POST /models");
+    ASSERT_TRUE(created && created->status == 201);
+    const std::string id = json::parse(created->body).at("id");
+    expectConforming(proxy().Post("/models?name=tetrahedron", obj, "model/obj"), 200, "the same upload again");
+    const std::string boundary = "contractBoundary";
+    const std::string form = "--" + boundary + "\r\nContent-Disposition: form-data; name=\"file\"; filename=\"t.obj\"\r\nContent-Type: application/octet-stream\r\n\r\n" + obj +
+                             "\r\n--" + boundary + "--\r\n";
+    expectConforming(proxy().Post("/models", form, "multipart/form-data; boundary=" + boundary), 201, "a multipart upload");
+    expectConforming(proxy().Get("/models"), 200, "GET /models with uploads");
+    expectConforming(proxy().Get("/models/" + id), 200, "GET /models/{id}");
+    expectConforming(proxy().Get("/render?width=32&height=32&model=" + id), 200, "a frame of the upload");
+    // A type the document does not list: the proxy refuses it (422), the server too (415).
+    const auto html = proxy().Post("/models", "<html>", "text/html");
+    ASSERT_TRUE(html);
+    EXPECT_EQ(html->status, 422);
+    EXPECT_EQ(server_->client().Post("/models", "<html>", "text/html")->status, 415);
+    expectConforming(proxy().Post("/models?filename=x.obj", "v 0 0 0\n", "application/octet-stream"), 422, "a model with no faces");
+    expectConforming(proxy().Delete("/models/house"), 405, "DELETE of the house");
+    expectConforming(proxy().Delete("/models/" + id), 204, "DELETE /models/{id}");
+    expectConforming(proxy().Get("/models/" + id), 404, "GET of a deleted model");
 }
 
 TEST_F(ContractProxyTest, FramesByQueryAndBodyAndTheirRevalidationAnswerAsDocumented) {

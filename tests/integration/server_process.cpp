@@ -89,7 +89,9 @@ ServerProcess::ServerProcess(std::vector<std::string> flags, std::vector<std::st
         int status = 0;
         if (::waitpid(pid_, &status, WNOHANG) == pid_) {
             pid_ = -1;
-            throw std::runtime_error("glserve exited during start-up:\n" + log());
+            const std::string how = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                                        : "exit status " + std::to_string(WEXITSTATUS(status));
+            throw std::runtime_error("glserve exited during start-up (" + how + "):\n" + log());
         }
         if (port_ == 0) port_ = portFromLog(log());
         if (port_ != 0) {
