@@ -134,7 +134,7 @@ def part_cold(binary, runs):
     assert status == 201, body
     model = json.loads(body)["id"]
     server.stop()
-    total, load, warm = [], [], []
+    total, load, upload, warm = [], [], [], []
     for _ in range(runs):
         server = Server(binary, store)
         t0 = time.monotonic()
@@ -142,14 +142,17 @@ def part_cold(binary, runs):
         total.append((time.monotonic() - t0) * 1000)
         assert status == 200
         load.append(timing(headers, "load"))
+        upload.append(timing(headers, "upload"))
+        for i in range(6):  # both workers have it after a few
+            server.request("GET", frame_path(model))
         t0 = time.monotonic()
-        server.request("GET", frame_path(model) + "&zoom=0.01")
+        server.request("GET", frame_path(model))
         warm.append((time.monotonic() - t0) * 1000)
         server.stop()
     shutil.rmtree(store)
     print(f"cold: a stored bunny not in memory, its first frame after a start, {runs} runs: median {median(total):.0f} ms "
-          f"(Server-Timing load {median(load):.0f} ms: the baked file read and the GPU upload), max {max(total):.0f} ms; "
-          f"the next frame {median(warm):.0f} ms (goals: at most 150 ms, the load at most 100)")
+          f"(Server-Timing: load {median(load):.0f} ms, its baked file read; upload {median(upload):.0f} ms, to the worker's GPU), "
+          f"max {max(total):.0f} ms; a warm frame of it {median(warm):.0f} ms (goals: at most 150 ms, the load at most 100)")
 
 
 def part_start(binary, runs):
@@ -201,6 +204,7 @@ def part_kills(binary, kills):
     bunny = open(BUNNY, "rb").read()
     rng = random.Random(2026)
     listed_total, rendered, leftovers, swept_lines = 0, 0, 0, 0
+    acknowledged = []  # ids answered 201 before the kill: each must be there after
     for k in range(kills):
         server = Server(binary, store)
         leftovers += len(os.listdir(os.path.join(store, "tmp")))
@@ -211,6 +215,7 @@ def part_kills(binary, kills):
         listed_total = len(models)
         body = bunny + f"# upload {k}\n".encode()
         sock = socket.create_connection(("127.0.0.1", server.port))
+        answer = []
 
         def send():
             try:
@@ -218,26 +223,33 @@ def part_kills(binary, kills):
                 for at in range(0, len(body), 256 << 10):
                     sock.sendall(body[at:at + (256 << 10)])
                     time.sleep(0.02)
-            except OSError:
+                reply = sock.recv(4096).decode(errors="replace")
+                if reply.startswith("HTTP/1.1 201"):
+                    answer.append(re.search(r'"id":"([0-9a-f]{64})"', reply).group(1))
+            except (OSError, AttributeError):
                 pass
 
         sender = threading.Thread(target=send)
         sender.start()
-        time.sleep(rng.uniform(0, 1.6))
+        time.sleep(rng.uniform(0, 2.5))  # streaming, baking (about 1.3 s), storing, or already stored
         server.stop(kill=True)
         sender.join()
         sock.close()
+        acknowledged.extend(answer)
     server = Server(binary, store)
     leftovers += len(os.listdir(os.path.join(store, "tmp")))
     models = [m for m in json.loads(server.request("GET", "/models")[2])["models"] if "id" in m]
     final_ok = sum(server.request("GET", frame_path(m["id"]))[0] == 200 for m in models)
     stored = len(os.listdir(os.path.join(store, "models")))
+    listed = {m["id"] for m in models}
+    lost = sum(a not in listed for a in acknowledged)
     server.stop()
     shutil.rmtree(store)
     print(f"kills: {kills} SIGKILLs while uploads streamed, baked or were stored: {len(models)} whole models stored "
-          f"({stored} folders), {final_ok} of {len(models)} render after the last start; {leftovers} temporaries "
-          f"left after the starts' sweeps; {swept_lines} starts swept leftovers; half-stored or missing: "
-          f"{len(models) - final_ok + (stored - len(models))} (goal: 0)")
+          f"({stored} folders; {len(acknowledged)} answered 201 before their kill, {lost} of them missing), {final_ok} of "
+          f"{len(models)} render after the last start; {leftovers} temporaries left after the starts' sweeps; "
+          f"{swept_lines} starts swept leftovers; half-stored or missing: "
+          f"{len(models) - final_ok + (stored - len(models)) + lost} (goal: 0)")
 
 
 def sphere(triangles, k):
@@ -291,7 +303,7 @@ def part_resident(binary, count):
         for model in ids:
             status, headers, data = server.request("GET", frame_path(model))
             assert status == 200
-            cold.append(timing(headers, "load"))
+            cold.append(timing(headers, "load") + timing(headers, "upload"))
             peak = max(peak, server.rss_kib())
             if rnd == 0:
                 first[model] = hashlib.sha256(data).hexdigest()
@@ -303,7 +315,7 @@ def part_resident(binary, count):
           f"{budget / 2**20:.2f} MiB (room for four): RSS {base / 1024:.0f} MiB at the start, at most {peak / 1024:.0f} MiB: "
           f"{(peak - base) / 1024:.0f} MiB over the start = {(peak - base) * 1024 / budget:.1f} x the budget "
           f"(the registry's copies and each of 2 workers' resident copies: 3 x at most); "
-          f"frames unlike their first: {mismatches} of {count}; load per frame median {median(cold):.0f} ms")
+          f"frames unlike their first: {mismatches} of {count}; load and upload per frame median {median(cold):.0f} ms")
 
 
 def main():

@@ -141,11 +141,18 @@ void Renderer::validate(const FrameSpec& frame) const {
 
 const GpuModel& Renderer::modelFor(const FrameSpec& frame, double* uploadMs) {
     if (!frame.stored) return models_[static_cast<std::size_t>(frame.model)];
-    for (auto it = resident_.begin(); it != resident_.end(); ++it)
-        if (it->model == frame.stored) {
+    for (auto it = resident_.begin(); it != resident_.end();) {
+        if (it->model.expired()) {
+            residentBytes_ -= it->bytes;
+            it = resident_.erase(it);
+            continue;
+        }
+        if (it->key == frame.stored.get()) {
             resident_.splice(resident_.begin(), resident_, it);
             return resident_.front().gpu;
         }
+        ++it;
+    }
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t bytes = frame.stored->gpuBytes();
     // Room first: GL frees the names at once, so the budget holds at every moment.
@@ -153,7 +160,8 @@ const GpuModel& Renderer::modelFor(const FrameSpec& frame, double* uploadMs) {
         residentBytes_ -= resident_.back().bytes;
         resident_.pop_back();
     }
-    resident_.push_front(Resident{frame.stored, GpuModel(*frame.stored, context_.hasExtension("GL_OES_texture_float_linear")), bytes});
+    resident_.push_front(Resident{frame.stored, frame.stored.get(),
+                                  GpuModel(*frame.stored, context_.hasExtension("GL_OES_texture_float_linear")), bytes});
     residentBytes_ += bytes;
     if (uploadMs) *uploadMs = millisecondsSince(start);
     return resident_.front().gpu;

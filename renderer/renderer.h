@@ -108,7 +108,11 @@ private:
     BuiltinTextures builtins_;
     std::vector<GpuModel> models_;
     struct Resident {
-        std::shared_ptr<const Model> model;  // held: the key's address stays its own while resident
+        // Not held: once whoever owns the model lets it go, its copy here goes
+        // too (at the next lookup), so that CPU copies are bounded by their
+        // owner's budget alone. While it has not expired, `key` is its address.
+        std::weak_ptr<const Model> model;
+        const Model* key = nullptr;
         GpuModel gpu;
         std::uint64_t bytes = 0;
     };

@@ -118,13 +118,17 @@ std::string antialiasingHeader(const AntialiasingChoice& drawn) {
     return "msaa" + std::to_string(drawn.msaaSamples) + (drawn.method == Antialiasing::MsaaShader ? "-shader" : "");
 }
 
-// `load`, only where the frame waited for it: reading a stored model's baked file (`loadMs`) and its
-// upload to the worker's GPU (in the draw, not counted in render).
+// Only where the frame waited for them: `load`, reading a stored model's baked file
+// (`loadMs`), and `upload`, its upload to the worker's GPU (in the draw, not counted in render).
 std::string serverTiming(double queueMs, double loadMs, const RenderedFrame& frame, double encodeMs) {
-    char text[240];
-    const double load = loadMs + frame.uploadMs;
-    char loadText[40] = "";
-    if (load > 0.0) std::snprintf(loadText, sizeof loadText, "load;dur=%.3f, ", load);
+    char text[280];
+    char loadText[80] = "";
+    if (loadMs > 0.0 && frame.uploadMs > 0.0)
+        std::snprintf(loadText, sizeof loadText, "load;dur=%.3f, upload;dur=%.3f, ", loadMs, frame.uploadMs);
+    else if (loadMs > 0.0)
+        std::snprintf(loadText, sizeof loadText, "load;dur=%.3f, ", loadMs);
+    else if (frame.uploadMs > 0.0)
+        std::snprintf(loadText, sizeof loadText, "upload;dur=%.3f, ", frame.uploadMs);
     std::snprintf(text, sizeof text, "%squeue;dur=%.3f, render;dur=%.3f, resolve;dur=%.3f, readback;dur=%.3f, encode;dur=%.3f",
                   loadText, queueMs, frame.drawMs - frame.uploadMs, frame.resolveMs, frame.readbackMs, encodeMs);
     return text;

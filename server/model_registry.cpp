@@ -9,7 +9,12 @@
 namespace glserve {
 
 ModelRegistry::ModelRegistry(const ModelCatalog& catalog, const ModelStore* store, std::string identity, std::uint64_t budgetBytes)
-    : catalog_(catalog), store_(store), identity_(std::move(identity)), budget_(budgetBytes) {}
+    : catalog_(catalog), store_(store), identity_(std::move(identity)), budget_(budgetBytes) {
+    // The catalog owns its models and outlives every request and worker; these
+    // own nothing, but workers may hold weak references to them as to uploads.
+    for (const auto& entry : catalog_.entries())
+        catalogModels_.push_back(std::shared_ptr<const Model>(&entry->model, [](const Model*) {}));
+}
 
 std::shared_ptr<const Model> ModelRegistry::read(const std::string& id) const {
     const std::string path = store_->bakedPathOf(id);
@@ -34,9 +39,8 @@ std::optional<ModelRegistry::Found> ModelRegistry::find(const std::string& nameO
         found.index = 0;
         found.model = &catalog_.entries()[static_cast<std::size_t>(*index)]->model;
         // Every model but the house reaches a worker's GPU on its first frame there
-        // (FrameSpec::stored), so that a start uploads nothing a request may never
-        // draw. The catalog outlives every request and worker: a pointer that owns nothing.
-        if (*index != 0) found.stored = std::shared_ptr<const Model>(std::shared_ptr<const Model>(), found.model);
+        // (FrameSpec::stored), so that a start uploads nothing a request may never draw.
+        if (*index != 0) found.stored = catalogModels_[static_cast<std::size_t>(*index)];
         return found;
     }
     if (!store_ || !isSha256Hex(nameOrId)) return std::nullopt;

@@ -69,6 +69,7 @@ private:
     void insertLoaded(const std::string& id, std::shared_ptr<const Model> model);
 
     const ModelCatalog& catalog_;
+    std::vector<std::shared_ptr<const Model>> catalogModels_;  // by catalog index
     const ModelStore* store_;
     std::string identity_;
     std::uint64_t budget_;

@@ -456,11 +456,116 @@
   $("copy-curl").addEventListener("click", copyCurl);
   $("reset").addEventListener("click", resetView);
   // Another model: its own textures, and the server's framing of it (the old view's distance was the old model's).
+  // The address names it (#model=...), so that the link opens it for anyone with access.
   $("model").addEventListener("change", () => {
     const isHouse = $("model").value === "house";
     $("texture").value = isHouse ? "brick" : "model";
     $("material-override-label").hidden = isHouse;
+    const params = new URLSearchParams(location.hash.slice(1));
+    if (isHouse) params.delete("model");
+    else params.set("model", $("model").value);
+    history.replaceState(null, "", params.toString() ? `#${params}` : location.pathname);
     resetView();
+  });
+
+  // The picker's entry for a model of GET /models: an upload by its id, the rest by name.
+  function modelOption(m) {
+    const value = m.id || m.name;
+    let option = [...$("model").options].find((o) => o.value === value);
+    if (!option) {
+      option = document.createElement("option");
+      option.value = value;
+      $("model").append(option);
+    }
+    option.textContent = `${m.name} (${m.triangles} triangles${m.id ? ", uploaded" : ""})`;
+    return option;
+  }
+  function chooseModel(value) {
+    $("model").value = value;
+    $("model").dispatchEvent(new Event("change"));
+  }
+
+  // Uploads: "Open a model…" or files dropped on the frame, sent as one multipart
+  // POST /models (a .gltf with its .bin and images, an .obj with its .mtl); a bar
+  // while the bytes go and while the server bakes, then the model shows.
+  const MODEL_FILE = /\.(gltf|glb|obj|stl|ply|3ds)$/i;
+  state.uploads = [];  // each upload's progress events and outcome, for the browser test
+  function uploadModel(fileList) {
+    const files = [...fileList];
+    if (!files.length) return;
+    const models = files.filter((f) => MODEL_FILE.test(f.name));
+    const names = files.map((f) => f.name).join(", ");
+    if (models.length !== 1) {
+      showMessage(models.length ? `several model files (${models.map((f) => f.name).join(", ")}): open one model at a time`
+        : `no model file among ${names}: choose a .gltf, .glb, .obj, .stl, .ply or .3ds, with the files it names`);
+      return;
+    }
+    const name = models[0].name;
+    const form = new FormData();
+    for (const f of files) form.append("file", f, f.name);
+    const record = { name, progress: [], status: 0, phase: "uploading" };
+    state.uploads.push(record);
+    const bar = $("upload-progress");
+    const status = $("upload-status");
+    bar.hidden = false;
+    bar.max = 1;
+    bar.value = 0;
+    status.textContent = `uploading ${name}…`;
+    const xhr = new XMLHttpRequest();
+    xhr.open("POST", "/models");
+    for (const [k, v] of Object.entries(authHeaders)) xhr.setRequestHeader(k, v);
+    xhr.upload.onprogress = (e) => {
+      if (!e.lengthComputable) return;
+      bar.max = e.total;
+      bar.value = e.loaded;
+      record.progress.push([e.loaded, e.total]);
+    };
+    xhr.upload.onload = () => {
+      record.phase = "baking";
+      bar.removeAttribute("value");  // indeterminate: the server parses, checks and bakes it
+      status.textContent = `baking ${name}… (its levels of detail and normal maps)`;
+    };
+    xhr.onload = () => {
+      bar.hidden = true;
+      record.status = xhr.status;
+      let body = {};
+      try { body = JSON.parse(xhr.responseText || "{}"); } catch { /* not JSON: said below */ }
+      if (xhr.status === 200 || xhr.status === 201) {
+        record.phase = "done";
+        record.id = body.id;
+        status.textContent = `${name}: ${body.triangles} triangles, ${xhr.status === 201 ? "stored" : "stored before"}`;
+        chooseModel(modelOption(body).value);
+      } else {
+        record.phase = "refused";
+        record.error = body.error || xhr.statusText;
+        status.textContent = "";
+        showMessage(`${name} was refused (${xhr.status}): ${record.error}`);
+      }
+    };
+    xhr.onerror = () => {
+      bar.hidden = true;
+      record.phase = "failed";
+      status.textContent = "";
+      showMessage(`${name} could not be sent (the connection failed)`);
+    };
+    xhr.send(form);
+  }
+  $("open-model").addEventListener("click", () => $("model-files").click());
+  $("model-files").addEventListener("change", (e) => {
+    uploadModel(e.target.files);
+    e.target.value = "";  // the same files again are a new choice
+  });
+  const viewport = $("viewport");
+  viewport.addEventListener("dragover", (e) => {
+    if (![...e.dataTransfer.types].includes("Files")) return;
+    e.preventDefault();
+    viewport.classList.add("dropping");
+  });
+  viewport.addEventListener("dragleave", () => viewport.classList.remove("dropping"));
+  viewport.addEventListener("drop", (e) => {
+    e.preventDefault();
+    viewport.classList.remove("dropping");
+    uploadModel(e.dataTransfer.files);
   });
 
   // The catalog (GET /models): the house is always there; the rest fill the picker.
@@ -468,12 +573,12 @@
   fetch("/models", { headers: authHeaders }).then(async (r) => {
     const catalog = await r.json().catch(() => ({ error: r.statusText }));
     if (!r.ok) throw new Error(`${r.status}: ${catalog.error || r.statusText}`);
-    for (const m of catalog.models || []) {
-      if (m.name === "house") continue;
-      const option = document.createElement("option");
-      option.value = m.name;
-      option.textContent = `${m.name} (${m.triangles} triangles)`;
-      $("model").append(option);
+    for (const m of catalog.models || []) if (m.name !== "house" || m.id) modelOption(m);
+    // A link with #model=...: that model, once the list says it is here.
+    const wanted = hashParams.get("model");
+    if (wanted && wanted !== "house") {
+      if ([...$("model").options].some((o) => o.value === wanted)) chooseModel(wanted);
+      else showMessage(`model ${wanted.slice(0, 16)}… is not on this server (deleted, or another server's); showing the house`);
     }
   }).catch((e) => showMessage(`the model list could not be loaded (error ${e.message}); the house is still here`));
 

@@ -5,7 +5,7 @@
 // keep every delta with two requests in flight, and hand scripts the frame shown.
 // Usage: node viewer.test.mjs GLSERVE_BINARY OUTPUT_DIR
 import { execFileSync, spawn } from "node:child_process";
-import { mkdirSync, mkdtempSync, readFileSync } from "node:fs";
+import { mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import net from "node:net";
 import path from "node:path";
 import { chromium } from "playwright-core";
@@ -43,8 +43,11 @@ function freePort() {
   });
 }
 
+// A store of the test's own: the uploads below must not outlive it.
+const store = mkdtempSync(path.join(outputDir, "browser-store-"));
+
 async function startServer(port) {
-  const server = spawn(binary, ["serve", "--port", String(port)], { stdio: ["ignore", "inherit", "pipe"] });
+  const server = spawn(binary, ["serve", "--port", String(port), "--store", store], { stdio: ["ignore", "inherit", "pipe"] });
   let log = "";
   server.stderr.on("data", (d) => { log += d; });
   const deadline = Date.now() + 30000;
@@ -284,6 +287,95 @@ try {
     assert(download.suggestedFilename() === file, `download named ${download.suggestedFilename()}, curl writes ${file}`);
   });
 
+  // Uploads from the page: three real files of a glTF (its .bin and image beside it) chosen with
+  // "Open a model…", then a dropped OBJ, then a file the server refuses.
+  const boxFolder = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/";
+  let uploadedId = "";
+  await check("Open a model… uploads a glTF with its parts, shows it, and puts it in the address", async () => {
+    const s0 = await state(page);
+    const [chooser] = await Promise.all([page.waitForEvent("filechooser"), page.click("#open-model")]);
+    await chooser.setFiles([`${boxFolder}BoxTextured.gltf`, `${boxFolder}BoxTextured0.bin`, `${boxFolder}CesiumLogoFlat.png`]);
+    await page.waitForFunction(() => window.glserveState.uploads.length === 1 && window.glserveState.uploads[0].phase !== "uploading"
+      && window.glserveState.uploads[0].phase !== "baking", null, { timeout: 30000 });
+    const record = await page.evaluate(() => window.glserveState.uploads[0]);
+    assert(record.phase === "done" && record.status === 201, `the upload ended ${record.phase} ${record.status}: ${record.error}`);
+    assert(record.progress.length > 0, "no progress event reached the bar");
+    assert(/^[0-9a-f]{64}$/.test(record.id), `no id: ${record.id}`);
+    uploadedId = record.id;
+    await settled(page, s0.frames + 1);
+    assert(lastRender().body.model === uploadedId, `the page asks for ${lastRender().body.model}`);
+    assert(lastRender().body.texture === "model", "the upload is not drawn with its own texture");
+    const hash = await page.evaluate(() => location.hash);
+    assert(hash.includes(`model=${uploadedId}`), `the address is ${hash}`);
+    assert(await page.locator("#upload-progress").isHidden(), "the bar stayed after the upload");
+    assert((await page.textContent("#upload-status")).includes("12 triangles"), await page.textContent("#upload-status"));
+  });
+
+  await check("the link with #model= opens that model for another visitor", async () => {
+    const other = await browser.newContext({ viewport: { width: 800, height: 600 } });
+    const p = await other.newPage();
+    const otherRenders = watchRenders(p);
+    await p.goto(`${url}#model=${uploadedId}`);
+    await p.waitForFunction((id) => document.getElementById("model").value === id, uploadedId, { timeout: 20000 });
+    await settled(p, 1);
+    const last = otherRenders.requests[otherRenders.requests.length - 1].body;
+    assert(last.model === uploadedId, `the linked page draws ${last.model}`);
+    await other.close();
+  });
+
+  await check("a file dropped on the frame uploads and shows; a refused one shows the server's reason", async () => {
+    const s0 = await state(page);
+    const drop = async (name, text) => {
+      const data = await page.evaluateHandle(([n, t]) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([t], n, { type: "application/octet-stream" }));
+        return dt;
+      }, [name, text]);
+      await page.dispatchEvent("#frame", "dragover", { dataTransfer: data });
+      await page.dispatchEvent("#frame", "drop", { dataTransfer: data });
+    };
+    await drop("tetra.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    await page.waitForFunction(() => ["done", "refused", "failed"].includes(window.glserveState.uploads[1]?.phase), null, { timeout: 30000 });
+    const dropped = await page.evaluate(() => window.glserveState.uploads[1]);
+    assert(dropped.phase === "done", `the dropped file ended ${dropped.phase}: ${dropped.error}`);
+    await settled(page, s0.frames + 1);
+    assert(lastRender().body.model === dropped.id, `the page asks for ${lastRender().body.model}, not the dropped model`);
+    await drop("cloud.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+    await page.waitForFunction(() => ["done", "refused", "failed"].includes(window.glserveState.uploads[2]?.phase), null, { timeout: 30000 });
+    const refused = await page.evaluate(() => window.glserveState.uploads[2]);
+    assert(refused.phase === "refused" && refused.status === 422, `the point cloud ended ${refused.phase} ${refused.status}`);
+    const shown = await page.textContent("#message");
+    assert(shown.includes("cloud.ply was refused (422)") && shown.includes("point cloud"), `the page says: ${shown}`);
+  });
+
+  // Nothing of the panel is cut off, at the window the issue named and on a phone.
+  for (const [width, height, file] of [[1100, 700, "viewer-1100.png"], [390, 844, "viewer-390.png"]]) {
+    await check(`at ${width}x${height} no control is cut off; a screenshot is saved`, async () => {
+      await page.setViewportSize({ width, height });
+      await page.evaluate(() => { document.getElementById("model").value = "house"; document.getElementById("model").dispatchEvent(new Event("change")); });
+      await settled(page, 1);
+      const clipped = await page.evaluate(() => {
+        const panel = document.getElementById("controls").getBoundingClientRect();
+        const out = [];
+        for (const el of document.querySelectorAll("#controls select, #controls input, #controls button, #controls textarea")) {
+          if (el.hidden || el.type === "file" || el.closest("[hidden]")) continue;
+          const r = el.getBoundingClientRect();
+          if (r.right > panel.right + 0.5 || r.left < panel.left - 0.5 || r.right > window.innerWidth + 0.5)
+            out.push(`${el.id || el.tagName} ${Math.round(r.left)}..${Math.round(r.right)} outside ${Math.round(panel.left)}..${Math.round(panel.right)}`);
+        }
+        if (document.documentElement.scrollWidth > window.innerWidth) out.push(`the page scrolls sideways (${document.documentElement.scrollWidth} px)`);
+        return out;
+      });
+      assert(clipped.length === 0, clipped.join("; "));
+      const shot = path.join(outputDir, file);
+      await page.evaluate(() => { document.activeElement.blur(); window.scrollTo(0, 0); document.getElementById("controls").scrollTop = 0; });
+      await page.screenshot({ path: shot, fullPage: width < 500 });
+      console.log(`     saved ${shot}`);
+    });
+  }
+  await page.setViewportSize({ width: 1100, height: 700 });
+  await settled(page, 1);
+
   await check("a screenshot of the page is saved", async () => {
     const file = path.join(outputDir, "viewer.png");
     await page.evaluate(() => { document.activeElement.blur(); document.getElementById("controls").scrollTop = 0; });
@@ -353,6 +445,7 @@ try {
   await browser.close();
   server.kill("SIGTERM");
   await new Promise((r) => server.on("exit", r));
+  rmSync(store, { recursive: true, force: true });
 }
 console.log(`     the browser checks took ${((Date.now() - testStart) / 1000).toFixed(1)} s`);
 
