@@ -67,9 +67,18 @@ mkdir -p "$seeds/ply" && find "$models/PLY" -maxdepth 1 -type f -size -200k -exe
 start fuzz_ply tests/fuzz/corpus/ply "$seeds/ply"
 mkdir -p "$seeds/3ds" && find "$models/3DS" /usr/share/glmark2/models -maxdepth 1 -type f -iname '*.3ds' -size -200k -exec cp {} "$seeds/3ds/" \;
 start fuzz_3ds tests/fuzz/corpus/3ds "$seeds/3ds"
+# Baked files of small samples, written by this build's own bake (they hold no third-party bytes once mutated).
+mkdir -p "$seeds/baked" "$seeds/baked-parts"
+for f in "$models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb" "$models/OBJ/box.obj" "$models/PLY/cube_binary.ply" \
+         /usr/share/glmark2/models/cube.3ds "$models/STL/Spider_binary.stl"; do
+  [ -f "$f" ] || continue
+  rm -rf "$seeds/baked-parts"/* && cp "$f" "$seeds/baked-parts/"
+  build/asan/glserve bake --parts "$seeds/baked-parts" --main "$(basename "$f")" --out "$seeds/baked/$(basename "$f").bake" >/dev/null 2>&1 || true
+done
+start fuzz_baked tests/fuzz/corpus/baked "$seeds/baked"
 finish
 # Every committed regression input must still pass.
-for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj fuzz_stl fuzz_ply fuzz_3ds; do
+for target in fuzz_request fuzz_wire fuzz_mesh fuzz_png fuzz_fast_png fuzz_gltf fuzz_obj fuzz_stl fuzz_ply fuzz_3ds fuzz_baked; do
   dir="tests/fuzz/regressions/$target"
   [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ] && { "build/asan/tests/fuzz/$target" "$dir"/* >/dev/null 2>&1 || { echo "fuzz: regression in $dir" >&2; status=1; }; }
 done

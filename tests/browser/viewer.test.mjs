@@ -287,6 +287,71 @@ try {
     assert(download.suggestedFilename() === file, `download named ${download.suggestedFilename()}, curl writes ${file}`);
   });
 
+  await check("a screenshot of the page is saved", async () => {
+    const file = path.join(outputDir, "viewer.png");
+    await page.evaluate(() => { document.activeElement.blur(); document.getElementById("controls").scrollTop = 0; });
+    await page.screenshot({ path: file });
+    console.log(`     saved ${file}`);
+  });
+
+  await check("a smaller window asks for a smaller frame", async () => {
+    const s0 = await state(page);
+    const before = lastRender().body;
+    await page.setViewportSize({ width: 900, height: 560 });
+    await settled(page, s0.frames + 1);
+    const after = lastRender().body;
+    const box = await cssBox(page);
+    assert(after.width === box.width && after.height === box.height && after.width < before.width && after.height < before.height,
+      `${before.width}x${before.height} -> ${after.width}x${after.height}, box ${JSON.stringify(box)}`);
+  });
+
+  await check("reset returns to the initial view", async () => {
+    const s0 = await state(page);
+    await page.click("#reset");
+    await settled(page, s0.frames + 1);
+    const s1 = await state(page);
+    assertSameView(s1.view, initial, 0, "after reset");
+  });
+
+  await check("devicePixelRatio 2 doubles the frame's pixels; a 400 on width shrinks it", async () => {
+    const hi = await browser.newContext({ viewport: { width: 700, height: 500 }, deviceScaleFactor: 2 });
+    const p = await hi.newPage();
+    const hiRenders = watchRenders(p);
+    await p.goto(url);
+    await settled(p, 1);
+    const box = await cssBox(p);
+    const first = hiRenders.requests[hiRenders.requests.length - 1].body;
+    assert(first.width === 2 * box.width && first.height === 2 * box.height, `asked ${first.width}x${first.height} for ${JSON.stringify(box)}`);
+    // A server with a smaller --max-pixels: it answers 400 on width, the page asks for fewer pixels.
+    const limit = 200000;
+    await p.route("**/render", (route) => {
+      const b = JSON.parse(route.request().postData() || "{}");
+      if (b.width * b.height <= limit) return route.continue();
+      return route.fulfill({ status: 400, contentType: "application/json",
+        body: JSON.stringify({ error: "width*height over the limit", field: "width" }) });
+    });
+    const frames = await p.evaluate(() => window.glserveState.frames);
+    await p.setViewportSize({ width: 720, height: 520 });
+    await settled(p, frames + 1);
+    const last = hiRenders.requests[hiRenders.requests.length - 1].body;
+    assert(last.width * last.height <= limit, `the page settled on ${last.width}x${last.height}`);
+    await hi.close();
+  });
+
+  await check("without JavaScript the page still shows a frame and a form", async () => {
+    const plain = await browser.newContext({ javaScriptEnabled: false });
+    const p = await plain.newPage();
+    await p.goto(url);
+    await p.waitForFunction(() => document.getElementById("plain-frame").complete, null, { timeout: 20000 });
+    const width = await p.evaluate(() => document.getElementById("plain-frame").naturalWidth);
+    assert(width === 512, `the plain frame did not load (naturalWidth ${width})`);
+    assert(await p.locator("form.fallback").isVisible(), "no fallback form");
+    assert(!(await p.locator("#frame").isVisible()) && !(await p.locator("#controls").isVisible()), "script-only parts show");
+    await p.fill("input[name='view.yaw']", "60");
+    await Promise.all([p.waitForNavigation(), p.click("form.fallback button")]);
+    assert(p.url().includes("/render?") && p.url().includes("view.yaw=60"), `the form went to ${p.url()}`);
+    await plain.close();
+  });
   // Uploads from the page: three real files of a glTF (its .bin and image beside it) chosen with
   // "Open a model…", then a dropped OBJ, then a file the server refuses.
   const boxFolder = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/";
@@ -373,74 +438,6 @@ try {
       console.log(`     saved ${shot}`);
     });
   }
-  await page.setViewportSize({ width: 1100, height: 700 });
-  await settled(page, 1);
-
-  await check("a screenshot of the page is saved", async () => {
-    const file = path.join(outputDir, "viewer.png");
-    await page.evaluate(() => { document.activeElement.blur(); document.getElementById("controls").scrollTop = 0; });
-    await page.screenshot({ path: file });
-    console.log(`     saved ${file}`);
-  });
-
-  await check("a smaller window asks for a smaller frame", async () => {
-    const s0 = await state(page);
-    const before = lastRender().body;
-    await page.setViewportSize({ width: 900, height: 560 });
-    await settled(page, s0.frames + 1);
-    const after = lastRender().body;
-    const box = await cssBox(page);
-    assert(after.width === box.width && after.height === box.height && after.width < before.width && after.height < before.height,
-      `${before.width}x${before.height} -> ${after.width}x${after.height}, box ${JSON.stringify(box)}`);
-  });
-
-  await check("reset returns to the initial view", async () => {
-    const s0 = await state(page);
-    await page.click("#reset");
-    await settled(page, s0.frames + 1);
-    const s1 = await state(page);
-    assertSameView(s1.view, initial, 0, "after reset");
-  });
-
-  await check("devicePixelRatio 2 doubles the frame's pixels; a 400 on width shrinks it", async () => {
-    const hi = await browser.newContext({ viewport: { width: 700, height: 500 }, deviceScaleFactor: 2 });
-    const p = await hi.newPage();
-    const hiRenders = watchRenders(p);
-    await p.goto(url);
-    await settled(p, 1);
-    const box = await cssBox(p);
-    const first = hiRenders.requests[hiRenders.requests.length - 1].body;
-    assert(first.width === 2 * box.width && first.height === 2 * box.height, `asked ${first.width}x${first.height} for ${JSON.stringify(box)}`);
-    // A server with a smaller --max-pixels: it answers 400 on width, the page asks for fewer pixels.
-    const limit = 200000;
-    await p.route("**/render", (route) => {
-      const b = JSON.parse(route.request().postData() || "{}");
-      if (b.width * b.height <= limit) return route.continue();
-      return route.fulfill({ status: 400, contentType: "application/json",
-        body: JSON.stringify({ error: "width*height over the limit", field: "width" }) });
-    });
-    const frames = await p.evaluate(() => window.glserveState.frames);
-    await p.setViewportSize({ width: 720, height: 520 });
-    await settled(p, frames + 1);
-    const last = hiRenders.requests[hiRenders.requests.length - 1].body;
-    assert(last.width * last.height <= limit, `the page settled on ${last.width}x${last.height}`);
-    await hi.close();
-  });
-
-  await check("without JavaScript the page still shows a frame and a form", async () => {
-    const plain = await browser.newContext({ javaScriptEnabled: false });
-    const p = await plain.newPage();
-    await p.goto(url);
-    await p.waitForFunction(() => document.getElementById("plain-frame").complete, null, { timeout: 20000 });
-    const width = await p.evaluate(() => document.getElementById("plain-frame").naturalWidth);
-    assert(width === 512, `the plain frame did not load (naturalWidth ${width})`);
-    assert(await p.locator("form.fallback").isVisible(), "no fallback form");
-    assert(!(await p.locator("#frame").isVisible()) && !(await p.locator("#controls").isVisible()), "script-only parts show");
-    await p.fill("input[name='view.yaw']", "60");
-    await Promise.all([p.waitForNavigation(), p.click("form.fallback button")]);
-    assert(p.url().includes("/render?") && p.url().includes("view.yaw=60"), `the form went to ${p.url()}`);
-    await plain.close();
-  });
 } finally {
   await browser.close();
   server.kill("SIGTERM");
