@@ -87,8 +87,9 @@ struct ModelCodec {
             std::vector<T> values;
             values.reserve(n);
             prefault(values.data(), n * sizeof(T));
-            const auto* first = reinterpret_cast<const T*>(bytes_.data() + at_);
-            if (n != 0) values.assign(first, first + n);  // trivially copyable: one memcpy, no zero-fill first
+            values.resize(n);
+            // Copied as bytes: in the file an array need not be aligned for T.
+            if (n != 0) std::memcpy(values.data(), bytes_.data() + at_, n * sizeof(T));
             at_ += n * sizeof(T);
             return values;
         }
