@@ -83,10 +83,13 @@ paths:
       summary: A frame, its fields as a JSON body
       description: |
         The body is read as JSON whatever its `Content-Type` says (curl -d sends
-        a form type). A POST takes no query. Its answer says `no-cache`: HTTP
-        caches key on the URL, and a POST's request is its body.
+        a form type). The query may hold `model` alone (the body's, if it has
+        one, must agree), so that a load balancer routes by the model without
+        reading the body. Its answer says `no-cache`: HTTP caches key on the
+        URL, and a POST's request is its body.
       parameters:
         - $ref: "#/components/parameters/IfNoneMatch"
+        - {name: model, in: query, schema: {type: string, minLength: 1, maxLength: 512}, description: "The body's model, for a balancer's hash (nginx: `hash $arg_model consistent`)."}
       requestBody:
         required: false
         content:

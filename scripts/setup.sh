@@ -31,6 +31,7 @@ packages=(
   libtinygltf-dev                                       # the glTF loader (its header only; OBJ has our own parser)
   libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)
   glmark2-data assimp-testmodels                        # sample and hostile models for the tests (never committed)
+  nginx-light                                           # in front of replicas: deploy/nginx/glserve.conf, tested by ReplicasTest
   curl ca-certificates
 )
 if ((browser)); then

@@ -264,6 +264,7 @@ RenderRequest renderRequestFromJson(const json& body, const RequestPolicy& polic
                            r.has("width") ? "width" : "height");
     if (r.has("model")) {
         request.model = r.string("model");
+        request.modelGiven = true;
         if (request.model.empty() || request.model.size() > 512)
             throw RequestError("model must name a model of GET /models", "model");
     }

@@ -48,6 +48,16 @@ std::string reasonFrom(const std::string& output) {
     return reason;
 }
 
+// A build under AddressSanitizer turns the child's fatal signal into a report
+// and exit status 1: its kind is the crash's reason there.
+std::string sanitizerReason(const std::string& output) {
+    const std::string marker = "ERROR: AddressSanitizer: ";
+    const auto at = output.find(marker);
+    if (at == std::string::npos) return {};
+    std::string kind = output.substr(at + marker.size(), output.find_first_of(" \n", at + marker.size()) - at - marker.size());
+    return kind == "SEGV" ? "crashed (SIGSEGV)" : "crashed (AddressSanitizer: " + kind + ")";
+}
+
 std::string describeSignal(int signal, const BakeLimits& limits) {
     if (signal == SIGXCPU) return "used more than its " + std::to_string(limits.cpuSeconds) + " s of CPU";
     const char* name = sigabbrev_np(signal);
@@ -125,7 +135,8 @@ BakeOutcome bakeInChild(const std::string& partsFolder, const std::string& mainP
     } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         outcome.ok = true;
     } else {
-        const std::string reason = reasonFrom(output);
+        std::string reason = reasonFrom(output);
+        if (reason.empty()) reason = sanitizerReason(output);
         outcome.error = reason.empty() ? "the bake failed with exit status " + std::to_string(WEXITSTATUS(status)) : reason;
     }
     return outcome;

@@ -477,9 +477,23 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
     try {
         if (request.method == "POST") {
             // The body is JSON whatever Content-Type says (curl -d sends a form type).
-            if (request.target.find('?') != std::string::npos)
-                throw RequestError("POST /render takes its fields in the JSON body, not the query", "");
+            // The query may name the model, and nothing else: a load balancer
+            // routes by it (nginx's `hash $arg_model`) without reading the body.
+            for (const auto& [name, value] : request.params)
+                if (name != "model")
+                    throw RequestError("POST /render takes its fields in the JSON body; the query may hold model alone, not " +
+                                           printable(name),
+                                       name);
             parsed = parseRenderRequest(request.body, options_.policy);
+            if (request.has_param("model")) {
+                const std::string queried = request.get_param_value("model");
+                if (parsed.modelGiven && parsed.model != queried)
+                    throw RequestError("the query's model \"" + printable(queried) + "\" is not the body's \"" + printable(parsed.model) +
+                                           "\"",
+                                       "model");
+                if (queried.empty() || queried.size() > 512) throw RequestError("model must be 1 to 512 bytes", "model");
+                parsed.model = queried;
+            }
         } else {
             parsed = renderRequestFromJson(jsonFromQuery(request.params), options_.policy);
         }

@@ -33,6 +33,7 @@ struct RenderRequest {
     TextureName texture = TextureName::Brick;
     // The catalog name of the model (GET /models); "house" is the house.
     std::string model = "house";
+    bool modelGiven = false;         // the request named it (POST /render's query may name it too, and must agree)
     // "texture": "model": the model's own (the house's own is brick). Without
     // a "texture", a model shows its own textures and the house brick.
     bool textureFromModel = false;

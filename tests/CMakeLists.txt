@@ -139,6 +139,7 @@ glserve_test(http_tests
   integration/lod_http_test.cpp
   integration/models_http_test.cpp
   integration/raw_client.cpp
+  integration/replicas_http_test.cpp
   integration/server_process.cpp
   integration/service_http_test.cpp
   integration/upload_http_test.cpp

@@ -186,7 +186,8 @@
     state.inFlight += 1;
     const started = performance.now();
     try {
-      const response = await fetch("/render", {
+      // The model in the query too: a load balancer in front (nginx's hash on it) routes by it without the body.
+      const response = await fetch(`/render?model=${encodeURIComponent(body.model || "house")}`, {
         method: "POST", headers: { "Content-Type": "application/json", ...authHeaders }, body: JSON.stringify(body),
       });
       if (response.ok) {
@@ -304,7 +305,7 @@
   // view is the X-View it came with, its settings those it was asked with, no deltas.
   function curlCommand(body) {
     const quote = (s) => `'${s.replace(/'/g, "'\\''")}'`;
-    const endpoint = new URL("/render", location.href).href;
+    const endpoint = new URL(`/render?model=${encodeURIComponent(body.model || "house")}`, location.href).href;
     const auth = token ? ` -H "Authorization: Bearer $GLSERVE_TOKEN"` : "";
     return `curl -s -X POST ${quote(endpoint)} -H 'Content-Type: application/json'${auth} ` +
       `-d ${quote(JSON.stringify(body))} -o ${fileName(body)}`;

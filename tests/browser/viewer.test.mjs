@@ -79,6 +79,9 @@ const cssBox = (page) => page.evaluate(() => {
   return { width: Math.round(r.width), height: Math.round(r.height) };
 });
 
+// The page's frames: POST /render, with the model in the query too (for a balancer's hash).
+const isRender = (url) => url.pathname === "/render";
+
 // Every POST /render the page makes: its body, its answer's Content-Type, and how many overlap.
 function watchRenders(page) {
   const log = { requests: [], inFlight: 0, maxInFlight: 0 };
@@ -89,7 +92,7 @@ function watchRenders(page) {
     log.inFlight -= 1;
   };
   page.on("request", (request) => {
-    if (request.method() !== "POST" || !request.url().endsWith("/render")) return;
+    if (request.method() !== "POST" || new URL(request.url()).pathname !== "/render") return;
     log.requests.push({ request, body: JSON.parse(request.postData()), contentType: null, done: false });
     log.inFlight += 1;
     log.maxInFlight = Math.max(log.maxInFlight, log.inFlight);
@@ -228,7 +231,7 @@ try {
   await check("a one-finger touch drag rotates by the summed input, every third answer a 503", async () => {
     const s0 = await state(page);
     let n = 0, busy = 0;
-    await page.route("**/render", (route) => {
+    await page.route(isRender, (route) => {
       if (++n % 3) return route.continue();
       busy += 1;
       return route.fulfill({ status: 503, headers: { "Retry-After": "1" }, contentType: "application/json",
@@ -238,7 +241,7 @@ try {
     for (let i = 1; i <= 10; i++) { await touch("touchMove", [[cx, cy + 8 * i]]); await sleep(15); }
     await touch("touchEnd", []);
     await settled(page, s0.frames + 1);
-    await page.unroute("**/render");
+    await page.unroute(isRender);
     assert(busy >= 1, "no request was answered 503");
     const s1 = await state(page);
     const rest = lastRender().body;
@@ -324,7 +327,7 @@ try {
     assert(first.width === 2 * box.width && first.height === 2 * box.height, `asked ${first.width}x${first.height} for ${JSON.stringify(box)}`);
     // A server with a smaller --max-pixels: it answers 400 on width, the page asks for fewer pixels.
     const limit = 200000;
-    await p.route("**/render", (route) => {
+    await p.route(isRender, (route) => {
       const b = JSON.parse(route.request().postData() || "{}");
       if (b.width * b.height <= limit) return route.continue();
       return route.fulfill({ status: 400, contentType: "application/json",

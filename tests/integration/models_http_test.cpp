@@ -69,6 +69,30 @@ TEST_F(HttpModelsTest, ListsEachModelAndEachRefusedFile) {
     EXPECT_NE(server_->log().find("model refused: "), std::string::npos);
 }
 
+// nginx routes by the model in the query (hash $arg_model): a POST may carry it there, and only it.
+TEST_F(HttpModelsTest, APostMayNameItsModelInTheQueryAlone) {
+    const json body = {{"width", 64}, {"height", 64}, {"view", {{"yaw", 20}}}};
+    json named = body;
+    named["model"] = "bunny";
+    auto inBody = server_->client().Post("/render", named.dump(), "application/json");
+    auto inQuery = server_->client().Post("/render?model=bunny", body.dump(), "application/json");
+    auto inBoth = server_->client().Post("/render?model=bunny", named.dump(), "application/json");
+    ASSERT_TRUE(inBody && inQuery && inBoth);
+    ASSERT_EQ(inQuery->status, 200) << inQuery->body;
+    EXPECT_EQ(inQuery->body, inBody->body);
+    EXPECT_EQ(inBoth->body, inBody->body);
+    json other = body;
+    other["model"] = "house";
+    auto disagree = server_->client().Post("/render?model=bunny", other.dump(), "application/json");
+    ASSERT_TRUE(disagree);
+    EXPECT_EQ(disagree->status, 400);
+    EXPECT_NE(disagree->body.find("is not the body's"), std::string::npos) << disagree->body;
+    auto more = server_->client().Post("/render?model=bunny&width=32", body.dump(), "application/json");
+    ASSERT_TRUE(more);
+    EXPECT_EQ(more->status, 400);
+    EXPECT_NE(more->body.find("the query may hold model alone"), std::string::npos) << more->body;
+}
+
 TEST_F(HttpModelsTest, RendersAModelFramedAndReproducesItFromXView) {
     auto r = post({{"model", "bunny"}, {"width", 128}, {"height", 128}, {"view", {{"yaw", 20}}}});
     ASSERT_TRUE(r);
