@@ -225,7 +225,7 @@ paths:
             application/json:
               schema: {$ref: "#/components/schemas/Health"}
         "503":
-          description: No worker is alive (`down`).
+          description: No worker is alive (`down`), or the server is stopping (`draining`, after SIGTERM, on a connection still open).
           headers:
             X-Request-Id: {$ref: "#/components/headers/X-Request-Id"}
             Retry-After: {$ref: "#/components/headers/Retry-After"}
@@ -570,7 +570,7 @@ components:
       additionalProperties: false
       required: [status, workers, workers_alive]
       properties:
-        status: {type: string, enum: [ok, degraded, down]}
+        status: {type: string, enum: [ok, degraded, down, draining]}
         workers: {type: integer}
         workers_alive: {type: integer}
         gl_renderer: {type: string}

@@ -21,28 +21,19 @@ while (($#)); do
   esac
 done
 
-packages=(
-  build-essential cmake ninja-build pkg-config ccache   # ccache: build/mutants reuses the release objects
-  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri   # EGL + GLES, Mesa llvmpipe on a CPU
-  libglm-dev libcpp-httplib-dev nlohmann-json3-dev libpng-dev libdeflate-dev libturbojpeg0-dev zlib1g-dev
-  libyaml-cpp-dev                                       # docs/openapi.yaml, served as GET /openapi.json
-  libssl-dev                                            # SHA-256 (OpenSSL): model ids, baked-file checksums
-  libgtest-dev libgmock-dev libbenchmark-dev
-  libtinygltf-dev                                       # the glTF loader (its header only; OBJ has our own parser)
-  libmeshoptimizer-dev                                  # level-of-detail chains (meshopt_simplify)
-  glmark2-data assimp-testmodels                        # sample and hostile models for the tests (never committed)
-  nginx-light                                           # in front of replicas: deploy/nginx/glserve.conf, tested by ReplicasTest
-  curl ca-certificates
-)
+# The one package list (scripts/packages.txt): what this tree needs to build
+# and test, by role; the Containerfile's runtime stage takes its runtime role.
+roles() { awk -v want=" $* " '!/^#/ && NF >= 2 && index(want, " " $2 " ") { print $1 }' scripts/packages.txt; }
+mapfile -t packages < <(roles build runtime test)
 if ((browser)); then
-  packages+=(chromium)
+  mapfile -t -O "${#packages[@]}" packages < <(roles browser)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
 
 # The asan preset builds with clang 14 (its tree holds the fuzz targets too).
 [ "$preset" = asan ] && fuzzers=1
-((fuzzers)) && packages+=(clang-14 libclang-rt-14-dev)
+((fuzzers)) && mapfile -t -O "${#packages[@]}" packages < <(roles fuzz)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -83,16 +74,24 @@ if ((browser)); then
     echo "setup: installing playwright-core $pw_version for the browser tests (npm ci${installed:+, replacing $installed})"
     (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
   fi
-  # The contract's tools (tests/contract), pinned like playwright-core: @redocly/cli lints
-  # docs/openapi.yaml, @stoplight/prism-cli validates the server's answers against it.
-  pinned="$(node -p 'const l = require("./tests/contract/package-lock.json").packages;
-    ["@redocly/cli", "@stoplight/prism-cli"].map(p => l["node_modules/" + p].version).join(" ")')"
-  installed="$(node -p '["@redocly/cli", "@stoplight/prism-cli"].map(p =>
-    require("./tests/contract/node_modules/" + p + "/package.json").version).join(" ")' 2>/dev/null || true)"
-  if [ "$installed" != "$pinned" ]; then
-    echo "setup: installing @redocly/cli and @stoplight/prism-cli ($pinned) for the contract's tests (npm ci${installed:+, replacing $installed})"
-    (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
-  fi
+  # npm packages pinned in DIR's package-lock.json, installed (npm ci) unless those versions are there.
+  npm_pinned() {  # DIR WHAT PACKAGE...
+    local dir="$1" what="$2"; shift 2
+    local pinned installed
+    pinned="$(cd "$dir" && node -p 'const l = require("./package-lock.json").packages;
+      process.argv.slice(1).map(p => l["node_modules/" + p].version).join(" ")' "$@")"
+    installed="$(cd "$dir" && node -p 'process.argv.slice(1).map(p =>
+      require("./node_modules/" + p + "/package.json").version).join(" ")' "$@" 2>/dev/null || true)"
+    if [ "$installed" != "$pinned" ]; then
+      echo "setup: installing $* ($pinned) for $what (npm ci${installed:+, replacing $installed})"
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+  }
+  # The contract's tools: @redocly/cli lints docs/openapi.yaml, @stoplight/prism-cli
+  # validates the server's answers against it.
+  npm_pinned tests/contract "the contract's tests" @redocly/cli @stoplight/prism-cli
+  # The Kubernetes schemas the manifests of deploy/kubernetes/ are checked against.
+  npm_pinned tests/deploy "the deployment's tests" kubernetes-models yaml
 fi
 
 cmake --preset "$preset" >/dev/null

@@ -234,7 +234,10 @@ int HttpService::bind() {
 
 void HttpService::serve() { edge_->run(); }
 
-void HttpService::stop() { edge_->stop(); }
+void HttpService::stop() {
+    draining_.store(true);  // /healthz says so to whoever still asks on an open connection
+    edge_->stop();
+}
 
 bool HttpService::listening() const { return edge_->running(); }
 
@@ -363,8 +366,10 @@ void HttpService::installRoutes() {
 
 void HttpService::handleHealth(httplib::Response& response) const {
     const int alive = pool_.aliveWorkers();
-    const char* status = alive == pool_.workers() ? "ok" : alive > 0 ? "degraded" : "down";
-    if (alive == 0) {
+    const bool draining = draining_.load();
+    const char* status = draining ? "draining" : alive == pool_.workers() ? "ok" : alive > 0 ? "degraded" : "down";
+    // A load balancer's readiness check takes a replica out while it drains or has no worker.
+    if (alive == 0 || draining) {
         response.status = 503;
         response.set_header("Retry-After", "5");
     }

@@ -63,6 +63,7 @@ private:
     Metrics metrics_;
     const unsigned requestIdPrefix_;
     std::atomic<std::uint64_t> requestCount_{0};
+    std::atomic<bool> draining_{false};  // stop() began: /healthz answers 503 "draining"
     std::unique_ptr<RouterServer> server_;
     std::unique_ptr<ConnectionLoop> edge_;
 };

@@ -153,6 +153,12 @@ add_dependencies(http_tests glserve)
 option(GLSERVE_BROWSER_TESTS "Run the Chromium test of the viewer page" ON)
 if(GLSERVE_BROWSER_TESTS)
   find_program(NODE_EXECUTABLE node REQUIRED)
+  # The deployment: deploy/kubernetes/ against the Kubernetes schemas (tests/deploy, pinned
+  # kubernetes-models), the Containerfile's packages from scripts/packages.txt, glserve's libraries in it.
+  add_test(NAME deploy.manifests
+           COMMAND "${NODE_EXECUTABLE}" deploy.test.mjs "$<TARGET_FILE:glserve>"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
+  set_tests_properties(deploy.manifests PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed")
   add_test(NAME browser.viewer
            COMMAND "${NODE_EXECUTABLE}" viewer.test.mjs "$<TARGET_FILE:glserve>" "${GLSERVE_TEST_OUTPUT_DIR}"
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/browser")
