@@ -25,6 +25,22 @@ struct Fd {
     }
 };
 
+// A regular file of at most maxBytes, open for reading; its size in `size`.
+int openRegular(const std::string& path, std::uint64_t maxBytes, std::size_t& size) {
+    Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+    if (file.fd < 0) fail("cannot open", path, errno);
+    struct stat info {};
+    if (::fstat(file.fd, &info) != 0) fail("cannot stat", path, errno);
+    if (!S_ISREG(info.st_mode)) throw StoreError(path + " is not a regular file", EINVAL);
+    if (static_cast<std::uint64_t>(info.st_size) > maxBytes)
+        throw StoreError(path + " holds " + std::to_string(info.st_size) + " bytes, over the limit of " + std::to_string(maxBytes),
+                         EFBIG);
+    size = static_cast<std::size_t>(info.st_size);
+    const int fd = file.fd;
+    file.fd = -1;  // the caller's now
+    return fd;
+}
+
 std::string parentOf(const std::string& path) {
     const std::string parent = std::filesystem::path(path).parent_path().string();
     return parent.empty() ? "." : parent;
@@ -78,15 +94,9 @@ bool renameDurably(const std::string& from, const std::string& to) {
 }
 
 std::vector<std::uint8_t> readWholeFile(const std::string& path, std::uint64_t maxBytes) {
-    Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-    if (file.fd < 0) fail("cannot open", path, errno);
-    struct stat info {};
-    if (::fstat(file.fd, &info) != 0) fail("cannot stat", path, errno);
-    if (!S_ISREG(info.st_mode)) throw StoreError(path + " is not a regular file", EINVAL);
-    if (static_cast<std::uint64_t>(info.st_size) > maxBytes)
-        throw StoreError(path + " holds " + std::to_string(info.st_size) + " bytes, over the limit of " + std::to_string(maxBytes),
-                         EFBIG);
-    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(info.st_size));
+    std::size_t size = 0;
+    Fd file{openRegular(path, maxBytes, size)};
+    std::vector<std::uint8_t> bytes(size);
     std::size_t got = 0;
     while (got < bytes.size()) {
         const ssize_t n = ::read(file.fd, bytes.data() + got, bytes.size() - got);
@@ -100,15 +110,7 @@ std::vector<std::uint8_t> readWholeFile(const std::string& path, std::uint64_t m
 }
 
 MappedFile::MappedFile(const std::string& path, std::uint64_t maxBytes) {
-    Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-    if (file.fd < 0) fail("cannot open", path, errno);
-    struct stat info {};
-    if (::fstat(file.fd, &info) != 0) fail("cannot stat", path, errno);
-    if (!S_ISREG(info.st_mode)) throw StoreError(path + " is not a regular file", EINVAL);
-    if (static_cast<std::uint64_t>(info.st_size) > maxBytes)
-        throw StoreError(path + " holds " + std::to_string(info.st_size) + " bytes, over the limit of " + std::to_string(maxBytes),
-                         EFBIG);
-    size_ = static_cast<std::size_t>(info.st_size);
+    Fd file{openRegular(path, maxBytes, size_)};
     if (size_ == 0) return;
     void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0);
     if (p == MAP_FAILED) fail("cannot map", path, errno);

@@ -32,18 +32,6 @@ using testing::ServerProcess;
 const std::string kPrism = std::string(GLSERVE_SOURCE_DIR) + "/tests/contract/node_modules/.bin/prism";
 const std::string kDocument = std::string(GLSERVE_SOURCE_DIR) + "/docs/openapi.yaml";
 
-// A port free now (bound and released): prism takes its port from the command line.
-int freePort() {
-    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    socklen_t length = sizeof address;
-    ::getsockname(s, reinterpret_cast<sockaddr*>(&address), &length);
-    ::close(s);
-    return ntohs(address.sin_port);
-}
 
 class ContractProxyTest : public ::testing::Test {
 protected:
@@ -53,7 +41,7 @@ protected:
         storePath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/contract-store-" + std::to_string(::getpid());
         std::filesystem::remove_all(storePath_);
         server_ = new ServerProcess({"--store", storePath_});
-        port_ = freePort();
+        port_ = testing::freeLoopbackPort();
         logPath_ = std::string(GLSERVE_TEST_OUTPUT_DIR) + "/prism-" + std::to_string(::getpid()) + ".log";
         pid_ = testing::spawnProcess({kPrism, "proxy", kDocument, "http://127.0.0.1:" + std::to_string(server_->port()),
                                       "--errors", "--host", "127.0.0.1", "--port", std::to_string(port_)},

@@ -33,25 +33,7 @@ const std::string kNginx = "/usr/sbin/nginx";
 const std::string kConf = std::string(GLSERVE_SOURCE_DIR) + "/deploy/nginx/glserve.conf";
 const std::string kSpider = "/usr/share/assimp/models/OBJ/spider.obj";
 
-std::string read(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
-
-// A port free now; nginx takes its own from the configuration.
-int freePort() {
-    const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    socklen_t length = sizeof address;
-    ::getsockname(s, reinterpret_cast<sockaddr*>(&address), &length);
-    ::close(s);
-    return ntohs(address.sin_port);
-}
+using testing::readFile;
 
 // The replica's per-process prefix of X-Request-Id: which replica answered.
 std::string replicaOf(const httplib::Result& r) {
@@ -69,11 +51,11 @@ protected:
         for (int i = 0; i < 3; ++i)
             replicas_.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{"--store", (root_ / "store").string()}));
         // The shipped configuration, its addresses replaced by this test's ports.
-        std::string conf = read(kConf);
+        std::string conf = readFile(kConf);
         for (int i = 0; i < 3; ++i)
             conf = std::regex_replace(conf, std::regex("127\\.0\\.0\\.1:808" + std::to_string(i + 1) + "\\b"),
                                       "127.0.0.1:" + std::to_string(replicas_[i]->port()));
-        port_ = freePort();
+        port_ = testing::freeLoopbackPort();
         conf = std::regex_replace(conf, std::regex("listen 127\\.0\\.0\\.1:8080;"), "listen 127.0.0.1:" + std::to_string(port_) + ";");
         std::ofstream(root_ / "nginx.conf") << conf;
         nginxPid_ = testing::spawnProcess({kNginx, "-c", (root_ / "nginx.conf").string(), "-p", (root_ / "nginx").string() + "/", "-g",
@@ -84,7 +66,7 @@ protected:
             if (auto r = front().Get("/healthz"); r && r->status == 200) return;
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
-        FAIL() << "nginx did not answer:\n" << read((root_ / "nginx.log").string());
+        FAIL() << "nginx did not answer:\n" << readFile((root_ / "nginx.log").string());
     }
     static void TearDownTestSuite() {
         if (nginxPid_ > 0) {
@@ -105,7 +87,7 @@ protected:
 };
 
 TEST_F(ReplicasTest, AnUploadThroughNginxRendersTheSameBytesAndETagOnEveryReplicaAtOnce) {
-    auto uploaded = front().Post("/models?name=spider", read(kSpider), "model/obj");
+    auto uploaded = front().Post("/models?name=spider", readFile(kSpider), "model/obj");
     ASSERT_TRUE(uploaded);
     ASSERT_EQ(uploaded->status, 201) << uploaded->body;
     const std::string id = json::parse(uploaded->body).at("id");
@@ -156,7 +138,7 @@ TEST_F(ReplicasTest, TwoReplicasStoringOneModelAtOnceStoreItOnce) {
 }
 
 TEST_F(ReplicasTest, OneModelsFramesGoToOneReplicaAndTheHousesAreSpread) {
-    auto uploaded = front().Post("/models", read(kSpider), "model/obj");
+    auto uploaded = front().Post("/models", readFile(kSpider), "model/obj");
     ASSERT_TRUE(uploaded);
     ASSERT_TRUE(uploaded->status == 200 || uploaded->status == 201) << uploaded->body;
     const std::string id = json::parse(uploaded->body).at("id");

@@ -40,6 +40,12 @@ int spawnProcess(std::vector<std::string> args, std::vector<std::string> env, co
 // Starts GLSERVE_BINARY with `arguments`, stdout and stderr into `logPath`; returns its pid.
 int spawnGlserve(const std::vector<std::string>& arguments, const std::vector<std::string>& environment,
                  const std::string& logPath);
+// A loopback port free now (bound and released), for a program that takes its port from its
+// command line or configuration (prism, nginx).
+int freeLoopbackPort();
+// A whole file's bytes ("" if it cannot be read).
+std::string readFile(const std::string& path);
+
 // The port of the server's "listening on HOST port N" log line; 0 before that line.
 int portFromLog(const std::string& log);
 

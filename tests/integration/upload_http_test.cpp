@@ -29,12 +29,7 @@ using testing::ServerProcess;
 const std::string kBunny = "/usr/share/glmark2/models/bunny.obj";
 const std::string kAssimp = "/usr/share/assimp/models/";
 
-std::string read(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
+using testing::readFile;
 
 // A store of the test's own, removed after.
 struct TempStore {
@@ -108,7 +103,7 @@ std::string octahedron(int k) {
 TEST(UploadHttpTest, AnObjUploadRendersAsTheCatalogsCopyAndIsStoredOnce) {
     TempStore store;
     ServerProcess server({"--store", store.path.string(), "--models", kBunny});
-    const std::string bunny = read(kBunny);
+    const std::string bunny = readFile(kBunny);
     auto r = upload(server, bunny, "model/obj", "?name=my%20bunny");
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 201) << r->body;
@@ -164,9 +159,9 @@ TEST(UploadHttpTest, AGltfWithItsBufferAndImageAsPartsRendersAsFromItsFolder) {
     TempStore store;
     const std::string folder = kAssimp + "glTF2/BoxTextured-glTF/";
     ServerProcess server({"--store", store.path.string(), "--models", folder + "BoxTextured.gltf"});
-    const std::vector<std::pair<std::string, std::string>> parts = {{"BoxTextured.gltf", read(folder + "BoxTextured.gltf")},
-                                                                    {"BoxTextured0.bin", read(folder + "BoxTextured0.bin")},
-                                                                    {"CesiumLogoFlat.png", read(folder + "CesiumLogoFlat.png")}};
+    const std::vector<std::pair<std::string, std::string>> parts = {{"BoxTextured.gltf", readFile(folder + "BoxTextured.gltf")},
+                                                                    {"BoxTextured0.bin", readFile(folder + "BoxTextured0.bin")},
+                                                                    {"CesiumLogoFlat.png", readFile(folder + "CesiumLogoFlat.png")}};
     auto r = upload(server, multipart(parts), kMultipartType);
     ASSERT_TRUE(r);
     ASSERT_EQ(r->status, 201) << r->body;
@@ -214,8 +209,8 @@ TEST(UploadHttpTest, HostileFilesAreRefusedWithTheirReason) {
     for (const auto& [path, query, sibling] : cases) {
         const std::string name = fs::path(path).filename().string();
         auto r = sibling.empty()
-                     ? upload(server, read(path), "application/octet-stream", query)
-                     : upload(server, multipart({{name, read(path)}, {sibling, read(fs::path(path).parent_path() / sibling)}}), kMultipartType);
+                     ? upload(server, readFile(path), "application/octet-stream", query)
+                     : upload(server, multipart({{name, readFile(path)}, {sibling, readFile(fs::path(path).parent_path() / sibling)}}), kMultipartType);
         ASSERT_TRUE(r) << path;
         EXPECT_EQ(r->status, 422) << path << ": " << r->body;
         EXPECT_NE(r->body.find(name), std::string::npos) << r->body;
@@ -306,7 +301,7 @@ TEST(UploadHttpTest, AFullStoreRefusesWith507AndDeletesNothing) {
     auto small = upload(server, octahedron(6), "model/obj");
     ASSERT_TRUE(small);
     ASSERT_EQ(small->status, 201) << small->body;
-    auto big = upload(server, read(kBunny), "model/obj");
+    auto big = upload(server, readFile(kBunny), "model/obj");
     ASSERT_TRUE(big);
     EXPECT_EQ(big->status, 507) << big->body;
     EXPECT_NE(big->body.find("of its 1000000 bytes"), std::string::npos) << big->body;
@@ -344,7 +339,7 @@ TEST(UploadHttpTest, ARestartKeepsEveryModelWithItsBytesAndETag) {
     std::map<std::string, std::pair<std::string, std::string>> frames;
     {
         ServerProcess server({"--store", store.path.string()});
-        for (const std::string& body : {octahedron(8), read(kAssimp + "OBJ/spider.obj")}) {
+        for (const std::string& body : {octahedron(8), readFile(kAssimp + "OBJ/spider.obj")}) {
             auto r = upload(server, body, "model/obj");
             ASSERT_TRUE(r);
             ASSERT_EQ(r->status, 201) << r->body;
@@ -371,7 +366,7 @@ TEST(UploadHttpTest, ARestartKeepsEveryModelWithItsBytesAndETag) {
 TEST(UploadHttpTest, KilledAtRandomMomentsTheStoreLosesNothingAndHoldsNoHalfModel) {
     TempStore store;
     std::mt19937 random(2026);
-    const std::string bunny = read(kBunny);
+    const std::string bunny = readFile(kBunny);
     constexpr int kKills = 8;
     for (int kill = 0; kill < kKills; ++kill) {
         ServerProcess server({"--store", store.path.string()});
