@@ -12,8 +12,6 @@
 #include <stdexcept>
 #include <vector>
 
-extern char** environ;
-
 namespace glserve {
 namespace {
 
@@ -81,7 +79,9 @@ BakeOutcome bakeInChild(const std::string& partsFolder, const std::string& mainP
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = -1;
-    const int spawned = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+    // No environment: the child parses hostile bytes, and the server's holds its token (GLSERVE_TOKEN).
+    char* noEnvironment[] = {nullptr};
+    const int spawned = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), noEnvironment);
     posix_spawn_file_actions_destroy(&actions);
     ::close(pipeFds[1]);
     if (spawned != 0) {

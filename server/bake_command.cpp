@@ -1,5 +1,6 @@
 #include "bake_command.h"
 
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -41,6 +42,13 @@ void limitSelf(const BakeLimits& limits) {
     // SIGXCPU at the soft limit, SIGKILL a second later should it be caught.
     const rlimit cpu{static_cast<rlim_t>(limits.cpuSeconds), static_cast<rlim_t>(limits.cpuSeconds) + 1};
     setrlimit(RLIMIT_CPU, &cpu);
+    // It writes one file, no larger than its memory, and opens a handful.
+    const rlimit fileSize{limits.memoryBytes, limits.memoryBytes};
+    setrlimit(RLIMIT_FSIZE, &fileSize);
+    const rlimit files{64, 64};
+    setrlimit(RLIMIT_NOFILE, &files);
+    // Nothing it runs may gain privileges (setuid binaries, file capabilities).
+    prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0);
 }
 
 [[noreturn]] void allocateWithoutBound(std::uint64_t limit) {

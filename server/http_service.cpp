@@ -390,6 +390,18 @@ void HttpService::handleHealth(httplib::Response& response) const {
 std::variant<std::monostate, StreamedBody, WireRefusal> HttpService::routeBody(const RequestHead& head) const {
     if (head.method != "POST" || pathOf(head.target) != "/models") return std::monostate{};
     if (!uploads_) return WireRefusal(404, "uploads are off on this server (it runs with --store none)");
+    // A browser sends a cross-site form POST without asking (no preflight):
+    // only this server's own page and the --cors-origin may upload from one.
+    const auto origins = head.values("Origin");
+    const auto hosts = head.values("Host");
+    if (!origins.empty()) {
+        const std::string origin(origins.front());
+        const std::string host = hosts.empty() ? std::string() : std::string(hosts.front());
+        const bool same = origin == "http://" + host || origin == "https://" + host;
+        if (!same && (options_.corsOrigin.empty() || origin != options_.corsOrigin))
+            return WireRefusal(403, "uploads from the page of " + quotedForError(origin) +
+                                        " are not allowed here (this server's own page and --cors-origin may upload)");
+    }
     const auto authorization = head.values("Authorization");
     if (!bearerAuthorized(authorization.empty() ? std::string_view() : authorization.front(), options_.authToken))
         return WireRefusal(401, "this server needs \"Authorization: Bearer <token>\" (its --auth-token) for /models",
@@ -425,7 +437,9 @@ void HttpService::handleModelList(httplib::Response& response) const {
 
 void HttpService::handleUpload(const httplib::Request& request, httplib::Response& response) {
     if (!uploads_) return sendError(response, 404, "uploads are off on this server (it runs with --store none)");
-    if (!t_streamed) return sendInternalError(response, response.get_header_value(kRequestIdHeader), "uploading", "no streamed body");
+    // The edge streams a body to the store for the path /models as sent; another
+    // spelling of it that the router decodes to /models (/%6Dodels) was read into memory.
+    if (!t_streamed) return sendError(response, 400, "send uploads to /models, spelled so (the path was " + printable(request.target) + ")");
     const auto types = t_streamed->head.values("Content-Type");
     // Whatever the answer, the body's file is gone before it is written.
     struct Discard {
@@ -445,6 +459,7 @@ void HttpService::handleUpload(const httplib::Request& request, httplib::Respons
         if (e.errorNumber == ENOSPC || e.errorNumber == EDQUOT) return sendError(response, 507, "the store's disk is full");
         return sendInternalError(response, response.get_header_value(kRequestIdHeader), "storing the upload", e.what());
     }
+    if (answer.status == 503) response.set_header("Retry-After", "2");
     if (answer.status != 200 && answer.status != 201) return sendError(response, answer.status, answer.error);
     response.status = answer.status;
     response.set_header("Location", "/models/" + answer.id);

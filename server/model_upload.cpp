@@ -124,10 +124,14 @@ ModelUploads::ModelUploads(ModelStore& store, ModelRegistry& registry, ModelLimi
                            std::string identity)
     : store_(store), registry_(registry), modelLimits_(modelLimits), bakeLimits_(bakeLimits), identity_(std::move(identity)) {}
 
-void ModelUploads::BakeSlots::acquire() {
+bool ModelUploads::BakeSlots::acquire(bool bounded) {
     std::unique_lock lock(mutex_);
-    freed_.wait(lock, [&] { return inUse_ < 2; });
+    if (inUse_ >= kRunning && bounded && waiting_ >= kWaiting) return false;
+    ++waiting_;
+    freed_.wait(lock, [&] { return inUse_ < kRunning; });
+    --waiting_;
     ++inUse_;
+    return true;
 }
 
 void ModelUploads::BakeSlots::release() {
@@ -220,7 +224,9 @@ UploadAnswer ModelUploads::store(const std::string& staged, const std::vector<st
             if (used + partBytes > store_.maxBytes())
                 return refusal(507, "the store holds " + std::to_string(used) + " of its " + std::to_string(store_.maxBytes()) +
                                         " bytes (--max-store-bytes); this upload needs " + std::to_string(partBytes) + " more");
-            slots_.acquire();
+            if (!slots_.acquire(true))
+                return refusal(503, std::to_string(BakeSlots::kRunning) + " uploads are baking and " +
+                                        std::to_string(BakeSlots::kWaiting) + " waiting; retry shortly");
             BakeOutcome baked;
             try {
                 baked = bakeInChild(staged + "/parts", main, staged + "/model.bake", modelLimits_, bakeLimits_);
@@ -275,7 +281,7 @@ void ModelUploads::rebake(const std::string& id) {
     if (!meta.is_object() || !meta.contains("main") || !meta["main"].is_string())
         throw ModelError("model " + id + ": its metadata names no model file");
     const std::string temporary = store_.temporaryPath("rebake");
-    slots_.acquire();
+    slots_.acquire(false);
     BakeOutcome baked;
     try {
         baked = bakeInChild(store_.partsOf(id), meta["main"].get<std::string>(), temporary, modelLimits_, bakeLimits_);

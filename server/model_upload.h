@@ -55,16 +55,19 @@ public:
 
 private:
     UploadAnswer store(const std::string& staged, const std::vector<std::string>& partNames, const std::string& label);
-    // At most two bakes at once (each may take a core); the rest wait their turn.
+    // At most two bakes at once (each may take a core); a few more wait their
+    // turn, each holding a handler thread, and past them an upload is 503.
     class BakeSlots {
     public:
-        void acquire();
+        static constexpr int kRunning = 2, kWaiting = 4;
+        // False when kWaiting are waiting already (with `bounded`; a re-bake always waits).
+        bool acquire(bool bounded);
         void release();
 
     private:
         std::mutex mutex_;
         std::condition_variable freed_;
-        int inUse_ = 0;
+        int inUse_ = 0, waiting_ = 0;
     };
 
     ModelStore& store_;

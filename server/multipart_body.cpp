@@ -17,6 +17,7 @@ namespace {
 constexpr std::size_t kReadBlock = 1u << 20;
 constexpr std::size_t kMaxPartHeaderBytes = 16 * 1024;
 constexpr std::size_t kMaxLabelBytes = 256;
+constexpr std::size_t kMaxPaddingBytes = 1024;  // spaces and tabs after a boundary
 
 std::string lower(std::string_view s) {
     std::string out(s);
@@ -190,7 +191,7 @@ MultipartContents splitMultipart(const std::string& bodyPath, const std::string&
         if (buffer.compare(0, 2, "--") == 0) break;  // the closing delimiter; the epilogue is ignored
         // Transport padding (spaces, tabs) may follow a boundary before its CRLF.
         std::size_t skip = 0;
-        while (need(skip + 1) && (buffer[skip] == ' ' || buffer[skip] == '\t')) ++skip;
+        while (skip < kMaxPaddingBytes && need(skip + 1) && (buffer[skip] == ' ' || buffer[skip] == '\t')) ++skip;
         if (!need(skip + 2) || buffer.compare(skip, 2, "\r\n") != 0) throw MultipartError("a boundary is not followed by CRLF");
         buffer.erase(0, skip + 2);
         if (index >= maxParts) throw MultipartError("more than " + std::to_string(maxParts) + " parts");
@@ -211,6 +212,10 @@ MultipartContents splitMultipart(const std::string& bodyPath, const std::string&
             if (const std::string why = uploadPartNameError(head.filename); !why.empty())
                 throw MultipartError("part \"" + head.filename + "\" is refused as a file name: " + why);
             if (!names.insert(head.filename).second) throw MultipartError("two parts are named \"" + head.filename + "\"");
+            // "a" and "a/b.png" cannot both be: one would be a file and a folder.
+            for (const std::string& other : names)
+                if (other != head.filename && (other.rfind(head.filename + "/", 0) == 0 || head.filename.rfind(other + "/", 0) == 0))
+                    throw MultipartError("parts \"" + other + "\" and \"" + head.filename + "\" make one name both a file and a folder");
             file.emplace(folder + "/" + head.filename);
             contents.files.push_back({head.filename, 0});
         } else if (head.field != "name") {

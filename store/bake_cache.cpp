@@ -35,6 +35,20 @@ std::string changedSource(const std::vector<BakedSource>& sources, std::uint64_t
     return {};
 }
 
+// What decides the model besides its bytes: where it is (its references
+// resolve there) and the limits and options it is loaded under.
+std::string cacheKey(const std::string& path, const std::string& fileHash, const ModelLoadOptions& o) {
+    std::error_code error;
+    const std::string real = std::filesystem::weakly_canonical(path, error).string();
+    const ModelLimits& l = o.limits;
+    Sha256 sha;
+    sha.update(fileHash + "\n" + (error ? path : real) + "\n" + o.root + "\n");
+    sha.update(std::to_string(l.maxFileBytes) + " " + std::to_string(l.maxTriangles) + " " + std::to_string(l.maxTextureSide) + " " +
+               std::to_string(l.maxNodeDepth) + " " + std::to_string(l.maxGpuBytes) + " " + std::to_string(l.maxPrimitives) + " " +
+               std::to_string(o.creaseDegrees) + " " + (o.buildLod ? "lod" : "nolod") + " " + (o.decodeImage ? "textures" : "notextures"));
+    return Sha256::hex(sha.finish());
+}
+
 }  // namespace
 
 BakeCache::BakeCache(std::string folder, std::string identity) : folder_(std::move(folder)), identity_(std::move(identity)) {
@@ -44,9 +58,10 @@ BakeCache::BakeCache(std::string folder, std::string identity) : folder_(std::mo
 BakeCache::Loaded BakeCache::load(const std::string& path, const ModelLoadOptions& options) const {
     const auto start = std::chrono::steady_clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(); };
-    std::string key;
+    std::string fileHash, key;
     try {
-        key = sha256Hex(readWholeFile(path, options.limits.maxFileBytes));
+        fileHash = sha256Hex(readWholeFile(path, options.limits.maxFileBytes));
+        key = cacheKey(path, fileHash, options);
     } catch (const StoreError& e) {
         throw ModelError(e.what());
     }
@@ -60,7 +75,6 @@ BakeCache::Loaded BakeCache::load(const std::string& path, const ModelLoadOption
             BakedModel cached = readBakedFile(baked, identity_, UINT64_MAX);
             out.why = changedSource(cached.sources, options.limits.maxFileBytes);
             if (out.why.empty()) {
-                cached.model.name = path;  // the name it was baked under may be another path to the same bytes
                 out.model = std::move(cached.model);
                 out.fromCache = true;
                 out.milliseconds = elapsed();
@@ -71,7 +85,7 @@ BakeCache::Loaded BakeCache::load(const std::string& path, const ModelLoadOption
         }
     }
 
-    std::vector<BakedSource> sources{{path, key}};
+    std::vector<BakedSource> sources{{path, fileHash}};
     ModelLoadOptions recording = options;
     recording.fileRead = [&sources, outer = options.fileRead](const std::string& file, const std::vector<std::uint8_t>* bytes) {
         sources.push_back({file, bytes ? sha256Hex(*bytes) : kAbsent});

@@ -22,7 +22,8 @@ public:
     };
 
     // The model at `path`: from the baked file keyed by the SHA-256 of its
-    // bytes, when that file is whole, of this build and every file the model
+    // bytes, its real path and the options' limits, when that file is whole,
+    // of this build and every file the model
     // named (its buffers, images, material files) still has the bytes it had,
     // or is still absent; otherwise loadModel(path, options), and the result
     // written as that baked file (durably) for next time. Throws ModelError as

@@ -67,7 +67,9 @@ std::vector<std::string> ModelStore::sweep() const {
         std::error_code timeError;
         const auto age = now - fs::last_write_time(entry.path(), timeError);
         const bool old = !timeError && age > std::chrono::hours(24);
-        const bool orphan = !tag || (tag->host == host && !processAlive(tag->pid)) || (tag->host == host && tag->pid == ::getpid());
+        // An untagged name is a file a child wrote beside its tagged target
+        // (writeFileDurably's temporary): someone's, alive or not, until it is old.
+        const bool orphan = tag && tag->host == host && (!processAlive(tag->pid) || tag->pid == ::getpid());
         if (!orphan && !old) continue;
         try {
             removeTree(entry.path().string());

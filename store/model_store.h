@@ -25,7 +25,7 @@ public:
 
     // Removes what interrupted uploads and deletes left in tmp/: entries of
     // this host whose process is gone, and any older than a day (another
-    // host's). Returns the names removed, for the log.
+    // host's, or an untagged one). Returns the names removed, for the log.
     std::vector<std::string> sweep() const;
 
     // A fresh name in tmp/ (not created), tagged so that sweep() knows whose it is.

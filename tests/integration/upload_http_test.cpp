@@ -238,11 +238,23 @@ TEST(UploadHttpTest, BodiesPastTheLimitAndUnknownTypesAreRefusedBeforeTheyAreSto
     auto named = upload(server, octahedron(2), "application/octet-stream", "?filename=octa.obj");
     ASSERT_TRUE(named);
     EXPECT_EQ(named->status, 201) << named->body;
+    // A page of another site may not upload (a form POST needs no preflight); the server's own page may.
+    auto client = server.client();
+    auto crossSite = client.Post("/models", {{"Origin", "https://evil.example"}}, octahedron(9), "model/obj");
+    ASSERT_TRUE(crossSite);
+    EXPECT_EQ(crossSite->status, 403) << crossSite->body;
+    auto ownPage = client.Post("/models", {{"Origin", "http://127.0.0.1:" + std::to_string(server.port())}}, octahedron(9), "model/obj");
+    ASSERT_TRUE(ownPage);
+    EXPECT_EQ(ownPage->status, 201) << ownPage->body;
+    // /models spelled otherwise is not streamed to the store, and says so.
+    auto spelled = client.Post("/%6Dodels", octahedron(10), "model/obj");
+    ASSERT_TRUE(spelled);
+    EXPECT_EQ(spelled->status, 400) << spelled->body;
     auto mismatched = upload(server, octahedron(3), "model/gltf-binary", "?filename=octa.obj");
     ASSERT_TRUE(mismatched);
     EXPECT_EQ(mismatched->status, 400) << mismatched->body;
     EXPECT_EQ(store.temporaries(), 0u);
-    EXPECT_EQ(store.stored().size(), 1u);
+    EXPECT_EQ(store.stored().size(), 2u);
 }
 
 TEST(UploadHttpTest, UploadsNeedTheTokenAndAreOffWithoutAStore) {

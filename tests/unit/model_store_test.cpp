@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -83,14 +84,17 @@ TEST(ModelStore, ASweepRemovesWhatDeadProcessesLeftAndKeepsTheLivingOnes) {
     const std::string host = fs::path(mine).filename().string().substr(0, fs::path(mine).filename().string().find('.'));
     // A pid that is not running: past the kernel's pid_max.
     write(root.path / "tmp" / (host + ".99999999.stage.1"), "half an upload");
-    write(root.path / "tmp" / "no-tag-at-all", "?");
+    write(root.path / "tmp" / "no-tag-at-all", "a child's temporary file, written just now");
+    write(root.path / "tmp" / "old-and-untagged", "left a week ago");
+    fs::last_write_time(root.path / "tmp" / "old-and-untagged", fs::file_time_type::clock::now() - std::chrono::hours(24 * 7));
     const std::string living = host + "." + std::to_string(::getppid()) + ".upload.2";  // ctest, alive
     write(root.path / "tmp" / living, "still streaming");
     const auto swept = store.sweep();
-    std::vector<std::string> expected{host + ".99999999.stage.1", "no-tag-at-all"};
+    std::vector<std::string> expected{host + ".99999999.stage.1", "old-and-untagged"};
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(swept, expected);
     EXPECT_TRUE(fs::exists(root.path / "tmp" / living));
+    EXPECT_TRUE(fs::exists(root.path / "tmp" / "no-tag-at-all"));
 }
 
 // --- multipart -------------------------------------------------------------
@@ -163,6 +167,12 @@ TEST(Multipart, BrokenBodiesAreRefusedWithTheirReason) {
               std::string::npos);
     EXPECT_NE(reason(part("name=\"f\"; filename=\"a.obj\"", "1") + part("name=\"g\"; filename=\"a.obj\"", "2") + "--XyZ--")
                   .find("two parts are named \"a.obj\""),
+              std::string::npos);
+    EXPECT_NE(reason(part("name=\"f\"; filename=\"a\"", "1") + part("name=\"g\"; filename=\"a/b.png\"", "2") + "--XyZ--")
+                  .find("both a file and a folder"),
+              std::string::npos);
+    EXPECT_NE(reason("--XyZ" + std::string(5000, ' ') + "\r\nContent-Disposition: form-data; name=\"name\"\r\n\r\nx\r\n--XyZ--")
+                  .find("not followed by CRLF"),
               std::string::npos);
     EXPECT_NE(reason(part("name=\"colour\"", "red") + "--XyZ--").find("field \"colour\" is not one this route takes"),
               std::string::npos);
