@@ -45,7 +45,10 @@ start_replica() {  # PORT: starts it and waits until healthy; started_ms: how lo
 for p in "${ports[@]}"; do start_replica "$p"; done  # the first start bakes into the store
 sed -e "s/127.0.0.1:8081/127.0.0.1:${ports[0]}/g; s/127.0.0.1:8082/127.0.0.1:${ports[1]}/g; s/127.0.0.1:8083/127.0.0.1:${ports[2]}/g" \
     -e "s/listen 127.0.0.1:8080;/listen 127.0.0.1:$front;/" deploy/nginx/glserve.conf >"$work/nginx.conf"
-"$nginx" -c "$PWD/$work/nginx.conf" -p "$PWD/$work/nginx/" -g "daemon off;" 2>"$work/nginx.log" &
+# nginx's workers (user nobody) keep their cache and temporary files where they can reach them.
+prefix=$(mktemp -d /tmp/glserve-replicas-nginx-XXXXXX)
+chmod 755 "$prefix"
+"$nginx" -c "$PWD/$work/nginx.conf" -p "$prefix/" -g "daemon off;" 2>"$work/nginx.log" &
 nginx_pid=$!
 until healthy "$front"; do sleep 0.05; done
 load() {  # RUN SECONDS: wrk through nginx, its summary line (RUN: each phase its own URLs)

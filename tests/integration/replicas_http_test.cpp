@@ -47,7 +47,13 @@ protected:
         ASSERT_TRUE(fs::exists(kNginx)) << kNginx << " is missing: scripts/setup.sh installs nginx-light";
         root_ = fs::path(GLSERVE_TEST_OUTPUT_DIR) / ("replicas-" + std::to_string(::getpid()));
         fs::remove_all(root_);
-        fs::create_directories(root_ / "nginx");
+        fs::create_directories(root_);
+        // nginx's workers run as an unprivileged user (nobody): its cache and
+        // temporary files go where that user can reach, not below a tree that
+        // may sit in root's home (a clone in /root is mode 700).
+        prefix_ = fs::temp_directory_path() / ("glserve-replicas-nginx-" + std::to_string(::getpid()));
+        fs::remove_all(prefix_);
+        fs::create_directories(prefix_);
         for (int i = 0; i < 3; ++i)
             replicas_.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{"--store", (root_ / "store").string()}));
         // The shipped configuration, its addresses replaced by this test's ports.
@@ -58,7 +64,7 @@ protected:
         port_ = testing::freeLoopbackPort();
         conf = std::regex_replace(conf, std::regex("listen 127\\.0\\.0\\.1:8080;"), "listen 127.0.0.1:" + std::to_string(port_) + ";");
         std::ofstream(root_ / "nginx.conf") << conf;
-        nginxPid_ = testing::spawnProcess({kNginx, "-c", (root_ / "nginx.conf").string(), "-p", (root_ / "nginx").string() + "/", "-g",
+        nginxPid_ = testing::spawnProcess({kNginx, "-c", (root_ / "nginx.conf").string(), "-p", prefix_.string() + "/", "-g",
                                            "daemon off;"},
                                           {}, (root_ / "nginx.log").string());
         const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
@@ -75,6 +81,7 @@ protected:
         }
         replicas_.clear();
         fs::remove_all(root_);
+        fs::remove_all(prefix_);
     }
     static httplib::Client front() {
         httplib::Client c("127.0.0.1", port_);
@@ -82,7 +89,7 @@ protected:
         return c;
     }
     static inline std::vector<std::unique_ptr<ServerProcess>> replicas_;
-    static inline fs::path root_;
+    static inline fs::path root_, prefix_;
     static inline int port_ = 0, nginxPid_ = -1;
 };
 
