@@ -13,6 +13,7 @@ add_library(model
   feature_edges.cpp
   frame_spec.cpp
   gltf_header.cpp
+  gltf_meshopt.cpp
   gltf_loader.cpp
   lod.cpp
   paper_mesh.cpp

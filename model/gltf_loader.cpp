@@ -22,6 +22,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "gltf_header.h"
+#include "gltf_meshopt.h"
 #include "model.h"
 #include "model_build.h"
 #include "model_files.h"
@@ -110,6 +111,24 @@ std::size_t checkGlb(std::span<const std::uint8_t> b, const std::string& name) {
     return static_cast<std::size_t>(length);
 }
 
+// The GLB `b` (checked) with its JSON chunk replaced by `json`, its BIN chunk as it was.
+std::vector<std::uint8_t> repackGlb(std::span<const std::uint8_t> b, const std::string& json) {
+    const std::size_t oldJsonEnd = 20 + le32(b.data() + 12);
+    const std::size_t padded = (json.size() + 3) / 4 * 4;
+    const std::size_t rest = b.size() - oldJsonEnd;
+    std::vector<std::uint8_t> out(20 + padded + rest, ' ');
+    const auto put32 = [&](std::size_t at, std::uint64_t v) {
+        for (int i = 0; i < 4; ++i) out[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+    };
+    std::memcpy(out.data(), b.data(), 8);  // magic and version
+    put32(8, out.size());
+    put32(12, padded);
+    put32(16, 0x4E4F534Au);
+    std::memcpy(out.data() + 20, json.data(), json.size());
+    if (rest > 0) std::memcpy(out.data() + 20 + padded, b.data() + oldJsonEnd, rest);
+    return out;
+}
+
 // tinygltf copies "extras" and "extensions" into its own tree recursively:
 // bound the nesting before it does, so that "[[[[..." cannot exhaust the stack.
 void checkJsonDepth(std::string_view text, const std::string& name) {
@@ -155,8 +174,7 @@ std::vector<std::string> checkHeader(const detail::GltfHeader& h, const std::str
         else if (e == "KHR_mesh_quantization")
             continue;  // read: integer attributes (readComponent)
         else if (e == "EXT_meshopt_compression")
-            throw ModelError(name + ": its buffers are meshopt-compressed (EXT_meshopt_compression), which glserve does not "
-                                    "decode yet; write it without compression (gltfpack without -c)");
+            continue;  // decoded after loading (gltf_meshopt.h)
         else if (e == "KHR_texture_basisu")
             throw ModelError(name + ": its textures are KTX2/Basis Universal (KHR_texture_basisu), which glserve cannot decode; "
                                     "export PNG or JPEG textures");
@@ -751,7 +769,17 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
         json = json.substr(20, le32(bytes.data() + 12));
     }
     checkJsonDepth(json, name);
-    const std::vector<std::string> ignoredExtensions = checkHeader(detail::readGltfHeader(json), name);
+    const detail::GltfHeader header = detail::readGltfHeader(json);
+    const std::vector<std::string> ignoredExtensions = checkHeader(header, name);
+    std::vector<std::uint8_t> repacked;  // a GLB whose JSON names fallback buffers, with the loadable JSON
+    if (header.loadableJson) {
+        json = *header.loadableJson;
+        if (binary) {
+            repacked = repackGlb(bytes.subspan(0, length), *header.loadableJson);
+            bytes = repacked;
+            length = repacked.size();
+        }
+    }
 
     const ModelFolder modelFolder(folder, options.root, &options.fileRead);
     FileAccess access{&modelFolder, options.limits.maxFileBytes, 0, {}};
@@ -778,6 +806,7 @@ Model parseGltf(std::span<const std::uint8_t> bytes, const std::string& folder, 
     model.name = name;
     if (gltf.asset.version.rfind("2.", 0) != 0)
         throw ModelError(name + ": asset.version is \"" + gltf.asset.version + "\"; only glTF 2.0 is read");
+    detail::decodeMeshoptViews(gltf, header.fallbackBuffers, options.limits.maxFileBytes, name);
     for (const std::string& e : ignoredExtensions) model.warnings.push_back(name + ": " + e);
     if (const std::string w = firstLine(warn); !w.empty()) model.warnings.push_back(name + ": tinygltf: " + w);
     const GltfReader reader(gltf, name);

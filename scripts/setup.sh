@@ -92,6 +92,8 @@ if ((browser)); then
   npm_pinned tests/contract "the contract's tests" @redocly/cli @stoplight/prism-cli
   # The Kubernetes schemas the manifests of deploy/kubernetes/ are checked against.
   npm_pinned tests/deploy "the deployment's tests" kubernetes-models yaml
+  # gltfpack writes the quantized and meshopt-compressed glTF copies ModelReferenceGLTest draws.
+  npm_pinned tests/gltfpack "the packed glTF copies" gltfpack
 fi
 
 cmake --preset "$preset" >/dev/null

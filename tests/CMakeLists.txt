@@ -81,7 +81,7 @@ glserve_test(unit_tests
   unit/request_reader_test.cpp
   unit/texture_sampler_test.cpp)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)  # the reference checksums
-target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann_json)
+target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
@@ -153,6 +153,9 @@ add_dependencies(http_tests glserve)
 option(GLSERVE_BROWSER_TESTS "Run the Chromium test of the viewer page" ON)
 if(GLSERVE_BROWSER_TESTS)
   find_program(NODE_EXECUTABLE node REQUIRED)
+  # ModelReferenceGLTest packs samples with gltfpack (tests/gltfpack, pinned) and draws the copies.
+  target_compile_definitions(gl_tests PRIVATE GLSERVE_NODE="${NODE_EXECUTABLE}"
+    GLSERVE_GLTFPACK="${CMAKE_CURRENT_SOURCE_DIR}/gltfpack/node_modules/gltfpack/cli.js")
   # The deployment: deploy/kubernetes/ against the Kubernetes schemas (tests/deploy, pinned
   # kubernetes-models), the Containerfile's packages from scripts/packages.txt, glserve's libraries in it.
   add_test(NAME deploy.manifests

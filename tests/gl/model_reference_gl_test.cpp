@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,8 +56,11 @@ protected:
     // surface has cracks (edges of one face, or of three) that the reference counts as one surface:
     // a pinhole there is open or shut as each rasterizer snaps. One such pixel off by 114/255 among
     // 4,731 costs the PSNR 15 dB, so these files are held to 40 dB instead of 45.
-    static void expectAccurate(const Model& model, int minInteriorPixels, double crackShare = 0.0) {
-        Renderer renderer(display_, {&model});
+    // `drawn` (default: the model itself) is what the GL draws, against the reference of `model`,
+    // its interior within `maxInterior` where the file has no cracks.
+    static void expectAccurate(const Model& model, int minInteriorPixels, double crackShare = 0.0,
+                               const Model* drawn = nullptr, double maxInterior = 2.0 / 255) {
+        Renderer renderer(display_, {drawn ? drawn : &model});
         const int side = 256;
         const std::vector<ModelView> views = modelAccuracyViews(model.bounds, side, side);
         ASSERT_GE(views.size(), 10u);
@@ -65,14 +73,14 @@ protected:
             // On a failure: build/<preset>/test-output/ModelReferenceGLTest.<test>.<view>.{actual,expected,diff}.png
             const Image expected = test_support::imageFromColors(single.width, single.height, single.color);
             const test_support::ImageFailureDump dump(view.name, gl, expected);
-            const std::string line = model.name + " " + view.name + (view.overrideMaterial ? " (specular material)" : "") +
+            const std::string line = (drawn ? drawn->name + " against " : "") + model.name + " " + view.name + (view.overrideMaterial ? " (specular material)" : "") +
                                      ": interior " + describe(e.interior) + "; edge " + describe(e.edge);
             std::printf("%s\n", line.c_str());  // the measured figures, for docs/accuracy.md
             SCOPED_TRACE(line);
             EXPECT_GE(e.interior.pixels, static_cast<std::size_t>(minInteriorPixels));
             if (e.interior.pixels > 0) {
                 if (crackShare == 0.0) {
-                    EXPECT_LE(e.interior.maxAbs, 2.0 / 255 + 1e-9);
+                    EXPECT_LE(e.interior.maxAbs, maxInterior + 1e-9);
                 } else {
                     EXPECT_LE(e.interior.over2, crackShare);
                 }
@@ -100,6 +108,46 @@ TEST_F(ModelReferenceGLTest, EngineGlbMatchesTheReferenceOverEveryView) {
     // highlights from their roughness: node transforms and per-primitive materials, as loaded.
     // Many small parts and seams: the far view keeps about 440 interior pixels.
     expectAccurate(*engine_, 300);
+}
+
+#ifdef GLSERVE_GLTFPACK
+// gltfpack's copy of `source` written with `flags` as build/<preset>/test-output/packed/`out`;
+// the copy must list `extension` (so that the test cannot pass on a plain file).
+Model packed(const std::string& source, const std::string& flags, const std::string& out, const std::string& extension) {
+    const std::filesystem::path dir = std::filesystem::path(GLSERVE_TEST_OUTPUT_DIR) / "packed";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / out).string();
+    const std::string command = "'" + std::string(GLSERVE_NODE) + "' '" + GLSERVE_GLTFPACK + "' -i '" + source + "' -o '" + path + "' " + flags + " > '" +
+                                path + ".log' 2>&1";
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
+    std::ifstream file(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    if (bytes.find("\"" + extension + "\"") == std::string::npos)
+        throw std::runtime_error(path + " does not use " + extension);
+    return load(path);
+}
+#endif
+
+TEST_F(ModelReferenceGLTest, PackedGltfCopiesMatchTheOriginalsReference) {
+#ifndef GLSERVE_GLTFPACK
+    GTEST_SKIP() << "configured without the npm tools (GLSERVE_BROWSER_TESTS=OFF), so without gltfpack";
+#else
+    // What gltfpack writes, drawn by the GL against the double-precision reference of the file it
+    // came from. EXT_meshopt_compression alone (-c -noq: floats, every byte decoded as written):
+    const Model meshopt = packed(kBunny, "-c -noq", "bunny-meshopt.glb", "EXT_meshopt_compression");
+    expectAccurate(*bunny_, 1000, 0.0, &meshopt);
+    // KHR_mesh_quantization alone, 16 bits (the node's scale and offset dequantize the positions):
+    const Model quantized = packed(kBunny, "-vp 16 -vn 16 -vt 16", "bunny-quantized.glb", "KHR_mesh_quantization");
+    expectAccurate(*bunny_, 1000, 0.0, &quantized);
+    // Both, and -cc's octahedral filter on the normals, quantized texture coordinates mapped back by
+    // KHR_texture_transform (the box), 82 nodes of 29 meshes merged into fewer (the engine). The
+    // box's 16-bit texture coordinates move its texel reads: its GL frames differ from the
+    // original's by up to 2/255 (measured), which adds to the original's 0.65/255 at yaw90.
+    const Model box = packed(kBox, "-cc -vp 16 -vn 16 -vt 16", "box-packed.glb", "OCTAHEDRAL");
+    expectAccurate(*box_, 1000, 0.0, &box, 3.0 / 255);
+    const Model engine = packed(kEngine, "-cc -vp 16 -vn 16 -vt 16", "engine-packed.glb", "OCTAHEDRAL");
+    expectAccurate(*engine_, 300, 0.0, &engine);
+#endif
 }
 
 TEST_F(ModelReferenceGLTest, StlSamplesMatchTheReferenceOverEveryView) {

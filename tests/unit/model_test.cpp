@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 
+#include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
 #include "codec/image_decode.h"
@@ -483,6 +484,96 @@ TEST(GltfLoader, QuantizedAttributesReadAsTheFloatsTheyStandFor) {
     g.doc.erase("extensionsUsed");
     g.doc.erase("extensionsRequired");
     EXPECT_HAS(loadError(dir.write("q.gltf", g.text())), "accessor 0 (POSITION of mesh 0 primitive 0): componentType 5122 is not allowed here");
+}
+
+// A triangle as gltfpack -c writes it (EXT_meshopt_compression): its positions
+// exponent-filtered, its normals octahedral, its indices as TRIANGLES, each
+// stream in buffer 0 and decoded into fallback buffer 1, which has no uri.
+struct MeshoptTriangle {
+    Gltf g;
+    json views = json::array();
+
+    // A compressed view of `decoded` bytes at `offset` in the fallback buffer.
+    void compressed(const std::string& stream, std::size_t offset, std::size_t decoded, std::size_t stride,
+                    std::size_t count, const char* mode, const char* filter) {
+        const int at = g.view(stream);
+        json& v = g.doc["bufferViews"][at];
+        json e = {{"buffer", 0}, {"byteOffset", v["byteOffset"]}, {"byteLength", stream.size()},
+                  {"byteStride", stride}, {"count", count}, {"mode", mode}};
+        if (filter) e["filter"] = filter;
+        v = {{"buffer", 1}, {"byteOffset", offset}, {"byteLength", decoded},
+             {"extensions", {{"EXT_meshopt_compression", e}}}};
+        if (std::string(mode) == "ATTRIBUTES") v["byteStride"] = stride;
+    }
+
+    MeshoptTriangle() {
+        std::vector<std::uint32_t> positions(9);
+        meshopt_encodeFilterExp(positions.data(), 3, 12, 24, std::vector<float>(kTriangle.begin(), kTriangle.end()).data());
+        const float up[] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+        std::int8_t normals[12];
+        meshopt_encodeFilterOct(normals, 3, 4, 8, up);
+        const std::uint32_t indices[] = {0, 1, 2};
+        compressed(encodeVertices(positions.data(), 3, 12), 0, 36, 12, 3, "ATTRIBUTES", "EXPONENTIAL");
+        compressed(encodeVertices(normals, 3, 4), 36, 12, 4, 3, "ATTRIBUTES", "OCTAHEDRAL");
+        std::string ib(meshopt_encodeIndexBufferBound(3, 3), '\0');
+        ib.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(ib.data()), ib.size(), indices, 3));
+        compressed(ib, 48, 12, 4, 3, "TRIANGLES", nullptr);
+        g.doc["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
+                              {{"bufferView", 1}, {"componentType", 5120}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}},
+                              {{"bufferView", 2}, {"componentType", 5125}, {"count", 3}, {"type", "SCALAR"}}};
+        g.doc["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", 2}}}}}};
+        g.doc["nodes"] = {{{"mesh", 0}}};
+        g.doc["scenes"] = {{{"nodes", {0}}}};
+        g.doc["scene"] = 0;
+        g.doc["extensionsUsed"] = g.doc["extensionsRequired"] = {"KHR_mesh_quantization", "EXT_meshopt_compression"};
+    }
+
+    static std::string encodeVertices(const void* data, std::size_t count, std::size_t stride) {
+        std::string out(meshopt_encodeVertexBufferBound(count, stride), '\0');
+        out.resize(meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(out.data()), out.size(), data, count, stride));
+        return out;
+    }
+
+    std::string text(std::uint64_t fallbackBytes = 60) {
+        g.doc["buffers"] = {{{"byteLength", g.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(g.bin)}},
+                            {{"byteLength", fallbackBytes}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}};
+        return g.doc.dump();
+    }
+};
+
+TEST(GltfLoader, MeshoptCompressedViewsDecodeToTheFloatsTheyEncode) {
+    TempDir dir;
+    MeshoptTriangle t;
+    const Model m = loadModel(dir.write("c.gltf", t.text()));
+    ASSERT_EQ(m.triangleCount(), 1u);
+    const Primitive& p = m.primitives[0];
+    for (std::size_t v = 0; v < 3; ++v) {
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(p.positions[v][k], kTriangle[3 * v + std::size_t(k)]) << v;
+        EXPECT_NEAR(p.normals[v].z, 1.0f, 1e-6f) << v;
+    }
+}
+
+TEST(GltfLoader, MalformedMeshoptViewsAreRefusedNamingTheView) {
+    TempDir dir;
+    const auto refusal = [&](auto change, std::uint64_t fallbackBytes = 60) {
+        MeshoptTriangle t;
+        change(t);
+        return loadError(dir.write("c.gltf", t.text(fallbackBytes)));
+    };
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.bin[0] ^= 0x55; }),
+               "bufferView 0 (EXT_meshopt_compression): the compressed stream is malformed");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["byteStride"] = 6; }),
+               "bufferView 0 (EXT_meshopt_compression): byteStride 6 of ATTRIBUTES is not a multiple of 4");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][2]["extensions"]["EXT_meshopt_compression"]["count"] = 4; }),
+               "bufferView 2 (EXT_meshopt_compression): TRIANGLES count 4 is not a multiple of 3");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["count"] = 30; }),
+               "bufferView 1 (EXT_meshopt_compression): 30 elements of 4 bytes do not fit the view's 12 bytes");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["byteLength"] = 1 << 20; }),
+               "bufferView 1 (EXT_meshopt_compression): compressed bytes");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["filter"] = "QUATERNION"; }),
+               "QUATERNION needs byteStride 8, not 12");
+    EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 1ull << 40), "fallback buffers of EXT_meshopt_compression declare more than");
+    EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 40), "bufferView 1 (EXT_meshopt_compression): its bytes run past the end of buffer 1");
 }
 
 TEST(GltfLoader, ATextureTransformMovesTheTextureCoordinates) {
