@@ -363,6 +363,14 @@ PhongMaterial phongFromGltf(const tinygltf::Material& m, const GltfReader& reade
     out.specular = glm::dvec3((1.0 - r) * (0.5 + 0.5 * metal));
     out.shininess = std::min((2.0 / std::max(r * r * r * r, 1e-4) - 2.0) / 4.0, 10000.0);
     out.doubleSided = m.doubleSided;
+    out.baseAlpha = clamp01(pbr.baseColorFactor[3]);
+    if (m.alphaMode == "MASK") out.alpha = PhongMaterial::Alpha::Mask;
+    else if (m.alphaMode == "BLEND") out.alpha = PhongMaterial::Alpha::Blend;
+    else if (m.alphaMode != "OPAQUE")
+        throw reader.error(where + ": alphaMode \"" + m.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    if (!std::isfinite(m.alphaCutoff) || m.alphaCutoff < 0.0)
+        throw reader.error(where + ": alphaCutoff must be a finite number at least 0");
+    out.alphaCutoff = std::min(m.alphaCutoff, 1.0);
     return out;
 }
 
@@ -702,7 +710,9 @@ private:
             if (m.emissiveTexture.index >= 0 || (m.emissiveFactor.size() == 3 && allFinite(m.emissiveFactor) &&
                                                  (m.emissiveFactor[0] > 0 || m.emissiveFactor[1] > 0 || m.emissiveFactor[2] > 0)))
                 ignored_.insert("emission");
-            if (m.alphaMode != "OPAQUE") ignored_.insert("alpha modes");
+            if (phong.alpha == PhongMaterial::Alpha::Blend)
+                model_.warnings.push_back(reader_.name() + ": material \"" + phong.name +
+                                          "\" has alphaMode BLEND, drawn as MASK at 0.5 (glserve neither sorts nor blends)");
             if (m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) ignored_.insert("metallic-roughness textures");
             model_.materials.push_back(std::move(phong));
             mapped = static_cast<int>(model_.materials.size() - 1);

@@ -55,6 +55,9 @@ std::uint64_t contentHash(const Model& model) {
         f.value(m.baseTexture);
         f.value(static_cast<std::uint8_t>(m.builtinTexture));
         f.value(static_cast<std::uint8_t>(m.doubleSided));
+        f.value(static_cast<std::uint8_t>(m.alpha));
+        f.value(m.alphaCutoff);
+        f.value(m.baseAlpha);
     }
     f.value(static_cast<std::uint64_t>(model.textures.size()));
     for (const ModelTexture& t : model.textures) {
@@ -149,6 +152,8 @@ void finishModel(Model& model, const ModelLimits& limits) {
                                                  m.specular.x + m.specular.y + m.specular.z);
         if (!finiteColours || !std::isfinite(m.shininess))  // the loaders check; this guards the shaders
             throw ModelError(name + ": material \"" + m.name + "\" has a coefficient that is not a finite number");
+        if (!(m.alphaCutoff >= 0.0 && m.alphaCutoff <= 1.0) || !(m.baseAlpha >= 0.0 && m.baseAlpha <= 1.0))
+            throw ModelError(name + ": material \"" + m.name + "\" has an alpha or alpha cutoff outside 0..1");
     }
 
     std::size_t computed = 0, repaired = 0, renormalized = 0;

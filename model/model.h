@@ -75,6 +75,16 @@ struct PhongMaterial {
     int baseTexture = -1;       // index into Model::textures, -1: none, then `builtinTexture`
     TextureName builtinTexture = TextureName::None;  // where baseTexture is -1: white, or the paper's brick (the house)
     bool doubleSided = true;    // false: back faces of this material may be culled
+    // glTF's alphaMode: the coverage alpha is baseAlpha times the base texture's
+    // alpha. MASK draws a fragment only where it is at least alphaCutoff;
+    // BLEND is drawn as MASK at 0.5 (no sorting; the loader says so); OPAQUE
+    // ignores alpha. The renderer and the reference test alike.
+    enum class Alpha : std::uint8_t { Opaque, Mask, Blend };
+    Alpha alpha = Alpha::Opaque;
+    double alphaCutoff = 0.5;   // MASK's, in [0, 1]
+    double baseAlpha = 1.0;     // baseColorFactor's alpha, in [0, 1]
+    // Where a fragment's coverage alpha below this is discarded; 0: never.
+    double coverageCutoff() const { return alpha == Alpha::Opaque ? 0.0 : alpha == Alpha::Blend ? 0.5 : alphaCutoff; }
 };
 
 // A decoded base color texture. RGBA8 with row 0 at t = 0 (GL's order, as
@@ -174,7 +184,9 @@ struct ModelLoadOptions {
 //     Ks = (1 - r) * mix(0.5, 1, m) in each channel: roughness 1 shows no highlight;
 //     n  = (2 / max(r^4, 1e-4) - 2) / 4, at most 10000: Blinn-Phong's exponent for
 //          GGX's alpha = r^2, over 4 for the paper's R.V (roughness 0.5: n = 7.5).
-//   Alpha, emission, normal, occlusion and metallic-roughness textures are ignored.
+//   alphaMode MASK discards where baseColorFactor.a times the texture's alpha is
+//   under alphaCutoff, BLEND as MASK at 0.5 (PhongMaterial::coverageCutoff).
+//   Emission, normal, occlusion and metallic-roughness textures are ignored.
 // - MTL: Ka, Kd, Ks, Ns as written (Ns clamped to 0..10000), map_Kd the texture.
 // - No material: white, Ka = Kd = 1, Ks = 0 (glTF's default material).
 // Colour: glTF's base color textures are sRGB-encoded. glserve lights, as the

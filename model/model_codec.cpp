@@ -169,6 +169,9 @@ struct ModelCodec {
         w.put<std::int32_t>(m.baseTexture);
         w.put<std::int32_t>(static_cast<std::int32_t>(m.builtinTexture));
         w.put<std::uint8_t>(m.doubleSided ? 1 : 0);
+        w.put<std::uint8_t>(static_cast<std::uint8_t>(m.alpha));
+        w.put(m.alphaCutoff);
+        w.put(m.baseAlpha);
     }
 
     static void putStrings(Writer& w, const std::vector<std::string>& strings) {
@@ -334,6 +337,13 @@ struct ModelCodec {
         m.baseTexture = r.get<std::int32_t>("a material's texture");
         const auto builtin = r.get<std::int32_t>("a material's built-in texture");
         m.doubleSided = flag(r, "a material's sidedness");
+        const auto alpha = r.get<std::uint8_t>("a material's alpha mode");
+        if (alpha > static_cast<std::uint8_t>(PhongMaterial::Alpha::Blend)) r.fail("a material's alpha mode is unknown");
+        m.alpha = static_cast<PhongMaterial::Alpha>(alpha);
+        m.alphaCutoff = r.get<double>("a material's alpha cutoff");
+        m.baseAlpha = r.get<double>("a material's base alpha");
+        if (!(m.alphaCutoff >= 0.0 && m.alphaCutoff <= 1.0) || !(m.baseAlpha >= 0.0 && m.baseAlpha <= 1.0))
+            r.fail("a material's alpha or alpha cutoff is outside 0..1");
         for (int k = 0; k < 3; ++k)
             if (!std::isfinite(m.ambient[k]) || !std::isfinite(m.diffuse[k]) || !std::isfinite(m.specular[k]))
                 r.fail("a material colour is not finite");

@@ -116,7 +116,7 @@ private:
         double v = 0.0;
         const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), v);
         if (error != std::errc() || end != word.data() + word.size() || !std::isfinite(v) || std::abs(v) > 1e30)
-            fail("\"" + std::string(word.substr(0, 40)) + "\" is not a finite number within 1e30");
+            fail(std::string(1, '"').append(word.substr(0, 40)).append("\" is not a finite number within 1e30"));
         return static_cast<float>(v);
     }
     glm::vec3 vector() {

@@ -95,10 +95,15 @@ public:
     // What the triangles that follow are drawn with (a primitive's material
     // and texture). `sampler` null: white. `cullBackFaces`: a
     // single-sided material's, whose triangles seen clockwise are not drawn, as GL culls them.
-    void use(const Material& material, const TextureSampler* sampler, bool cullBackFaces) {
+    // `alphaCutoff` > 0: a sample whose coverage alpha (`baseAlpha` times the
+    // texture's) is under it is not drawn, as the masked shaders discard it.
+    void use(const Material& material, const TextureSampler* sampler, bool cullBackFaces, double alphaCutoff = 0.0,
+             double baseAlpha = 1.0) {
         material_ = material;
         sampler_ = sampler;
         cullBackFaces_ = cullBackFaces;
+        alphaCutoff_ = alphaCutoff;
+        baseAlpha_ = baseAlpha;
     }
     // Also treat depth discontinuities inside one surface as edges (a model
     // folding over itself): see resolve().
@@ -231,6 +236,10 @@ private:
                         const double z = l.x * s0.z + l.y * s1.z + l.z * s2.z;
                         const std::size_t i = sampleIndex(px, py, sy * n_ + sx);
                         if (!(z < depth_[i])) continue;  // GL_LESS
+                        if (alphaCutoff_ > 0.0 &&
+                            coverageAlpha(s0, s1, s2, l, weights(p + glm::dvec2(1, 0)), weights(p + glm::dvec2(0, 1))) <
+                                alphaCutoff_)
+                            continue;  // discarded: neither colour nor depth
                         depth_[i] = z;
                         face_[i] = currentFace_;
                         color_[i] = shade(s0, s1, s2, l, weights(p + glm::dvec2(1, 0)), weights(p + glm::dvec2(0, 1)),
@@ -255,6 +264,13 @@ private:
         const glm::dvec2 dy = (interpolate(a, b, c, ly, &ClipVertex::uv) - uv) * size;
         const double rho = std::max(glm::length(dx), glm::length(dy));
         return rho > 0.0 ? std::log2(rho) : -std::numeric_limits<double>::infinity();
+    }
+
+    double coverageAlpha(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, glm::dvec3 l, glm::dvec3 lx,
+                         glm::dvec3 ly) const {
+        if (!sampler_) return baseAlpha_;
+        const glm::dvec2 uv = interpolate(a, b, c, l, &ClipVertex::uv);
+        return baseAlpha_ * sampler_->sampleRgba(uv, lodAt(a, b, c, l, lx, ly), frame_.filter).a;
     }
 
     glm::dvec3 shade(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, glm::dvec3 l, glm::dvec3 lx,
@@ -284,6 +300,8 @@ private:
     Material material_;
     bool markDepthEdges_ = false;
     bool cullBackFaces_ = false;
+    double alphaCutoff_ = 0.0;
+    double baseAlpha_ = 1.0;
     std::vector<double> depth_;
     std::vector<glm::dvec3> color_;
     std::vector<int> face_;
@@ -362,7 +380,7 @@ ReferenceFrame renderReference(const Model& model, const FrameSpec& frame, int s
             else if (pm.baseTexture >= 0) sampler = own.at(static_cast<std::size_t>(pm.baseTexture)).get();
             else sampler = samplerFor(pm.builtinTexture);
         }
-        rasterizer.use(material, sampler, frame.lod.backFaceCull && !pm.doubleSided);
+        rasterizer.use(material, sampler, frame.lod.backFaceCull && !pm.doubleSided, pm.coverageCutoff(), pm.baseAlpha);
         vertices.clear();
         vertices.reserve(p.positions.size());
         for (std::size_t i = 0; i < p.positions.size(); ++i) {

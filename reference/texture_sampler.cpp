@@ -15,16 +15,16 @@ int wrap(int i, int size) {  // GL_REPEAT
 
 TextureSampler::TextureSampler(const std::vector<TextureLevel>& levels) : levels_(levels) {}
 
-glm::dvec3 TextureSampler::texel(const TextureLevel& level, int i, int j) const {
+glm::dvec4 TextureSampler::texel(const TextureLevel& level, int i, int j) const {
     const float* p = level.at(wrap(i, level.width), wrap(j, level.height));
-    return glm::dvec3(p[0], p[1], p[2]);
+    return glm::dvec4(p[0], p[1], p[2], p[3]);
 }
 
-glm::dvec3 TextureSampler::nearest(const TextureLevel& level, glm::dvec2 uv) const {
+glm::dvec4 TextureSampler::nearest(const TextureLevel& level, glm::dvec2 uv) const {
     return texel(level, static_cast<int>(std::floor(uv.x * level.width)), static_cast<int>(std::floor(uv.y * level.height)));
 }
 
-glm::dvec3 TextureSampler::bilinear(const TextureLevel& level, glm::dvec2 uv) const {
+glm::dvec4 TextureSampler::bilinear(const TextureLevel& level, glm::dvec2 uv) const {
     const double u = uv.x * level.width - 0.5, v = uv.y * level.height - 0.5;
     const double fu = std::floor(u), fv = std::floor(v);
     const int i = static_cast<int>(fu), j = static_cast<int>(fv);
@@ -34,6 +34,10 @@ glm::dvec3 TextureSampler::bilinear(const TextureLevel& level, glm::dvec2 uv) co
 }
 
 glm::dvec3 TextureSampler::sample(glm::dvec2 uv, double lod, TextureFilter filter) const {
+    return glm::dvec3(sampleRgba(uv, lod, filter));
+}
+
+glm::dvec4 TextureSampler::sampleRgba(glm::dvec2 uv, double lod, TextureFilter filter) const {
     // Far outside [0, 1] the repeat would lose precision; the fraction is what repeats.
     uv -= glm::floor(uv);
     // A tiny negative s (-1e-17) reduces to 1 - 1e-17, which rounds to exactly 1.0; s * w = w would wrap to

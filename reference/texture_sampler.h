@@ -17,14 +17,16 @@ public:
 
     // Color in [0, 1] at (s, t); `lod` is GL's lambda (log2 of texels per pixel).
     glm::dvec3 sample(glm::dvec2 uv, double lod, TextureFilter filter) const;
+    // The same with its alpha, which an alpha-masked material tests (PhongMaterial::coverageCutoff).
+    glm::dvec4 sampleRgba(glm::dvec2 uv, double lod, TextureFilter filter) const;
 
     int width() const { return levels_.front().width; }
     int height() const { return levels_.front().height; }
 
 private:
-    glm::dvec3 texel(const TextureLevel& level, int i, int j) const;
-    glm::dvec3 nearest(const TextureLevel& level, glm::dvec2 uv) const;
-    glm::dvec3 bilinear(const TextureLevel& level, glm::dvec2 uv) const;
+    glm::dvec4 texel(const TextureLevel& level, int i, int j) const;
+    glm::dvec4 nearest(const TextureLevel& level, glm::dvec2 uv) const;
+    glm::dvec4 bilinear(const TextureLevel& level, glm::dvec2 uv) const;
 
     const std::vector<TextureLevel>& levels_;
 };

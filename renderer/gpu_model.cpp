@@ -87,6 +87,8 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model
         baseTextures_.push_back(m.baseTexture);
         builtinTextures_.push_back(m.builtinTexture);
         doubleSided_.push_back(m.doubleSided);
+        alphaCutoffs_.push_back(m.coverageCutoff());
+        baseAlphas_.push_back(m.baseAlpha);
     }
     for (const ModelTexture& t : model.textures) textures_.push_back(uploadTexture(buildMipChain(t.image), float32Filterable));
     for (const Primitive& p : model.primitives) {
@@ -245,8 +247,12 @@ int GpuModel::coarsestMappedLevel() const {
     return coarsest;
 }
 
+bool GpuModel::hasAlphaTest() const {
+    return std::any_of(alphaCutoffs_.begin(), alphaCutoffs_.end(), [](double c) { return c > 0.0; });
+}
+
 DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                         const BuiltinTextures& builtins, EdgeLines* edges) const {
+                         const BuiltinTextures& builtins, EdgeLines* edges, const ShadingProgram* masked) const {
     DrawStats stats;
     const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
     const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
@@ -267,10 +273,11 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         }
         // The model-view is rigid (a rotation and a translation): radii keep their length.
         const double distance = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
+        const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && masked;
         const std::size_t level =
             frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
-                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr, errorScratch), distance, p.sphere.radius,
-                                               lodView, frame.lod.maxPixelError);
+                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr && !alphaTested, errorScratch),
+                                               distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;
@@ -280,19 +287,21 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         // A single-sided material hides its back faces; a double-sided one shows
         // them (the house's inside), except on a closed surface wound outward,
         // which has none in view from outside (the eye never enters a model).
-        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || p.closedOutward);
-        if (edges) p.edges->appendVisible(level, eye, cull, *edges);
+        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || (p.closedOutward && !alphaTested));
+        if (edges && !alphaTested) p.edges->appendVisible(level, eye, cull, *edges);
         if (cull != culling) {
             if (cull) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
             culling = cull;
         }
-        const Level::Mapped* levelMap = mapped && frame.lod.normalMaps ? p.levels[level].mapped.get() : nullptr;
-        const ShadingProgram* wanted = levelMap ? mapped : &program;
+        const Level::Mapped* levelMap =
+            mapped && frame.lod.normalMaps && !alphaTested ? p.levels[level].mapped.get() : nullptr;
+        const ShadingProgram* wanted = alphaTested ? masked : levelMap ? mapped : &program;
         if (wanted != inUse) {
             wanted->use(frame);
             inUse = wanted;
         }
+        if (alphaTested) inUse->setAlphaCutoff(alphaCutoffs_[p.material], baseAlphas_[p.material]);
         inUse->setMaterial(frame.material.value_or(materials_[p.material]));
         inUse->setVertexColors(p.colors.has_value());
         GLuint texture = builtins.texture(TextureName::None);  // white: the material colours alone

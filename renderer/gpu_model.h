@@ -56,8 +56,15 @@ public:
     // A level with a normal map (LodLevel::normalMap) draws from its own
     // vertices with `mapped` where given (Phong), which then stays in use
     // until a level without one; else with `program` and its vertex normals.
+    // A primitive whose material tests alpha (PhongMaterial::coverageCutoff)
+    // draws with `masked` (AlphaTest::Mask, vertex normals), never culls its
+    // back faces unless its material is single-sided (its holes show them), and
+    // gives the edge pass no edges (its outline is its texture's, which the
+    // pass cannot see).
     DrawStats draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                   const BuiltinTextures& builtins, EdgeLines* edges = nullptr) const;
+                   const BuiltinTextures& builtins, EdgeLines* edges = nullptr,
+                   const ShadingProgram* masked = nullptr) const;
+    bool hasAlphaTest() const;  // whether any material tests alpha
 
     // The coarsest level of any primitive that has a normal map, -1 if none (the renderer's warm-up draws it).
     int coarsestMappedLevel() const;
@@ -123,6 +130,8 @@ private:
 
     std::vector<GpuPrimitive> primitives_;
     std::vector<bool> doubleSided_;        // by material
+    std::vector<double> alphaCutoffs_;     // by material: PhongMaterial::coverageCutoff, 0 where none
+    std::vector<double> baseAlphas_;       // by material
     std::vector<Material> materials_;      // the model's, as the shader takes them
     std::vector<int> baseTextures_;        // by material: index into textures_, -1 none
     std::vector<TextureName> builtinTextures_;  // by material: where it has no base texture

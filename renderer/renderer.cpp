@@ -41,7 +41,9 @@ std::string aaName(const FrameSpec& frame) {
 Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const Model*>& models,
                    const ShaderSources& shaders)
     : context_(std::move(display)), phong_(Shading::Phong, shaders), gouraud_(Shading::Gouraud, shaders),
-      phongMapped_(Shading::Phong, shaders, NormalSource::Mapped), fxaa_(PostProgram::Pass::Fxaa),
+      phongMapped_(Shading::Phong, shaders, NormalSource::Mapped),
+      phongMasked_(Shading::Phong, shaders, NormalSource::Interpolated, AlphaTest::Mask),
+      gouraudMasked_(Shading::Gouraud, shaders, NormalSource::Interpolated, AlphaTest::Mask), fxaa_(PostProgram::Pass::Fxaa),
       downsample_(PostProgram::Pass::Downsample), builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
     if (models.empty()) throw RenderError("a renderer needs at least one model to draw", "model");
     models_.reserve(models.size());
@@ -210,7 +212,8 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     const bool edgePass = target.method() == Antialiasing::Gpaa;
     edgeScratch_.clear();
     out.draw = modelFor(frame, &out.uploadMs).draw(
-        program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, builtins_, edgePass ? &edgeScratch_ : nullptr);
+        program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, builtins_, edgePass ? &edgeScratch_ : nullptr,
+        frame.shading == Shading::Phong ? &phongMasked_ : &gouraudMasked_);
     glFinish();
     gl::checkError("Renderer::render()");
 

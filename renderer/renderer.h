@@ -101,6 +101,7 @@ private:
     EglContext context_;
     ShadingProgram phong_, gouraud_;
     ShadingProgram phongMapped_;  // Phong with a level's normal map (NormalSource::Mapped)
+    ShadingProgram phongMasked_, gouraudMasked_;  // for alpha-tested materials (AlphaTest::Mask)
     PostProgram fxaa_, downsample_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;

@@ -30,13 +30,16 @@ std::string withDefines(std::string_view source, std::string_view defines) {
 }
 
 // The program's source: its variant's defines after #version, the lighting code included.
-std::string completed(std::string_view source, const ShaderSources& sources, NormalSource normals) {
-    return expandIncludes(withDefines(source, normals == NormalSource::Mapped ? "#define GLSERVE_NORMAL_MAP\n" : ""),
-                          sources.lighting);
+std::string completed(std::string_view source, const ShaderSources& sources, NormalSource normals, AlphaTest alpha) {
+    std::string defines;
+    if (normals == NormalSource::Mapped) defines += "#define GLSERVE_NORMAL_MAP\n";
+    if (alpha == AlphaTest::Mask) defines += "#define GLSERVE_ALPHA_MASK\n";
+    return expandIncludes(withDefines(source, defines), sources.lighting);
 }
 
-std::string nameFor(Shading shading, NormalSource normals) {
-    return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "");
+std::string nameFor(Shading shading, NormalSource normals, AlphaTest alpha) {
+    return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "") +
+           (alpha == AlphaTest::Mask ? " alpha-masked" : "");
 }
 
 void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(v.x), float(v.y), float(v.z)); }
@@ -55,17 +58,22 @@ std::string expandIncludes(std::string_view source, std::string_view lighting) {
     return out;
 }
 
-ShadingProgram::ShadingProgram(Shading shading, const ShaderSources& sources, NormalSource normals)
-    : ShadingProgram(nameFor(shading, normals),
-                     completed(shading == Shading::Phong ? sources.phongVertex : sources.gouraudVertex, sources, normals),
-                     completed(shading == Shading::Phong ? sources.phongFragment : sources.gouraudFragment, sources, normals),
-                     normals) {}
+ShadingProgram::ShadingProgram(Shading shading, const ShaderSources& sources, NormalSource normals, AlphaTest alpha)
+    : ShadingProgram(nameFor(shading, normals, alpha),
+                     completed(shading == Shading::Phong ? sources.phongVertex : sources.gouraudVertex, sources, normals, alpha),
+                     completed(shading == Shading::Phong ? sources.phongFragment : sources.gouraudFragment, sources, normals,
+                               alpha),
+                     normals, alpha) {}
 
 ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
-                               NormalSource normals)
+                               NormalSource normals, AlphaTest alpha)
     : program_(build(name, vertexSource, fragmentSource)), normals_(normals) {
     gl::UniformLookup location(program_);
     if (normals == NormalSource::Mapped) normalMap_ = location("u_normalMap");
+    if (alpha == AlphaTest::Mask) {
+        alphaCutoff_ = location("u_alphaCutoff");
+        baseAlpha_ = location("u_baseAlpha");
+    }
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
     normalMatrix_ = location("u_normalMatrix");
@@ -108,6 +116,12 @@ void ShadingProgram::setMaterial(const Material& material) const {
     setVec3(materialDiffuse_, material.diffuse);
     setVec3(materialSpecular_, material.specular);
     glUniform1f(shininess_, static_cast<float>(material.shininess));
+}
+
+void ShadingProgram::setAlphaCutoff(double cutoff, double baseAlpha) const {
+    if (alphaCutoff_ < 0) return;  // not a masked program: nothing is tested
+    glUniform1f(alphaCutoff_, static_cast<float>(cutoff));
+    glUniform1f(baseAlpha_, static_cast<float>(baseAlpha));
 }
 
 }  // namespace glserve

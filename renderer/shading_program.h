@@ -39,17 +39,24 @@ struct ShaderSources {
 // Replaces `#pragma include "lighting.glsl"` with `lighting`.
 std::string expandIncludes(std::string_view source, std::string_view lighting);
 
+// Whether the program discards fragments whose coverage alpha is under the
+// material's cutoff (GLSERVE_ALPHA_MASK): a program of its own, since a
+// discard anywhere in a shader costs llvmpipe its early depth test.
+enum class AlphaTest { Off, Mask };
+
 class ShadingProgram {
 public:
     explicit ShadingProgram(Shading shading, const ShaderSources& sources = ShaderSources::builtin(),
-                            NormalSource normals = NormalSource::Interpolated);
+                            NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off);
     // From complete sources; `name` goes into every error.
     // Throws GlError if the linked program lacks a uniform that use() sets: a
     // renamed or optimized-out uniform would otherwise be silently left unset.
     ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
-                   NormalSource normals = NormalSource::Interpolated);
+                   NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off);
 
     NormalSource normals() const { return normals_; }
+    // Sets the cutoff and the material's base alpha (an AlphaTest::Mask program in use).
+    void setAlphaCutoff(double cutoff, double baseAlpha) const;
 
     // Binds the program and sets every uniform of the frame.
     void use(const FrameSpec& frame) const;
@@ -61,7 +68,7 @@ public:
 private:
     gl::Program program_;
     NormalSource normals_;
-    GLint modelView_, projection_, normalMatrix_, texture_, normalMap_ = -1;
+    GLint modelView_, projection_, normalMatrix_, texture_, normalMap_ = -1, alphaCutoff_ = -1, baseAlpha_ = -1;
     GLint lightPosition_, lightAmbient_, lightDiffuse_, lightSpecular_;
     GLint materialAmbient_, materialDiffuse_, materialSpecular_, shininess_, vertexColors_;
 };

@@ -17,7 +17,8 @@ copy=$build/shaders-under-test
 start=$SECONDS
 
 # Each mutant: a name, the shader file, the exact text and its replacement
-# (\n for newlines). One guard each: no normalize of a zero vector, no pow(0, 0), specular only where N.L > 0, a final clamp.
+# (\n for newlines). One guard each: no normalize of a zero vector, no pow(0, 0), specular only where N.L > 0,
+# the alpha test, a final clamp.
 names=() files=() patterns=() replacements=()
 mutant() { names+=("$1"); files+=("$2"); patterns+=("$3"); replacements+=("$4"); }
 mutant "zero-vector fallback of safeNormalize" lighting.glsl \
@@ -35,6 +36,10 @@ mutant "normal map decoded from [0, 1] to [-1, 1]" phong.frag \
   'texture(u_normalMap, v_normalCoord).xyz * 2.0 - 1.0' 'texture(u_normalMap, v_normalCoord).xyz'
 mutant "normal map in model space, turned by the normal matrix (not its inverse)" phong.frag \
   'vec3 normal = u_normalMatrix * (texture' 'vec3 normal = transpose(u_normalMatrix) * (texture'
+mutant "alpha test (Phong)" phong.frag \
+  '    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;' '    if (texel.a * u_baseAlpha < -u_alphaCutoff) discard;'
+mutant "alpha test (Gouraud)" gouraud.frag \
+  '    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;' '    if (texel.a * u_baseAlpha < -u_alphaCutoff) discard;'
 mutant "final clamp" phong.frag \
   '    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);' '    o_color = vec4(lit, 1.0);'
 

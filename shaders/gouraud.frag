@@ -3,6 +3,11 @@
 precision highp float;
 
 uniform sampler2D u_texture;
+#ifdef GLSERVE_ALPHA_MASK
+// alphaMode MASK (and BLEND, drawn as MASK): coverage under the cutoff is not drawn.
+uniform float u_alphaCutoff;
+uniform float u_baseAlpha;
+#endif
 
 in vec3 v_colorFront;
 in vec3 v_colorBack;
@@ -13,6 +18,9 @@ layout(location = 0) out vec4 o_color;
 void main() {
     vec3 light = gl_FrontFacing ? v_colorFront : v_colorBack;
     vec4 texel = texture(u_texture, v_texCoord);
+#ifdef GLSERVE_ALPHA_MASK
+    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;
+#endif
     vec3 lit = texel.rgb * light;
     o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);
 }

@@ -13,6 +13,12 @@ uniform mat3 u_normalMatrix;
 centroid in vec2 v_normalCoord;
 #endif
 
+#ifdef GLSERVE_ALPHA_MASK
+// alphaMode MASK (and BLEND, drawn as MASK): coverage under the cutoff is not drawn.
+uniform float u_alphaCutoff;
+uniform float u_baseAlpha;
+#endif
+
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_texCoord;
@@ -38,6 +44,9 @@ void main() {
     vec3 n = gl_FrontFacing ? normal : -normal;
     n = safeNormalize(n, face);
     vec4 texel = texture(u_texture, v_texCoord);
+#ifdef GLSERVE_ALPHA_MASK
+    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;
+#endif
     vec3 lit = texel.rgb * phongLighting(v_position, n, u_vertexColors ? v_color : vec3(1.0));
     // Ambient + diffuse + specular exceeds 1 at a highlight: clamp before 8 bits.
     o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/model_build.h"
 #include "model/paper_mesh.h"
 #include "codec/image_decode.h"
 #include "reference/accuracy_views.h"
@@ -148,6 +149,72 @@ TEST_F(ModelReferenceGLTest, PackedGltfCopiesMatchTheOriginalsReference) {
     const Model engine = packed(kEngine, "-cc -vp 16 -vn 16 -vt 16", "engine-packed.glb", "OCTAHEDRAL");
     expectAccurate(*engine_, 300, 0.0, &engine);
 #endif
+}
+
+// A white quad whose texture is cut out where its alpha is 0 (alphaMode MASK, cutoff 0.5), 0.5 in
+// front of a red quad: leaves on a branch, as a tree's foliage textures are. The alpha pattern is
+// discs in cells of 16 texels, 56% of the texels transparent.
+Model maskedQuads() {
+    Model m;
+    m.name = "masked quads";
+    const auto quad = [&](float z, std::uint32_t material) {
+        Primitive& p = m.primitives.emplace_back();
+        p.positions = {{-1, -1, z}, {1, -1, z}, {1, 1, z}, {-1, 1, z}};
+        p.normals.assign(4, {0, 0, 1});
+        p.texCoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        p.indices = {0, 1, 2, 0, 2, 3};
+        p.material = material;
+    };
+    quad(0.5f, 0);
+    quad(-0.5f, 1);
+    PhongMaterial leaves;
+    leaves.name = "leaves";
+    leaves.specular = glm::dvec3(0.3);
+    leaves.shininess = 16;
+    leaves.baseTexture = 0;
+    leaves.alpha = PhongMaterial::Alpha::Mask;
+    leaves.alphaCutoff = 0.5;
+    PhongMaterial red;
+    red.name = "red";
+    red.ambient = red.diffuse = glm::dvec3(0.8, 0.2, 0.2);
+    m.materials = {leaves, red};
+    Image texture(64, 64, 4);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            std::uint8_t* t = &texture.pixels[static_cast<std::size_t>(y * 64 + x) * 4];
+            const int dx = x % 16 - 8, dy = y % 16 - 8;
+            t[0] = t[1] = t[2] = 255;
+            t[3] = dx * dx + dy * dy < 36 ? 255 : 0;
+        }
+    m.textures.push_back({"alpha discs", texture});
+    detail::finishModel(m, ModelLimits{});
+    return m;
+}
+
+TEST_F(ModelReferenceGLTest, AnAlphaMaskedQuadMatchesTheReferenceOverEveryView) {
+    const Model quads = maskedQuads();
+    expectAccurate(quads, 1000);
+    // What the cut-out leaves: from the front, the red quad shows through the transparent share
+    // of the white one, shaded either way; the same quads drawn opaque show no red at all.
+    const auto redShare = [&](const Model& model, Shading shading = Shading::Phong) {
+        Renderer renderer(display_, {&model});
+        FrameSpec f = modelAccuracyFrame(model, modelAccuracyViews(model.bounds, 256, 256).front(), 256, 256);
+        f.shading = shading;
+        const Image gl = renderer.render(f).image;
+        std::size_t red = 0, white = 0;
+        for (int y = 0; y < gl.height; ++y)
+            for (int x = 0; x < gl.width; ++x) {
+                const std::uint8_t* p = gl.at(x, y);
+                if (p[0] > 2 * p[1] + 20) ++red;
+                else if (p[0] > 100 && std::abs(p[0] - p[1]) < 10) ++white;
+            }
+        return double(red) / double(red + white);
+    };
+    EXPECT_GT(redShare(quads), 0.3);
+    EXPECT_GT(redShare(quads, Shading::Gouraud), 0.3);
+    Model opaque = quads;
+    opaque.materials[0].alpha = PhongMaterial::Alpha::Opaque;
+    EXPECT_EQ(redShare(opaque), 0.0);
 }
 
 TEST_F(ModelReferenceGLTest, StlSamplesMatchTheReferenceOverEveryView) {

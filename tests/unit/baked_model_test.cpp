@@ -85,6 +85,15 @@ TEST(ModelCodec, TexturesAndMaterialsRoundTrip) {
     ASSERT_EQ(decoded.materials.size(), box().materials.size());
     EXPECT_EQ(decoded.materials[0].baseTexture, box().materials[0].baseTexture);
     EXPECT_EQ(decoded.materials[0].specular, box().materials[0].specular);
+    // The alpha test, and the content hash that follows it.
+    Model masked = box();
+    masked.materials[0].alpha = PhongMaterial::Alpha::Mask;
+    masked.materials[0].alphaCutoff = 0.3;
+    masked.materials[0].baseAlpha = 0.9;
+    const Model back = decodeModel(encodeModel(masked), "box");
+    EXPECT_EQ(back.materials[0].alpha, PhongMaterial::Alpha::Mask);
+    EXPECT_EQ(back.materials[0].alphaCutoff, 0.3);
+    EXPECT_EQ(back.materials[0].baseAlpha, 0.9);
 }
 
 TEST(ModelCodec, EveryTruncationIsRefused) {

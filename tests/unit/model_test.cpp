@@ -576,6 +576,31 @@ TEST(GltfLoader, MalformedMeshoptViewsAreRefusedNamingTheView) {
     EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 40), "bufferView 1 (EXT_meshopt_compression): its bytes run past the end of buffer 1");
 }
 
+TEST(GltfLoader, AlphaModesBecomeTheMaterialsCoverageCutoff) {
+    TempDir dir;
+    Gltf g;
+    g.triangleScene(kTriangle);
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    g.doc["materials"] = {{{"alphaMode", "MASK"}, {"alphaCutoff", 0.25},
+                           {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 0.75}}}}}};
+    const Model mask = loadModel(dir.write("t.gltf", g.text()));
+    EXPECT_EQ(mask.materials[0].alpha, PhongMaterial::Alpha::Mask);
+    EXPECT_EQ(mask.materials[0].coverageCutoff(), 0.25);
+    EXPECT_EQ(mask.materials[0].baseAlpha, 0.75);
+    // BLEND is drawn as MASK at 0.5, and said; OPAQUE (the default) tests nothing.
+    g.doc["materials"][0]["alphaMode"] = "BLEND";
+    const Model blend = loadModel(dir.write("t.gltf", g.text()));
+    EXPECT_EQ(blend.materials[0].coverageCutoff(), 0.5);
+    EXPECT_TRUE(hasWarning(blend, "has alphaMode BLEND, drawn as MASK at 0.5"));
+    g.doc["materials"][0].erase("alphaMode");
+    EXPECT_EQ(loadModel(dir.write("t.gltf", g.text())).materials[0].coverageCutoff(), 0.0);
+    g.doc["materials"][0]["alphaMode"] = "CUTOUT";
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "material 0: alphaMode \"CUTOUT\" is not OPAQUE, MASK or BLEND");
+    g.doc["materials"][0]["alphaMode"] = "MASK";
+    g.doc["materials"][0]["alphaCutoff"] = -1;
+    EXPECT_HAS(loadError(dir.write("t.gltf", g.text())), "material 0: alphaCutoff must be a finite number at least 0");
+}
+
 TEST(GltfLoader, ATextureTransformMovesTheTextureCoordinates) {
     // KHR_texture_transform (gltfpack maps quantized coordinates back with it): offset (0.5, 0),
     // scale (2, 1), then glTF's v down turned into GL's t up.
