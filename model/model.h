@@ -140,7 +140,7 @@ struct ModelLimits {
     std::uint64_t maxFileBytes = 256ull << 20;  // each file read: the model, its buffers, images, MTL
     std::uint64_t maxTriangles = 4'000'000;     // after instancing by nodes
     int maxTextureSide = 8192;                  // texels, either side
-    int maxNodeDepth = 64;                      // glTF node nesting
+    int maxNodeDepth = 64;                      // glTF node nesting, 3DS keyframer nesting
     std::uint64_t maxGpuBytes = 1ull << 30;     // Model::gpuBytes()
     std::uint64_t maxPrimitives = 100'000;      // draw calls (glTF primitives once instanced, OBJ materials used)
 };

@@ -224,7 +224,7 @@ Flags for both:
   --max-model-bytes N                         largest model file, and each file it names (default 268435456)
   --max-triangles N                           most triangles a model may draw (default 4000000)
   --max-texture-side N                        widest model texture, texels (default 8192)
-  --max-node-depth N                          deepest glTF node nesting (default 64)
+  --max-node-depth N                          deepest glTF or 3DS keyframer node nesting (default 64)
   --max-gpu-bytes N                           GPU memory for a model, and for all of serve's together
                                               (default 1073741824)
 
