@@ -710,9 +710,10 @@ private:
             if (m.emissiveTexture.index >= 0 || (m.emissiveFactor.size() == 3 && allFinite(m.emissiveFactor) &&
                                                  (m.emissiveFactor[0] > 0 || m.emissiveFactor[1] > 0 || m.emissiveFactor[2] > 0)))
                 ignored_.insert("emission");
-            if (phong.alpha == PhongMaterial::Alpha::Blend)
+            if (phong.alpha == PhongMaterial::Alpha::Blend && blended_++ == 0)
                 model_.warnings.push_back(reader_.name() + ": material \"" + phong.name +
-                                          "\" has alphaMode BLEND, drawn as MASK at 0.5 (glserve neither sorts nor blends)");
+                                          "\" has alphaMode BLEND, drawn as MASK at 0.5, as is any other BLEND "
+                                          "material (glserve neither sorts nor blends)");
             if (m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) ignored_.insert("metallic-roughness textures");
             model_.materials.push_back(std::move(phong));
             mapped = static_cast<int>(model_.materials.size() - 1);
@@ -730,6 +731,7 @@ private:
     int defaultMaterial_ = -1;
     std::size_t triangles_ = 0;      // so far, over every instance
     std::set<std::string> ignored_;   // said once each, in one warning
+    std::size_t blended_ = 0;         // BLEND materials: the first is said
     std::string skipped_;             // primitives not drawn, and why
 };
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 
 #include "model.h"
 
@@ -53,18 +54,14 @@ class ViewDecoder {
 public:
     ViewDecoder(tinygltf::Model& gltf, std::string name) : gltf_(gltf), name_(std::move(name)) {}
 
-    void sizeFallbacks(const std::vector<FallbackBuffer>& fallbacks, std::uint64_t maxBytes) {
-        std::uint64_t total = 0;
-        for (const FallbackBuffer& f : fallbacks) {
-            if (f.index >= gltf_.buffers.size()) continue;
-            if (f.byteLength > maxBytes - total)
-                throw ModelError(name_ + ": fallback buffers of EXT_meshopt_compression declare more than " +
-                                 std::to_string(maxBytes) + " bytes in all (buffer " + std::to_string(f.index) + ": " +
-                                 std::to_string(f.byteLength) + ")");
-            total += f.byteLength;
-            gltf_.buffers[f.index].data.assign(static_cast<std::size_t>(f.byteLength), 0);
-            fallback_.push_back(f.index);
-        }
+    void noteFallbacks(const std::vector<FallbackBuffer>& fallbacks, std::uint64_t maxBytes) {
+        maxBytes_ = maxBytes;
+        declared_.assign(gltf_.buffers.size(), kNotFallback);
+        for (const FallbackBuffer& f : fallbacks)
+            if (f.index < gltf_.buffers.size()) {
+                declared_[f.index] = f.byteLength;
+                gltf_.buffers[f.index].data.clear();  // the placeholder byte
+            }
     }
 
     void decodeAll() {
@@ -79,8 +76,19 @@ private:
         return ModelError(name_ + ": bufferView " + std::to_string(view) + " (EXT_meshopt_compression): " + what);
     }
 
-    bool isFallback(std::size_t buffer) const {
-        return std::find(fallback_.begin(), fallback_.end(), buffer) != fallback_.end();
+    bool isFallback(std::size_t buffer) const { return declared_[buffer] != kNotFallback; }
+
+    // A fallback buffer gets its declared length when a view first decodes into it (one no
+    // view names costs nothing), charged against the bytes all of them may take.
+    void sizeOnFirstUse(std::size_t view, std::size_t buffer) {
+        if (!isFallback(buffer) || sized_.count(buffer)) return;
+        const std::uint64_t length = declared_[buffer];
+        if (length > maxBytes_ - charged_)
+            throw fail(view, "fallback buffers declare more than " + std::to_string(maxBytes_) + " bytes in all (buffer " +
+                                 std::to_string(buffer) + ": " + std::to_string(length) + ")");
+        charged_ += length;
+        gltf_.buffers[buffer].data.assign(static_cast<std::size_t>(length), 0);
+        sized_.insert(buffer);
     }
 
     CompressedView read(std::size_t view, const tinygltf::Value& e) const {
@@ -94,7 +102,9 @@ private:
             throw fail(view, "buffer, byteLength, byteStride and count must each be an unsigned integer");
         if (*buffer >= gltf_.buffers.size()) throw fail(view, "buffer " + std::to_string(*buffer) + " does not exist");
         c.buffer = static_cast<std::size_t>(*buffer);
-        c.byteOffset = unsignedField(e, "byteOffset").value_or(0);
+        const auto byteOffset = unsignedField(e, "byteOffset");
+        if (e.Has("byteOffset") && !byteOffset) throw fail(view, "byteOffset must be an unsigned integer");
+        c.byteOffset = byteOffset.value_or(0);
         c.byteLength = *byteLength;
         c.byteStride = *byteStride;
         c.count = *count;
@@ -142,6 +152,7 @@ private:
         const tinygltf::BufferView& v = gltf_.bufferViews[view];
         if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= gltf_.buffers.size())
             throw fail(view, "buffer " + std::to_string(v.buffer) + " does not exist");
+        sizeOnFirstUse(view, static_cast<std::size_t>(v.buffer));
         std::vector<unsigned char>& target = gltf_.buffers[static_cast<std::size_t>(v.buffer)].data;
         if (v.byteOffset > target.size() || v.byteLength > target.size() - v.byteOffset)
             throw fail(view, "its bytes run past the end of buffer " + std::to_string(v.buffer));
@@ -172,9 +183,13 @@ private:
         }
     }
 
+    static constexpr std::uint64_t kNotFallback = UINT64_MAX;
+
     tinygltf::Model& gltf_;
     std::string name_;
-    std::vector<std::size_t> fallback_;
+    std::vector<std::uint64_t> declared_;  // by buffer: a fallback's declared length, else kNotFallback
+    std::set<std::size_t> sized_;          // fallback buffers given their length
+    std::uint64_t maxBytes_ = 0, charged_ = 0;
 };
 
 }  // namespace
@@ -182,7 +197,7 @@ private:
 void decodeMeshoptViews(tinygltf::Model& gltf, const std::vector<FallbackBuffer>& fallbacks, std::uint64_t maxBytes,
                         const std::string& name) {
     ViewDecoder decoder(gltf, name);
-    decoder.sizeFallbacks(fallbacks, maxBytes);
+    decoder.noteFallbacks(fallbacks, maxBytes);
     decoder.decodeAll();
 }
 

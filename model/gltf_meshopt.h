@@ -13,8 +13,8 @@ class Model;
 
 namespace glserve::detail {
 
-// Gives each fallback buffer its declared length (at most `maxBytes` in all)
-// and decodes into it, and into any other buffer a view names, every view the
+// Gives each fallback buffer a view decodes into its declared length (at most
+// `maxBytes` in all) and decodes into it, and into any other buffer a view names, every view the
 // extension compresses: vertex attributes, triangles and index sequences, with
 // the octahedral, quaternion and exponential filters. Every field is checked
 // before meshoptimizer (which asserts) sees it; a malformed stream is refused

@@ -611,8 +611,9 @@ private:
         std::vector<Placement> out;
         if (!keyframerUsed_) return out;
         const glm::dmat4 local = mesh.local.value_or(glm::dmat4(1.0));
-        for (const KeyNode& n : nodes_) {
-            if (!isObjectNode(n) || n.name != mesh.name) continue;
+        const auto [first, last] = nodesByName_.equal_range(mesh.name);
+        for (auto it = first; it != last; ++it) {
+            const KeyNode& n = nodes_[it->second];
             if (!(std::abs(glm::determinant(local)) > 1e-30)) {
                 warn(n.at, "object \"" + mesh.name + "\" has a singular local matrix (0x4160); drawn where its vertices are stored");
                 return {};
@@ -835,7 +836,13 @@ private:
             throw ModelError(name_ + ": no mesh to draw" + (holds.empty() ? std::string() : "; the file holds " + holds + " only"));
         }
         keyframerUsed_ = keyframer_ && linkNodes();
-        if (keyframerUsed_) warnUnplaced();
+        if (keyframerUsed_) {
+            warnUnplaced();
+            // Each mesh finds its nodes by name at once: a scan per mesh would be quadratic in a
+            // file of many meshes and nodes.
+            for (std::size_t i = 0; i < nodes_.size(); ++i)
+                if (isObjectNode(nodes_[i])) nodesByName_.emplace(nodes_[i].name, i);
+        }
         for (const Mesh& m : meshes_) {
             const std::vector<Placement> where = placements(m);
             if (where.empty()) emit(m, storedMirrored(m));
@@ -886,6 +893,7 @@ private:
     int cameras_ = 0, lights_ = 0, mirroredObjects_ = 0, ungroupedObjects_ = 0;
     bool keyframer_ = false, keyframerUsed_ = false;
     std::vector<KeyNode> nodes_;
+    std::multimap<std::string, std::size_t> nodesByName_;  // object nodes by the object they name, in file order
     std::set<std::string> objectNames_;  // every object's, meshes, cameras and lights alike
     std::size_t placedObjects_ = 0, movedObjects_ = 0;
     bool listed_ = false;

@@ -151,9 +151,11 @@ TEST_F(ModelReferenceGLTest, PackedGltfCopiesMatchTheOriginalsReference) {
 #endif
 }
 
-// A white quad whose texture is cut out where its alpha is 0 (alphaMode MASK, cutoff 0.5), 0.5 in
-// front of a red quad: leaves on a branch, as a tree's foliage textures are. The alpha pattern is
-// discs in cells of 16 texels, 56% of the texels transparent.
+// A white quad cut out by its texture's alpha (alphaMode MASK), 1 in front of a red quad: leaves on
+// a branch, as a tree's foliage textures are. The alpha is 0 outside discs in cells of 16 texels
+// (56% of the texels) and a ramp across the texture inside them; with baseColorFactor.a 0.8 and
+// cutoff 0.3 the cut falls where the ramp is 0.375, so a test that ignored either (or took 0.5)
+// would move it across whole interior pixels.
 Model maskedQuads() {
     Model m;
     m.name = "masked quads";
@@ -173,7 +175,8 @@ Model maskedQuads() {
     leaves.shininess = 16;
     leaves.baseTexture = 0;
     leaves.alpha = PhongMaterial::Alpha::Mask;
-    leaves.alphaCutoff = 0.5;
+    leaves.alphaCutoff = 0.3;
+    leaves.baseAlpha = 0.8;
     PhongMaterial red;
     red.name = "red";
     red.ambient = red.diffuse = glm::dvec3(0.8, 0.2, 0.2);
@@ -184,7 +187,7 @@ Model maskedQuads() {
             std::uint8_t* t = &texture.pixels[static_cast<std::size_t>(y * 64 + x) * 4];
             const int dx = x % 16 - 8, dy = y % 16 - 8;
             t[0] = t[1] = t[2] = 255;
-            t[3] = dx * dx + dy * dy < 36 ? 255 : 0;
+            t[3] = dx * dx + dy * dy < 36 ? static_cast<std::uint8_t>(x * 255 / 63) : 0;
         }
     m.textures.push_back({"alpha discs", texture});
     detail::finishModel(m, ModelLimits{});

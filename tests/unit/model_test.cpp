@@ -506,7 +506,8 @@ struct MeshoptTriangle {
         if (std::string(mode) == "ATTRIBUTES") v["byteStride"] = stride;
     }
 
-    MeshoptTriangle() {
+    // `sequence`: the indices as INDICES (meshopt_encodeIndexSequence), not TRIANGLES.
+    explicit MeshoptTriangle(bool sequence = false) {
         std::vector<std::uint32_t> positions(9);
         meshopt_encodeFilterExp(positions.data(), 3, 12, 24, std::vector<float>(kTriangle.begin(), kTriangle.end()).data());
         const float up[] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -515,9 +516,11 @@ struct MeshoptTriangle {
         const std::uint32_t indices[] = {0, 1, 2};
         compressed(encodeVertices(positions.data(), 3, 12), 0, 36, 12, 3, "ATTRIBUTES", "EXPONENTIAL");
         compressed(encodeVertices(normals, 3, 4), 36, 12, 4, 3, "ATTRIBUTES", "OCTAHEDRAL");
-        std::string ib(meshopt_encodeIndexBufferBound(3, 3), '\0');
-        ib.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(ib.data()), ib.size(), indices, 3));
-        compressed(ib, 48, 12, 4, 3, "TRIANGLES", nullptr);
+        std::string ib(std::max(meshopt_encodeIndexBufferBound(3, 3), meshopt_encodeIndexSequenceBound(3, 3)), '\0');
+        auto* out = reinterpret_cast<unsigned char*>(ib.data());
+        ib.resize(sequence ? meshopt_encodeIndexSequence(out, ib.size(), indices, 3)
+                           : meshopt_encodeIndexBuffer(out, ib.size(), indices, 3));
+        compressed(ib, 48, 12, 4, 3, sequence ? "INDICES" : "TRIANGLES", nullptr);
         g.doc["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
                               {{"bufferView", 1}, {"componentType", 5120}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}},
                               {{"bufferView", 2}, {"componentType", 5125}, {"count", 3}, {"type", "SCALAR"}}};
@@ -543,6 +546,7 @@ struct MeshoptTriangle {
 
 TEST(GltfLoader, MeshoptCompressedViewsDecodeToTheFloatsTheyEncode) {
     TempDir dir;
+    EXPECT_EQ(loadModel(dir.write("s.gltf", MeshoptTriangle(true).text())).triangleCount(), 1u);  // an index sequence
     MeshoptTriangle t;
     const Model m = loadModel(dir.write("c.gltf", t.text()));
     ASSERT_EQ(m.triangleCount(), 1u);
@@ -572,7 +576,10 @@ TEST(GltfLoader, MalformedMeshoptViewsAreRefusedNamingTheView) {
                "bufferView 1 (EXT_meshopt_compression): compressed bytes");
     EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["filter"] = "QUATERNION"; }),
                "QUATERNION needs byteStride 8, not 12");
-    EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 1ull << 40), "fallback buffers of EXT_meshopt_compression declare more than");
+    EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 1ull << 40),
+               "bufferView 0 (EXT_meshopt_compression): fallback buffers declare more than");
+    EXPECT_HAS(refusal([](MeshoptTriangle& t) { t.g.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"]["byteOffset"] = -4; }),
+               "bufferView 0 (EXT_meshopt_compression): byteOffset must be an unsigned integer");
     EXPECT_HAS(refusal([](MeshoptTriangle&) {}, 40), "bufferView 1 (EXT_meshopt_compression): its bytes run past the end of buffer 1");
 }
 
