@@ -14,6 +14,7 @@ add_library(model
   frame_spec.cpp
   gltf_header.cpp
   gltf_meshopt.cpp
+  merge_primitives.cpp
   gltf_loader.cpp
   lod.cpp
   paper_mesh.cpp

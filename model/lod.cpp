@@ -106,43 +106,106 @@ std::vector<glm::vec3> prefilteredNormals(const Primitive& p, const std::vector<
     return out;
 }
 
-// Levels for one primitive. Each is simplified from the full index list, not
-// from the level before: result_error is then the error against the full
-// surface itself, not a sum of steps.
-void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline, bool& exhausted) {
-    p.lods.clear();
-    const std::size_t fullIndices = p.indices.size();
-    if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
-    const float* positions = &p.positions[0].x;
-    const float scale = meshopt_simplifyScale(positions, p.positions.size(), sizeof(glm::vec3));
-    std::vector<std::uint32_t> scratch(fullIndices);
-    std::size_t previous = fullIndices;
-    double previousError = 0.0;
-    const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
+// One simplification of the full index list to at most `target` indices and
+// at most `relativeError` of the extent (meshopt_simplify's own measure, which
+// it reports back); borders stay locked: primitives of one mesh meet there,
+// and moving them would open cracks.
+std::size_t simplified(const Primitive& p, std::size_t target, float relativeError, std::vector<std::uint32_t>& out,
+                       float& resultError) {
+    return meshopt_simplify(out.data(), p.indices.data(), p.indices.size(), &p.positions[0].x, p.positions.size(),
+                            sizeof(glm::vec3), target, relativeError, meshopt_SimplifyLockBorder, &resultError);
+}
+
+struct Candidate {
+    std::vector<std::uint32_t> indices;
+    double error = 0.0;  // model units
+};
+
+// The halving chain: about 1/2, 1/4, 1/8 ... of the triangles, whatever the
+// error, down to about minTriangles, until the simplifier stalls.
+std::vector<Candidate> halvings(const Primitive& p, const LodOptions& options, float scale,
+                                std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+    std::vector<Candidate> out;
+    std::vector<std::uint32_t> scratch(p.indices.size());
+    std::size_t previous = p.indices.size();
     for (int level = 1; level <= options.maxLevels; ++level) {
-        const std::size_t target = (fullIndices >> level) / 3 * 3;
+        const std::size_t target = (p.indices.size() >> level) / 3 * 3;
         if (target / 3 < options.minTriangles) break;
         if (std::chrono::steady_clock::now() > deadline) {
             exhausted = true;
             break;
         }
         float relative = 0.0f;
-        // target_error 1 (the whole extent): the triangle count decides, the error is measured.
-        // LockBorder: primitives of one mesh meet at their borders; moving those would open cracks.
-        const std::size_t count = meshopt_simplify(scratch.data(), p.indices.data(), fullIndices, positions,
-                                                   p.positions.size(), sizeof(glm::vec3), target, 1.0f,
-                                                   meshopt_SimplifyLockBorder, &relative);
+        const std::size_t count = simplified(p, target, 1.0f, scratch, relative);  // error 1: the count decides
         // Stalled: the simplifier could not take a tenth off the level before (borders, topology).
         if (count == 0 || count > previous - previous / 10) break;
+        out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
+        previous = count;
+    }
+    return out;
+}
+
+// Levels by error below `below` (model units): the fewest triangles within
+// kFinestError * 2^(j/2) of the extent, j = 0, 1, ..., each kept where it
+// takes a tenth off the one before. They fill the gap a halving leaves where
+// its first half costs a large error: a CAD part's thin features (the
+// engine's parts lost their first half at up to 30 units of a 418-unit
+// model, while a tenth to a fifth of them goes within a tenth of a unit).
+constexpr float kFinestError = 1.0f / 4096.0f;
+constexpr int kErrorSteps = 25;  // to the whole extent
+
+std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options, float scale, double below,
+                                   std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+    std::vector<Candidate> out;
+    std::vector<std::uint32_t> scratch(p.indices.size());
+    std::size_t previous = p.indices.size();
+    for (int step = 0; step < kErrorSteps; ++step) {
+        const float bound = kFinestError * std::exp2(0.5f * static_cast<float>(step));
+        if (double(bound) * scale >= below) break;
+        if (std::chrono::steady_clock::now() > deadline) {
+            exhausted = true;
+            break;
+        }
+        float relative = 0.0f;
+        const std::size_t count = simplified(p, options.minTriangles * 3, bound, scratch, relative);
+        if (count == 0 || count > previous - previous / 10) continue;
+        out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
+        previous = count;
+    }
+    return out;
+}
+
+// Levels for one primitive: the halving chain, preceded by levels by error
+// where its first level's error is large (more than twice the finest bound),
+// each simplified from the full index list, so that result_error is the
+// error against the full surface itself, not a sum of steps. A smooth
+// surface's chain is its halving chain alone (the bunny's first half costs
+// under the finest bound), as before.
+void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+    p.lods.clear();
+    const std::size_t fullIndices = p.indices.size();
+    if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
+    const float scale = meshopt_simplifyScale(&p.positions[0].x, p.positions.size(), sizeof(glm::vec3));
+    std::vector<Candidate> chain = halvings(p, options, scale, deadline, exhausted);
+    if (!chain.empty()) {
+        std::vector<Candidate> finer = errorLevels(p, options, scale, chain.front().error / 2, deadline, exhausted);
+        chain.insert(chain.begin(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
+    }
+    const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
+    std::size_t previous = fullIndices;
+    double previousError = 0.0;
+    for (Candidate& c : chain) {
+        if (static_cast<int>(p.lods.size()) == options.maxLevels) break;
+        if (c.indices.size() > previous - previous / 10) continue;  // a halving no coarser than a level by error before it
         LodLevel lod;
-        lod.indices.assign(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count));
+        lod.indices = std::move(c.indices);
         if (options.optimizeVertexCache)
-            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), count, p.positions.size());
+            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
         // The simplifier's measure of a coarser target is not always larger
         // (it stops at different collapses); the selector needs an order.
-        lod.error = std::max(previousError, static_cast<double>(relative) * scale);
+        lod.error = std::max(previousError, c.error);
         previousError = lod.error;
-        previous = count;
+        previous = lod.indices.size();
         if (options.prefilterNormals) lod.normals = prefilteredNormals(p, area, lod.indices);
         p.lods.push_back(std::move(lod));
     }

@@ -21,7 +21,7 @@ struct Primitive;
 // the model's build has used its time budget (the rest keep what they have).
 struct LodOptions {
     std::size_t minTriangles = 300;  // no level below about this ("a few hundred")
-    int maxLevels = 12;              // coarser levels per primitive, level 0 not counted
+    int maxLevels = 16;              // coarser levels per primitive, level 0 not counted (halvings and levels by error)
     double budgetMs = 20'000.0;      // whole model; a larger one draws some primitives at full detail
     bool optimizeVertexCache = false;  // reorder every level for the post-transform cache (bench/lod measures it)
     // Give each level its own vertex normals: each kept vertex takes the

@@ -1,4 +1,5 @@
 #include "model.h"
+#include "merge_primitives.h"
 
 #include <algorithm>
 #include <chrono>
@@ -274,6 +275,10 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
                   : extension == "ply" ? parsePly(bytes, path, options)
                   : extension == "3ds" ? parse3ds(bytes, folder, path, options)
                                        : parseGltf(bytes, folder, path, options);
+    const std::size_t drawsBefore = model.primitives.size();
+    if (const std::size_t joined = mergeByMaterial(model); joined > 0)
+        model.info.push_back(std::to_string(drawsBefore) + " primitives joined into " + std::to_string(model.primitives.size()) +
+                             " by material (one draw and one simplification each)");
     for (Primitive& p : model.primitives) p.closedOutward = isClosedOutward(p.positions, p.indices);
     model.surface = SurfaceBvh::build(model);
     if (options.buildLod) {

@@ -208,7 +208,10 @@ TEST_F(LodGLTest, FrustumCullingSkipsPrimitivesAndChangesNoPixel) {
     f.lod.frustumCull = false;
     const RenderedFrame all = renderer_->render(f);
     EXPECT_EQ(all.draw.primitivesCulled, 0);
-    EXPECT_GT(culled.draw.primitivesCulled, int(models_[1].primitives.size()) / 4);
+    // Its primitives are one per material (model/merge_primitives.h), most spread over the whole
+    // engine: 4 of 34 lie outside this view (measured), the clusters cull inside the rest.
+    EXPECT_GE(culled.draw.primitivesCulled, 3);
+    EXPECT_GT(culled.draw.clustersCulled, 0);
     EXPECT_LT(culled.draw.triangles, all.draw.triangles);
     EXPECT_EQ(culled.image, all.image) << "a culled primitive had pixels in the frame";
     // The whole engine in view: nothing culled.

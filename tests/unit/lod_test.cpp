@@ -23,8 +23,6 @@ void expectChainIsSound(const Primitive& p, const LodOptions& options) {
         SCOPED_TRACE("level " + std::to_string(k + 1));
         ASSERT_EQ(lod.indices.size() % 3, 0u);
         EXPECT_LT(lod.indices.size(), previous - previous / 10) << "each level takes at least a tenth off the one before";
-        // About half the full count per level: meshopt may stop short of a target, never far past it.
-        EXPECT_LE(lod.indices.size() / 3, (p.indices.size() / 3 >> (k + 1)) * 13 / 10 + 3);
         EXPECT_GE(lod.indices.size() / 3, options.minTriangles / 2);
         EXPECT_GE(lod.error, previousError) << "errors must not decrease along the chain";
         EXPECT_TRUE(std::isfinite(lod.error));
@@ -48,6 +46,26 @@ TEST(LodChain, SphereHalvesDownToAFewHundredWithGrowingErrors) {
     EXPECT_EQ(stats.levels, p.lods.size());
     EXPECT_EQ(stats.primitivesWithLevels, 1u);
     EXPECT_FALSE(stats.budgetExhausted);
+}
+
+TEST(LodChain, CadPartsGetLevelsOfSmallErrorToo) {
+    // Levels by error, not by halving: the engine's parts lose their first half only at a large
+    // error (thin features; a halving chain's first level was 30 units off on a 418-unit model),
+    // yet a fifth to a tenth of them goes at a small one, and the chain reaches the floor.
+    const std::string engine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    if (!std::filesystem::exists(engine)) GTEST_SKIP() << engine << " missing (assimp-testmodels)";
+    ModelLoadOptions options;
+    options.lod.normalMaps = false;  // the chains alone
+    const Model m = loadModel(engine, options);
+    std::size_t withLevels = 0;
+    for (const Primitive& p : m.primitives) {
+        expectChainIsSound(p, options.lod);
+        if (p.lods.empty()) continue;
+        ++withLevels;
+        EXPECT_LT(p.lods.front().error, 0.005 * m.bounds.radius()) << p.indices.size() / 3 << " triangles";
+        EXPECT_LT(p.lods.front().indices.size(), p.indices.size());
+    }
+    EXPECT_GE(withLevels, 25u) << "of 34 materials' primitives";
 }
 
 TEST(LodChain, ErrorsAreInModelUnits) {

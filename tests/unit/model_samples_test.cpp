@@ -1,5 +1,6 @@
 // The loaders on Debian's sample models (glmark2-data, assimp-testmodels): the good ones load with
 // their known counts, each of the hostile set is refused with a clear line or loads repaired and says so.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -93,8 +94,10 @@ TEST(ModelSamples, BoxTexturedIsTheSameModelAsGltfGlbAndEmbedded) {
 TEST(ModelSamples, TwoCylinderEngineFlattensItsNodes) {
     const Model m = loadModel(sample(kAssimp + "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"), withCodecs());
     // 29 meshes drawn by 82 nodes: 115 primitives once instanced, 121,496
-    // triangles (75,730 counting each mesh once), 34 materials.
-    EXPECT_EQ(m.primitives.size(), 115u);
+    // triangles (75,730 counting each mesh once), 34 materials; joined by
+    // material (model/merge_primitives.h), one primitive each.
+    EXPECT_EQ(m.primitives.size(), 34u);
+    EXPECT_TRUE(std::find(m.info.begin(), m.info.end(), "115 primitives joined into 34 by material (one draw and one simplification each)") != m.info.end());
     EXPECT_EQ(m.triangleCount(), 121496u);
     EXPECT_EQ(m.vertexCount(), 84657u);
     EXPECT_EQ(m.materials.size(), 34u);

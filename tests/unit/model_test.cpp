@@ -192,7 +192,8 @@ TEST(GltfLoader, InstancesAMeshOncePerNode) {
     g.triangleScene(kTriangle);
     g.doc["nodes"] = {{{"children", {1, 2}}}, {{"mesh", 0}}, {{"mesh", 0}, {"translation", {3, 0, 0}}}};
     const Model m = loadModel(dir.write("t.gltf", g.text()), withCodecs());
-    EXPECT_EQ(m.primitives.size(), 2u);
+    EXPECT_EQ(m.triangleCount(), 2u);
+    EXPECT_EQ(m.primitives.size(), 1u) << "two instances of one material: one primitive";
     EXPECT_EQ(m.bounds.max.x, 4.0);
 }
 
