@@ -41,11 +41,12 @@ enum class Antialiasing {
     Gpaa,        // one sample per pixel, then the mesh's feature edges drawn as lines that blend each pixel they
                  // cross with its neighbour by the share the edge cuts off (shaders/edge_aa.frag)
     // The request's default: Gpaa where the model says so (Model::autoGpaa:
-    // the house), else MSAA 4. gpaa
-    // meets MSAA 4's edge error at a third of its cost on the house's
-    // creases, and on smooth models, but not where a model has detail
-    // thinner than a pixel, which only samples resolve: the engine's fins
-    // (edge RMSE 15.0 against MSAA 4's 7.0; bench/results/antialiasing.md).
+    // the house), else chosen per frame by what it draws (Renderer::
+    // resolvedAntialiasing, kGpaaSeamsPerPixel): gpaa where the selected
+    // levels have few seams and triangles a pixel (smooth surfaces, a box),
+    // MSAA 4 where they have many (faceted and CAD models, whose seams lie
+    // closer than a pixel: the engine's edge RMSE 15.0 with gpaa, 7.0 with
+    // MSAA 4; AutoAntialiasingGLTest).
     Auto,
 };
 

@@ -111,10 +111,10 @@ struct Model {
     // Without a view.distance the camera frames the bounding sphere (true), or
     // stands at the paper's distance (View's default, 8: the house).
     bool framed = true;
-    // What aa "auto" draws it with: gpaa (true) where every edge that can show
-    // is a crease or a boundary of large faces, as on the house, where gpaa
-    // meets MSAA 4's edge error at a third of its cost; else MSAA 4, which
-    // also resolves detail thinner than a pixel (bench/results/antialiasing.md).
+    // What aa "auto" draws it with: gpaa (true) at every frame, where every
+    // edge that can show is a crease or a boundary of large faces, as on the
+    // house, where gpaa meets MSAA 4's edge error at a third of its cost; else
+    // (false) chosen per frame by the renderer (kGpaaSeamsPerPixel).
     bool autoGpaa = false;
     // 64-bit FNV-1a over everything that decides the pixels (geometry,
     // materials, texture texels) in a fixed order: the ETag's model part.

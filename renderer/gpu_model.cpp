@@ -80,7 +80,8 @@ std::shared_ptr<GpuModel::Level::Mapped> GpuModel::uploadMapped(const Primitive&
     return out;
 }
 
-GpuModel::GpuModel(const Model& model, bool float32Filterable) : autoGpaa_(model.autoGpaa) {
+GpuModel::GpuModel(const Model& model, bool float32Filterable)
+    : autoGpaa_(model.autoGpaa), boundsCenter_(model.bounds.center()), boundsRadius_(model.bounds.radius()) {
     const bool small = model.triangleCount() <= kMostTrianglesSorted;
     for (const PhongMaterial& m : model.materials) {
         materials_.push_back({m.ambient, m.diffuse, m.specular, m.shininess});
@@ -251,12 +252,51 @@ bool GpuModel::hasAlphaTest() const {
     return std::any_of(alphaCutoffs_.begin(), alphaCutoffs_.end(), [](double c) { return c > 0.0; });
 }
 
+GpuModel::FrameGeometry GpuModel::geometry(const FrameSpec& frame) {
+    return {frustumPlanes(frame.camera),
+            LodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane},
+            glm::dvec3(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0))};
+}
+
+double GpuModel::eyeDistance(const GpuPrimitive& p, const FrameSpec& frame) {
+    // The model-view is rigid (a rotation and a translation): radii keep their length.
+    return glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
+}
+
+std::size_t GpuModel::levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,
+                               std::vector<double>& scratch) const {
+    const bool alphaTested = alphaCutoffs_[p.material] > 0.0;
+    return frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
+                                : selectLevel(selectionErrors(p, frame.lod, mappedProgram && !alphaTested, scratch),
+                                              eyeDistance(p, frame), p.sphere.radius, g.lodView, frame.lod.maxPixelError);
+}
+
+DrawEstimate GpuModel::estimate(const FrameSpec& frame, bool mappedProgram) const {
+    DrawEstimate out;
+    const FrameGeometry g = geometry(frame);
+    std::vector<double> scratch;
+    for (const GpuPrimitive& p : primitives_) {
+        if (frame.lod.frustumCull && outside(g.planes, p.sphere.center, p.sphere.radius)) continue;
+        const std::size_t level = levelFor(p, frame, g, mappedProgram, scratch);
+        out.triangles += p.levels[level].indexCount / 3;
+        if (level < p.edges->levelCount()) out.seams += p.edges->seamCount(level);
+    }
+    // The bounding sphere's disc: radius r at distance d spans r / (d tan(fov / 2)) of the half-height.
+    const double d = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(boundsCenter_, 1.0)));
+    const double all = double(frame.width) * frame.height;
+    const double halfHeight = 0.5 * frame.height * frame.camera.projection[1][1];
+    const double r = boundsRadius_ / d * halfHeight;
+    out.pixels = d > boundsRadius_ ? std::min(all, 3.141592653589793 * r * r) : all;
+    return out;
+}
+
 DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
                          const BuiltinTextures& builtins, EdgeLines* edges, const ShadingProgram* masked) const {
     DrawStats stats;
-    const std::array<glm::dvec4, 6> planes = frustumPlanes(frame.camera);
-    const LodView lodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane};
-    const glm::dvec3 eye(glm::inverse(frame.camera.modelView) * glm::dvec4(0.0, 0.0, 0.0, 1.0));  // model space
+    const FrameGeometry g = geometry(frame);
+    const std::array<glm::dvec4, 6>& planes = g.planes;
+    const LodView& lodView = g.lodView;
+    const glm::dvec3& eye = g.eye;  // model space
     glActiveTexture(GL_TEXTURE0);
     glBindSampler(0, builtins.sampler(frame.filter));
     glCullFace(GL_BACK);
@@ -271,13 +311,9 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             ++stats.primitivesCulled;
             continue;
         }
-        // The model-view is rigid (a rotation and a translation): radii keep their length.
-        const double distance = glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
+        const double distance = eyeDistance(p, frame);
         const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && masked;
-        const std::size_t level =
-            frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
-                                 : selectLevel(selectionErrors(p, frame.lod, mapped != nullptr && !alphaTested, errorScratch),
-                                               distance, p.sphere.radius, lodView, frame.lod.maxPixelError);
+        const std::size_t level = levelFor(p, frame, g, mapped != nullptr, errorScratch);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;

@@ -1,6 +1,7 @@
 // A loaded Model's GL resources, uploaded once per context: a VAO and buffers per primitive, its textures.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -18,6 +19,13 @@
 namespace glserve {
 
 // What one frame drew: the levels chosen, the triangles submitted, what was culled.
+// What a frame's level of detail will draw, counted before drawing (GpuModel::estimate).
+struct DrawEstimate {
+    std::size_t triangles = 0;  // at the levels the frame selects, primitives outside the frustum left out
+    std::size_t seams = 0;      // the feature edges those levels have that are not smooth (FeatureEdges::seamCount)
+    double pixels = 0.0;        // the model's bounding sphere as a disc on the frame, at most the frame
+};
+
 struct DrawStats {
     std::size_t triangles = 0;        // submitted to GL
     std::size_t fullTriangles = 0;    // level 0 of every primitive, culled ones included
@@ -71,6 +79,10 @@ public:
 
     std::size_t primitiveCount() const { return primitives_.size(); }
     bool autoGpaa() const { return autoGpaa_; }  // Model::autoGpaa
+    // The frame's triangles and covered pixels as draw() would select them
+    // (`mappedProgram`: as with a normal-mapped program, Phong), for choosing
+    // the anti-aliasing before the target is bound.
+    DrawEstimate estimate(const FrameSpec& frame, bool mappedProgram) const;
 
 private:
     struct Level {
@@ -123,6 +135,17 @@ private:
     // `scratch` holds the scaled copy when one is needed; else p.errors itself.
     static std::span<const double> selectionErrors(const GpuPrimitive& p, const LodSettings& lod, bool mappedProgram,
                                                    std::vector<double>& scratch);
+    // A frame's frustum planes, level-of-detail view and eye (model space).
+    struct FrameGeometry {
+        std::array<glm::dvec4, 6> planes;
+        LodView lodView;
+        glm::dvec3 eye;
+    };
+    static FrameGeometry geometry(const FrameSpec& frame);
+    static double eyeDistance(const GpuPrimitive& p, const FrameSpec& frame);  // to its bounding sphere's centre
+    // The level `p` draws at in `frame` (the request's, or the coarsest within its pixel error).
+    std::size_t levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,
+                         std::vector<double>& scratch) const;
     // By the nearest point of each bounding sphere to the eye (model space):
     // drawn in this order, nearer parts fill depth first and the rasterizer's
     // early depth test skips the shading of what they hide.
@@ -137,6 +160,8 @@ private:
     std::vector<TextureName> builtinTextures_;  // by material: where it has no base texture
     std::vector<gl::Texture2D> textures_;
     bool autoGpaa_ = false;
+    glm::dvec3 boundsCenter_{0.0};  // Model::bounds' sphere
+    double boundsRadius_ = 0.0;
 };
 
 }  // namespace glserve

@@ -176,11 +176,20 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
     return targets_.acquire(frame.width, frame.height, samples, frame.floatColor, method);
 }
 
-AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame) const {
+DrawEstimate Renderer::estimate(const FrameSpec& frame, double* uploadMs) {
+    validate(frame);
+    context_.ensureCurrent();
+    return modelFor(frame, uploadMs).estimate(frame, frame.shading == Shading::Phong);
+}
+
+AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame, double* uploadMs) {
     if (frame.antialiasing != Antialiasing::Auto) return {frame.antialiasing, frame.msaaSamples};
-    if (frame.stored ? frame.stored->autoGpaa
-                     : frame.model >= 0 && frame.model < static_cast<int>(models_.size()) &&
-                           models_[static_cast<std::size_t>(frame.model)].autoGpaa())
+    validate(frame);
+    context_.ensureCurrent();
+    const GpuModel& model = modelFor(frame, uploadMs);
+    if (model.autoGpaa()) return {Antialiasing::Gpaa, 0};
+    const DrawEstimate e = model.estimate(frame, frame.shading == Shading::Phong);
+    if (double(e.seams) <= kGpaaSeamsPerPixel * e.pixels && double(e.triangles) <= kGpaaTrianglesPerPixel * e.pixels)
         return {Antialiasing::Gpaa, 0};
     return {Antialiasing::Msaa, std::min(4, maxSamples_)};
 }
@@ -188,10 +197,13 @@ AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame) const 
 RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     if (frame.antialiasing != Antialiasing::Auto || frame.floatColor) return renderResolved(frame, std::move(reuse));
     FrameSpec resolved = frame;
-    const AntialiasingChoice aa = resolvedAntialiasing(frame);
+    double uploadMs = 0.0;
+    const AntialiasingChoice aa = resolvedAntialiasing(frame, &uploadMs);
     resolved.antialiasing = aa.method;
     resolved.msaaSamples = aa.msaaSamples;
-    return renderResolved(resolved, std::move(reuse));
+    RenderedFrame out = renderResolved(resolved, std::move(reuse));
+    out.uploadMs += uploadMs;  // paid while choosing: the draw found the model resident
+    return out;
 }
 
 RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {

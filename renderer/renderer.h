@@ -46,6 +46,19 @@ struct RenderedFrame {
     DrawStats draw;           // levels and triangles drawn, primitives culled
 };
 
+// aa "auto"'s rule for a model, per frame: gpaa where the levels the frame
+// selects have at most kGpaaSeamsPerPixel seams (feature edges that are not
+// smooth: creases, material and texture seams, boundaries) and at most
+// kGpaaTrianglesPerPixel triangles a pixel of the model's bounding disc; else
+// MSAA 4. gpaa's lines blend across every seam they find, but a faceted or
+// CAD surface has seams closer than a pixel, and a far, dense mesh detail
+// thinner than one, which one sample a pixel cannot see: there MSAA 4's edge
+// error is lower (AutoAntialiasingGLTest: the engine, faceted STL, PLY and
+// 3DS samples at 0.02 to 5 seams a pixel, gpaa 1.5 to 2.6 times MSAA 4's;
+// the bunny, the box and a sphere under 0.003, gpaa at or below MSAA 4's).
+constexpr double kGpaaSeamsPerPixel = 0.003;
+constexpr double kGpaaTrianglesPerPixel = 4.0;
+
 class Renderer {
 public:
     // Makes its own context current on the calling thread, which must be the
@@ -63,8 +76,13 @@ public:
 
     // `reuse`: a spent frame's image, whose buffer the readback fills if the size matches.
     RenderedFrame render(const FrameSpec& frame, Image reuse = {});
-    // What Antialiasing::Auto draws for `frame` (any other choice is itself).
-    AntialiasingChoice resolvedAntialiasing(const FrameSpec& frame) const;
+    // What Antialiasing::Auto draws for `frame` (any other choice is itself):
+    // gpaa for a model that asks for it (the house), else by the rule of
+    // kGpaaSeamsPerPixel, gpaa or MSAA 4. Uploads the model to this context
+    // if it is not resident (its time: `uploadMs`).
+    AntialiasingChoice resolvedAntialiasing(const FrameSpec& frame, double* uploadMs = nullptr);
+    // What the frame's level of detail will draw, before drawing (GpuModel::estimate).
+    DrawEstimate estimate(const FrameSpec& frame, double* uploadMs = nullptr);
 
     const EglContext& context() const { return context_; }
     int maxSamples() const { return maxSamples_; }

@@ -86,6 +86,7 @@ target_link_libraries(unit_tests PRIVATE PkgConfig::ZLIB nlohmann_json::nlohmann
 # No server/: the shader mutants (scripts/shader-mutants.sh) build only what GL needs.
 glserve_test(gl_tests
   gl/antialiasing_gl_test.cpp
+  gl/auto_antialiasing_gl_test.cpp
   gl/collision_gl_test.cpp
   gl/context_gl_test.cpp
   gl/culling_gl_test.cpp

@@ -266,22 +266,42 @@ TEST_F(AntialiasingGLTest, AFrameAfterAGpaaFrameIsTheSameAsBefore) {
     }
 }
 
-// auto, the request's default: gpaa for the house, MSAA 4 for a model (whose
-// sub-pixel detail gpaa cannot resolve), byte for byte, and the frame says which.
-TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndMsaa4ForAModel) {
+// auto, the request's default: gpaa for the house; for a model, per frame, gpaa where it has
+// few seams and triangles a pixel (a smooth sphere), MSAA 4 where it has many (the same sphere
+// split into facets: every edge a seam), byte for byte, and the frame says which.
+TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndChosenPerFrameForAModel) {
     const FrameSpec house = turnedHouse(96, 80);
     const RenderedFrame autoHouse = renderer_->render([&] { FrameSpec f = house; f.antialiasing = Antialiasing::Auto; return f; }());
     EXPECT_TRUE(autoHouse.image == render(house, {Antialiasing::Gpaa, 0}));
     EXPECT_EQ(antialiasingName(autoHouse.antialiasing), "gpaa");
-    const Model sphere = sphereModel(3);
-    Renderer renderer(EglDisplay::open(EglPlatform::Auto), {&sphere});
-    FrameSpec f = modelAccuracyFrame(sphere, modelAccuracyViews(sphere.bounds, 96, 96).front(), 96, 96);
-    f.antialiasing = Antialiasing::Auto;
-    const RenderedFrame autoModel = renderer.render(f);
-    EXPECT_EQ(antialiasingName(autoModel.antialiasing), "msaa4");
-    f.antialiasing = Antialiasing::Msaa;
-    f.msaaSamples = 4;
-    EXPECT_TRUE(autoModel.image == renderer.render(f).image);
+    Model faceted = sphereModel(3);
+    {  // a vertex per corner with its face's normal: flat shading, a seam at every edge
+        Primitive& p = faceted.primitives[0];
+        Primitive flat;
+        for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+            const glm::vec3 a = p.positions[p.indices[t]], b = p.positions[p.indices[t + 1]], c = p.positions[p.indices[t + 2]];
+            const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+            for (const glm::vec3& v : {a, b, c}) {
+                flat.indices.push_back(static_cast<std::uint32_t>(flat.positions.size()));
+                flat.positions.push_back(v);
+                flat.normals.push_back(n);
+            }
+        }
+        p = std::move(flat);
+    }
+    const Model smooth = sphereModel(3);
+    for (const auto& [model, expected] : {std::pair<const Model*, const char*>{&smooth, "gpaa"}, {&faceted, "msaa4"}}) {
+        Renderer renderer(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{model});
+        FrameSpec f = modelAccuracyFrame(*model, modelAccuracyViews(model->bounds, 96, 96).front(), 96, 96);
+        f.antialiasing = Antialiasing::Auto;
+        const RenderedFrame chosen = renderer.render(f);
+        EXPECT_EQ(antialiasingName(chosen.antialiasing), expected);
+        const AntialiasingChoice same = chosen.antialiasing.method == Antialiasing::Gpaa ? AntialiasingChoice{Antialiasing::Gpaa, 0}
+                                                                                         : AntialiasingChoice{Antialiasing::Msaa, 4};
+        f.antialiasing = same.method;
+        f.msaaSamples = same.msaaSamples;
+        EXPECT_TRUE(chosen.image == renderer.render(f).image) << expected;
+    }
 }
 
 // Past its line budget a gpaa frame is the plain frame, and says so.
