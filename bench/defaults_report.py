@@ -61,6 +61,18 @@ def main():
                    f"{amin:.1f} / {amed:.1f} | {drew} | {tris:,.0f} | {p:.2f} | {rps['defaults'] / p:.1f}x |"
                    + (f" ({'; '.join(bad)})" if bad else ""))
         points += [(n, "defaults", rps["defaults"], dmed), (n, "noaa", rps["noaa"], amed), (n, "full", rps["full"], None)]
+    out += ["", "## Goals (issue 25)", ""]
+    for n in NAMES:
+        fps = float(served[(n, "defaults")]["rps"]) if (n, "defaults") in served else math.nan
+        d = errors.get((n, "defaults"), [])
+        low = min((float(e["psnr"]) for e in d if e["psnr"] != "inf"), default=math.inf)
+        out.append(f"- {n} at its defaults: {fps:.1f} frames/s (goal 150: {'met' if fps >= 150 else 'missed'}), "
+                   f"lowest PSNR {low:.1f} dB (goal 38: {'met' if low >= 38 else 'missed'})")
+    e, p = served.get(("2CylinderEngine", "defaults")), peer.get("2CylinderEngine")
+    if e and p:
+        ratio = float(e["rps"]) / float(p["fps"])
+        out.append(f"- the engine at its defaults against the peer at full detail: **{ratio:.1f}x** "
+                   f"(goal 10x: {'met' if ratio >= 10 else 'missed'})")
     out += ["", "![frames/s against PSNR](defaults.svg)", ""]
     open(md_path, "w").write("\n".join(out))
     write_svg(svg_path, points)
