@@ -8,8 +8,8 @@
 // bunny and the engine where their Debian packages are installed), which the
 // house cannot show.
 // Chooses nothing in the code: it says whether the rule's picks agree with the
-// request's default, auto (model/frame_spec.h: gpaa for the house, MSAA 4 for
-// a model), which was set from these tables.
+// request's default, auto (model/frame_spec.h: gpaa for the house; for a
+// model chosen per frame, set from AutoAntialiasingGLTest), first set from these tables.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -168,6 +168,8 @@ std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options
         }
         float relative = 0.0f;
         const std::size_t count = simplified(p, options.minTriangles * 3, bound, scratch, relative);
+        // Too little gained at this bound: a larger one may gain more (a part's small
+        // errors often stall before its thin features go), up to half the first halving's.
         if (count == 0 || count > previous - previous / 10) continue;
         out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
         previous = count;
@@ -189,6 +191,10 @@ void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clo
     std::vector<Candidate> chain = halvings(p, options, scale, deadline, exhausted);
     if (!chain.empty()) {
         std::vector<Candidate> finer = errorLevels(p, options, scale, chain.front().error / 2, deadline, exhausted);
+        // Within maxLevels the halvings stay whole (the far views'), and the coarsest levels by error.
+        const std::size_t room = static_cast<std::size_t>(std::max(options.maxLevels, 0)) -
+                                 std::min(chain.size(), static_cast<std::size_t>(std::max(options.maxLevels, 0)));
+        if (finer.size() > room) finer.erase(finer.begin(), finer.begin() + static_cast<std::ptrdiff_t>(finer.size() - room));
         chain.insert(chain.begin(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
     }
     const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};

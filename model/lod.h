@@ -68,7 +68,8 @@ struct LodBuildStats {
 };
 
 // Builds every primitive's lods (meshopt_simplify from the full index list,
-// at about 1/2, 1/4, 1/8 ... of its triangles), each with its geometric
+// at about 1/2, 1/4, 1/8 ... of its triangles, preceded by levels by error
+// where the first halving costs a large error; model/lod.cpp), each with its geometric
 // error in model units (meshopt's relative result_error times
 // meshopt_simplifyScale), made non-decreasing along the chain. Replaces
 // lods already there, then folds the chains into model.contentHash, so

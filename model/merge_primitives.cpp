@@ -11,6 +11,8 @@ namespace glserve {
 namespace {
 
 void append(Primitive& into, const Primitive& from) {
+    if (into.positions.size() + from.positions.size() > UINT32_MAX)
+        throw ModelError("primitives of one material hold more than 2^32 vertices together");
     const auto base = static_cast<std::uint32_t>(into.positions.size());
     into.positions.insert(into.positions.end(), from.positions.begin(), from.positions.end());
     into.normals.insert(into.normals.end(), from.normals.begin(), from.normals.end());

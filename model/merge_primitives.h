@@ -13,7 +13,8 @@ struct Model;
 // simplifier sees whole, so that a part too small for levels of its own is
 // simplified with the rest of its material (a CAD model's many small parts).
 // Vertices are not welded: where two parts meet, their borders stay locked
-// as before. Returns how many primitives were joined into others. Run before
+// as before. Returns how many primitives were joined into others; throws
+// ModelError past 2^32 vertices in one (32-bit indices). Run before
 // anything that is built per primitive (closedOutward, LOD, clusters, edges).
 std::size_t mergeByMaterial(Model& model);
 

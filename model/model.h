@@ -50,7 +50,7 @@ struct Primitive {
     // blue) that multiplies the material's ambient and diffuse colours there.
     std::vector<glm::vec3> colors;
     std::uint32_t material = 0;          // index into Model::materials
-    std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), about half the triangles each; level 0 is `indices`
+    std::vector<LodLevel> lods;          // levels 1, 2, ... (buildLodChains), coarser each (halvings, and levels by error before them); level 0 is `indices`
     std::vector<Cluster> clusters;       // runs of `indices` (level 0) in cluster order (buildClusters, by buildLodChains); empty: none
     // Watertight, consistently wound and wound outward (isClosedOutward, set
     // by loadModel): from outside no back face can show, so culling them

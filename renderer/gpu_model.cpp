@@ -264,8 +264,8 @@ double GpuModel::eyeDistance(const GpuPrimitive& p, const FrameSpec& frame) {
 }
 
 std::size_t GpuModel::levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,
-                               std::vector<double>& scratch) const {
-    const bool alphaTested = alphaCutoffs_[p.material] > 0.0;
+                               bool maskedProgram, std::vector<double>& scratch) const {
+    const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && maskedProgram;
     return frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
                                 : selectLevel(selectionErrors(p, frame.lod, mappedProgram && !alphaTested, scratch),
                                               eyeDistance(p, frame), p.sphere.radius, g.lodView, frame.lod.maxPixelError);
@@ -277,7 +277,7 @@ DrawEstimate GpuModel::estimate(const FrameSpec& frame, bool mappedProgram) cons
     std::vector<double> scratch;
     for (const GpuPrimitive& p : primitives_) {
         if (frame.lod.frustumCull && outside(g.planes, p.sphere.center, p.sphere.radius)) continue;
-        const std::size_t level = levelFor(p, frame, g, mappedProgram, scratch);
+        const std::size_t level = levelFor(p, frame, g, mappedProgram, true, scratch);
         out.triangles += p.levels[level].indexCount / 3;
         if (level < p.edges->levelCount()) out.seams += p.edges->seamCount(level);
     }
@@ -313,7 +313,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         }
         const double distance = eyeDistance(p, frame);
         const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && masked;
-        const std::size_t level = levelFor(p, frame, g, mapped != nullptr, errorScratch);
+        const std::size_t level = levelFor(p, frame, g, mapped != nullptr, masked != nullptr, errorScratch);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
         ++stats.primitivesDrawn;

@@ -18,7 +18,6 @@
 
 namespace glserve {
 
-// What one frame drew: the levels chosen, the triangles submitted, what was culled.
 // What a frame's level of detail will draw, counted before drawing (GpuModel::estimate).
 struct DrawEstimate {
     std::size_t triangles = 0;  // at the levels the frame selects, primitives outside the frustum left out
@@ -26,6 +25,7 @@ struct DrawEstimate {
     double pixels = 0.0;        // the model's bounding sphere as a disc on the frame, at most the frame
 };
 
+// What one frame drew: the levels chosen, the triangles submitted, what was culled.
 struct DrawStats {
     std::size_t triangles = 0;        // submitted to GL
     std::size_t fullTriangles = 0;    // level 0 of every primitive, culled ones included
@@ -143,9 +143,10 @@ private:
     };
     static FrameGeometry geometry(const FrameSpec& frame);
     static double eyeDistance(const GpuPrimitive& p, const FrameSpec& frame);  // to its bounding sphere's centre
-    // The level `p` draws at in `frame` (the request's, or the coarsest within its pixel error).
+    // The level `p` draws at in `frame` (the request's, or the coarsest within its pixel error),
+    // as drawn with a normal-mapped program (`mappedProgram`) and an alpha-masked one (`maskedProgram`).
     std::size_t levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,
-                         std::vector<double>& scratch) const;
+                         bool maskedProgram, std::vector<double>& scratch) const;
     // By the nearest point of each bounding sphere to the eye (model space):
     // drawn in this order, nearer parts fill depth first and the rasterizer's
     // early depth test skips the shading of what they hide.

@@ -202,7 +202,10 @@ RenderedFrame Renderer::render(const FrameSpec& frame, Image reuse) {
     resolved.antialiasing = aa.method;
     resolved.msaaSamples = aa.msaaSamples;
     RenderedFrame out = renderResolved(resolved, std::move(reuse));
-    out.uploadMs += uploadMs;  // paid while choosing: the draw found the model resident
+    // Paid while choosing (the draw found the model resident): counted as the draw's, as an upload
+    // inside it is, so that the frame's time less its upload stays the drawing alone.
+    out.uploadMs += uploadMs;
+    out.drawMs += uploadMs;
     return out;
 }
 

@@ -43,7 +43,7 @@ struct RenderRequest {
     Shading shading = Shading::Phong;
     TextureFilter filter = TextureFilter::Trilinear;
     // The default, auto, is the cheapest method whose edge error is at most
-    // MSAA 4's (bench/results/antialiasing.md): gpaa for the house, MSAA 4 for a model.
+    // MSAA 4's: gpaa for the house; for a model chosen per frame (Renderer::resolvedAntialiasing).
     int msaa = 0;                                    // samples; with `aa`, the choice's
     Antialiasing antialiasing = Antialiasing::Auto;  // `aa`; Msaa with `msaa` samples when only `msaa` is given
     glm::dvec3 background{0.1, 0.1, 0.15};

@@ -123,6 +123,9 @@ TEST(LodChain, BunnyAtLoad) {
     EXPECT_EQ(p.indices.size() / 3, 69666u);
     EXPECT_GE(p.lods.size(), 6u);
     expectChainIsSound(p, LodOptions{});
+    // A smooth surface keeps its halving chain alone: no levels by error before it.
+    for (std::size_t k = 0; k < p.lods.size(); ++k)
+        EXPECT_LE(p.lods[k].indices.size() / 3, (p.indices.size() / 3 >> (k + 1)) * 13 / 10 + 3) << "level " << k + 1;
     EXPECT_GT(m.lodBuild.milliseconds, 0.0);
     // The bake of its normal maps aside (measured in bench/lod; under ASan it takes seconds).
     EXPECT_LT(m.lodBuild.milliseconds - m.lodBuild.normalMapMilliseconds, 5000.0)
