@@ -248,10 +248,6 @@ int GpuModel::coarsestMappedLevel() const {
     return coarsest;
 }
 
-bool GpuModel::hasAlphaTest() const {
-    return std::any_of(alphaCutoffs_.begin(), alphaCutoffs_.end(), [](double c) { return c > 0.0; });
-}
-
 GpuModel::FrameGeometry GpuModel::geometry(const FrameSpec& frame) {
     return {frustumPlanes(frame.camera),
             LodView{static_cast<double>(frame.height), 1.0 / frame.camera.projection[1][1], frame.camera.nearPlane},
@@ -263,11 +259,14 @@ double GpuModel::eyeDistance(const GpuPrimitive& p, const FrameSpec& frame) {
     return glm::length(glm::dvec3(frame.camera.modelView * glm::dvec4(glm::dvec3(p.sphere.center), 1.0)));
 }
 
+bool GpuModel::alphaTested(const GpuPrimitive& p, bool maskedProgram) const {
+    return maskedProgram && alphaCutoffs_[p.material] > 0.0;
+}
+
 std::size_t GpuModel::levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,
                                bool maskedProgram, std::vector<double>& scratch) const {
-    const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && maskedProgram;
     return frame.lod.level >= 0 ? std::min(static_cast<std::size_t>(frame.lod.level), p.levels.size() - 1)
-                                : selectLevel(selectionErrors(p, frame.lod, mappedProgram && !alphaTested, scratch),
+                                : selectLevel(selectionErrors(p, frame.lod, mappedProgram && !alphaTested(p, maskedProgram), scratch),
                                               eyeDistance(p, frame), p.sphere.radius, g.lodView, frame.lod.maxPixelError);
 }
 
@@ -312,7 +311,7 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             continue;
         }
         const double distance = eyeDistance(p, frame);
-        const bool alphaTested = alphaCutoffs_[p.material] > 0.0 && masked;
+        const bool masking = alphaTested(p, masked != nullptr);
         const std::size_t level = levelFor(p, frame, g, mapped != nullptr, masked != nullptr, errorScratch);
         if (stats.levels.size() <= level) stats.levels.resize(level + 1, 0);
         ++stats.levels[level];
@@ -323,21 +322,21 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         // A single-sided material hides its back faces; a double-sided one shows
         // them (the house's inside), except on a closed surface wound outward,
         // which has none in view from outside (the eye never enters a model).
-        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || (p.closedOutward && !alphaTested));
-        if (edges && !alphaTested) p.edges->appendVisible(level, eye, cull, *edges);
+        const bool cull = frame.lod.backFaceCull && (!doubleSided_[p.material] || (p.closedOutward && !masking));
+        if (edges && !masking) p.edges->appendVisible(level, eye, cull, *edges);
         if (cull != culling) {
             if (cull) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
             culling = cull;
         }
         const Level::Mapped* levelMap =
-            mapped && frame.lod.normalMaps && !alphaTested ? p.levels[level].mapped.get() : nullptr;
-        const ShadingProgram* wanted = alphaTested ? masked : levelMap ? mapped : &program;
+            mapped && frame.lod.normalMaps && !masking ? p.levels[level].mapped.get() : nullptr;
+        const ShadingProgram* wanted = masking ? masked : levelMap ? mapped : &program;
         if (wanted != inUse) {
             wanted->use(frame);
             inUse = wanted;
         }
-        if (alphaTested) inUse->setAlphaCutoff(alphaCutoffs_[p.material], baseAlphas_[p.material]);
+        if (masking) inUse->setAlphaCutoff(alphaCutoffs_[p.material], baseAlphas_[p.material]);
         inUse->setMaterial(frame.material.value_or(materials_[p.material]));
         inUse->setVertexColors(p.colors.has_value());
         GLuint texture = builtins.texture(TextureName::None);  // white: the material colours alone

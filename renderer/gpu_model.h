@@ -72,7 +72,6 @@ public:
     DrawStats draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
                    const BuiltinTextures& builtins, EdgeLines* edges = nullptr,
                    const ShadingProgram* masked = nullptr) const;
-    bool hasAlphaTest() const;  // whether any material tests alpha
 
     // The coarsest level of any primitive that has a normal map, -1 if none (the renderer's warm-up draws it).
     int coarsestMappedLevel() const;
@@ -143,6 +142,8 @@ private:
     };
     static FrameGeometry geometry(const FrameSpec& frame);
     static double eyeDistance(const GpuPrimitive& p, const FrameSpec& frame);  // to its bounding sphere's centre
+    // Whether `p` draws with the masked program (its material tests alpha, and one is in use).
+    bool alphaTested(const GpuPrimitive& p, bool maskedProgram) const;
     // The level `p` draws at in `frame` (the request's, or the coarsest within its pixel error),
     // as drawn with a normal-mapped program (`mappedProgram`) and an alpha-masked one (`maskedProgram`).
     std::size_t levelFor(const GpuPrimitive& p, const FrameSpec& frame, const FrameGeometry& g, bool mappedProgram,

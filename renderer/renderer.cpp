@@ -176,17 +176,19 @@ OffscreenTarget& Renderer::targetFor(const FrameSpec& frame) {
     return targets_.acquire(frame.width, frame.height, samples, frame.floatColor, method);
 }
 
-DrawEstimate Renderer::estimate(const FrameSpec& frame, double* uploadMs) {
+const GpuModel& Renderer::checkedModelFor(const FrameSpec& frame, double* uploadMs) {
     validate(frame);
     context_.ensureCurrent();
-    return modelFor(frame, uploadMs).estimate(frame, frame.shading == Shading::Phong);
+    return modelFor(frame, uploadMs);
+}
+
+DrawEstimate Renderer::estimate(const FrameSpec& frame, double* uploadMs) {
+    return checkedModelFor(frame, uploadMs).estimate(frame, frame.shading == Shading::Phong);
 }
 
 AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame, double* uploadMs) {
     if (frame.antialiasing != Antialiasing::Auto) return {frame.antialiasing, frame.msaaSamples};
-    validate(frame);
-    context_.ensureCurrent();
-    const GpuModel& model = modelFor(frame, uploadMs);
+    const GpuModel& model = checkedModelFor(frame, uploadMs);
     if (model.autoGpaa()) return {Antialiasing::Gpaa, 0};
     const DrawEstimate e = model.estimate(frame, frame.shading == Shading::Phong);
     if (double(e.seams) <= kGpaaSeamsPerPixel * e.pixels && double(e.triangles) <= kGpaaTrianglesPerPixel * e.pixels)

@@ -104,6 +104,8 @@ private:
     RenderedFrame renderResolved(const FrameSpec& frame, Image reuse);
     // The frame's model here: models_[frame.model], or frame.stored made resident (timed in `uploadMs`).
     const GpuModel& modelFor(const FrameSpec& frame, double* uploadMs = nullptr);
+    // The same after checking the frame and making this context current (for callers outside a render).
+    const GpuModel& checkedModelFor(const FrameSpec& frame, double* uploadMs);
     void validate(const FrameSpec& frame) const;
     OffscreenTarget& targetFor(const FrameSpec& frame);
 
