@@ -221,6 +221,17 @@ int run(int argc, char** argv) {
     models.push_back(loadModel(kEngine, meshlets));
     names.push_back("engine-meshlets");
     const int engineWithMeshlets = int(models.size()) - 1;
+    // For "Clusters on every level": the bunny and the engine as they were
+    // before it (level 0's clusters in the file's order, the coarser levels
+    // whole and as the simplifier wrote them).
+    ModelLoadOptions before = load;
+    before.lod.clusterOrder = ClusterOrder::FileOrder;
+    before.lod.levelClusters = false;
+    const int firstBefore = int(models.size());
+    for (const std::string& path : {kBunny, kEngine}) {
+        models.push_back(loadModel(path, before));
+        names.push_back(std::string(path == kBunny ? "bunny" : "engine") + "-before-level-clusters");
+    }
     std::vector<const Model*> pointers;
     for (const Model& m : models) pointers.push_back(&m);
     Renderer renderer(EglDisplay::open(EglPlatform::Auto), pointers);
@@ -371,7 +382,7 @@ int run(int argc, char** argv) {
         };
         std::vector<Variant> variants = {{"none", &off, {}, {}},
                                          {"frustum (primitives and clusters)", &frustumOnly, {}, {}},
-                                         {"frustum + back faces, clusters of 128 in the file's order (the default)", &f, {}, {}},
+                                         {"frustum + back faces, clusters of 128 in the Coherent order (the default: here the file's)", &f, {}, {}},
                                          {"frustum + back faces, meshlets of 512 by sphere and cone", &clustered, {}, {}},
                                          {"the default + automatic LOD", &autoLod, {}, {}},
                                          {"frustum + back faces, no clusters", &unclustered, {}, {}}};
@@ -384,7 +395,8 @@ int run(int argc, char** argv) {
            << "A fifth of the framing distance, offset by (0.6, 0.25) radius: " << fa.draw.primitivesDrawn << " of " << all
            << " primitives in view (" << fmt("%.0f%%", 100 * inView / all) << "), full detail; "
            << "with clusters (LodOptions::clusters), primitives of 2,048 triangles or more are split into clusters "
-              "(model/clusters.h: by default runs of 128 triangles in the file's order; meshlets reorder them), each culled "
+              "(model/clusters.h: by default runs of 128 triangles in the Coherent order, for the engine its file's; meshlets "
+              "reorder them), each culled "
               "by its bounding sphere and, where back faces are culled, its normal cone; medians of 3 alternated rounds.\n\n"
            << "| culling | primitives drawn | clusters culled | triangles | ms |\n|---|---|---|---|---|\n";
         for (const Variant& v : variants)
@@ -402,6 +414,52 @@ int run(int argc, char** argv) {
             md << " (against none: " << fmt("%.2f%%", e.over2 * 100) << " of pixels over 2/255: faces of parts that are not closed)";
         }
         md << ".\n\n";
+    }
+
+    // Clusters on every level, in the Coherent order: each model's frames against the same model built as before.
+    {
+        md << "## Clusters on every level\n\n"
+           << "Every level of 2,048 triangles or more is cut into clusters (LodOptions::levelClusters), culled like level 0; "
+              "each list's triangles take a Morton curve of their centroids where the file's order is "
+           << fmt("%.0f", kLooseOrder)
+           << " times looser (ClusterOrder::Coherent, model/clusters.h), which also lays a mapped level's atlas along "
+              "the surface. **before**: the same file built with level 0's clusters in the file's order and the coarser "
+              "levels whole (the previous default). Views: the default framing and a close-up (0.3x, offset (0.4, 0.2) "
+              "radius, yaw -40, pitch 25); levels forced or automatic (1 px). ms: median of 3 alternated rounds; "
+              "**PSNR**: now against before (the order moves depth ties only).\n\n"
+           << "| model | view | level | triangles before | triangles now | clusters culled now | ms before | ms now | "
+              "before / now | PSNR |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        for (int model : {0, 1}) {
+            const Model& m = models[std::size_t(model)];
+            std::size_t chain = 0;
+            for (const Primitive& p : m.primitives) chain = std::max(chain, p.lods.size());
+            for (int closeUp : {0, 1}) {
+                View view{fromYawPitchRoll({-40, 25, 0})};
+                if (closeUp) view.offset = {m.bounds.radius() * 0.4, m.bounds.radius() * 0.2};
+                std::vector<int> levels = {-1, 0};
+                for (int k = 1; k <= int(std::min<std::size_t>(chain, o.quick ? 2 : 5)); ++k) levels.push_back(k);
+                for (int level : levels) {
+                    FrameSpec now = frameAt(model, m, closeUp ? 0.3 : 1.0, o.side, view);
+                    now.lod.level = level;
+                    FrameSpec old = now;
+                    old.model = firstBefore + model;
+                    const RenderedFrame a = renderer.render(now), b = renderer.render(old);
+                    std::vector<double> msNow, msBefore;
+                    for (int round = 0; round < 3; ++round) {
+                        msBefore.push_back(timed(renderer, old, o.reps).ms);
+                        msNow.push_back(timed(renderer, now, o.reps).ms);
+                    }
+                    const ImageDiff d = diffImages(a.image, b.image);
+                    md << "| " << names[std::size_t(model)] << " | " << (closeUp ? "close-up" : "framing") << " | "
+                       << (level < 0 ? "auto (" + levelsText(a.draw) + ")" : std::to_string(level)) << " | "
+                       << b.draw.triangles << " | " << a.draw.triangles << " | " << a.draw.clustersCulled << " | "
+                       << fmt("%.2f", median(msBefore)) << " | " << fmt("%.2f", median(msNow)) << " | **"
+                       << fmt("%.2f", median(msBefore) / median(msNow)) << "x** | "
+                       << (std::isinf(d.psnrDb) ? std::string("equal") : fmt("%.1f", d.psnrDb)) << " |\n";
+                }
+            }
+        }
+        md << "\n";
     }
 
     // Vertex-cache order: the same levels reordered by meshopt_optimizeVertexCache, alternated.

@@ -333,7 +333,7 @@ components:
       description: "`queue`, `render`, `resolve`, `readback` and `encode`, in ms."
       schema: {type: string}
     X-LOD:
-      description: "What was drawn: `levels=L:N,...; triangles=T; full=F; culled=C; error=E`, then `mapped=M` and, with gpaa, `edges=K` or `edges=too many, not drawn`."
+      description: "What was drawn: `levels=L:N,...; triangles=T; full=F; culled=C; error=E`, then `clusters=K` (clusters culled), `mapped=M` and, with gpaa, `edges=K` or `edges=too many, not drawn`."
       schema: {type: string}
     X-Antialiasing:
       description: The method the frame was drawn with (`auto` resolved), MSAA by the samples GL allocated.

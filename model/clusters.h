@@ -1,8 +1,10 @@
-// Clusters of a large primitive's full-detail triangles, each with a bounding sphere and a normal cone, so that the renderer culls the parts of it out of view or facing away.
+// Clusters of a large triangle list (a primitive's full detail or one of its levels), each with a bounding sphere and a normal cone, so that the renderer culls the parts of it out of view or facing away.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -10,7 +12,7 @@ namespace glserve {
 
 struct Primitive;
 
-// A run of Primitive::indices (level 0) and what bounds it.
+// A run of a triangle list (Primitive::indices or LodLevel::indices) and what bounds it.
 struct Cluster {
     std::uint32_t firstIndex = 0;
     std::uint32_t indexCount = 0;
@@ -31,12 +33,40 @@ enum class ClusterOrder {
     FileOrder,
     // meshopt_buildMeshlets, weighted toward tight normal cones: the primitive is reordered.
     Meshlets,
+    // The triangles sorted along a Morton curve of their centroids (10 bits
+    // an axis over the list's bounds, ties in the file's order), then runs of
+    // maxTriangles: tight spheres wherever the file's own order wanders (the
+    // bunny's OBJ, a simplifier's output), a cache-friendly order still.
+    Morton,
+    // Morton where its runs are at least kLooseOrder times tighter than the
+    // file's (the sum of their bounding radii), else the file's order: a CAD
+    // part's file order (one face after another) culls and draws faster than
+    // the curve through it, a scanned mesh's OBJ order wanders
+    // (bench/results/lod.md, "Cluster order").
+    Coherent,
 };
 
-// Splits a primitive of at least minTriangles triangles into clusters of up
-// to maxTriangles (1 to 512, meshoptimizer's limit), filling p.clusters; smaller primitives keep none. The
-// triangles stay the same set, each wound as before. Deterministic. The
-// defaults are what models get (LodOptions): runs of 128 in the file's order.
+// How much looser (sum of the runs' radii) the file's order must be than the
+// Morton curve's for Coherent to take the curve. The bunny's lists measure
+// 1.8-6.8, the engine's parts 0.6-1.8.
+inline constexpr double kLooseOrder = 2.0;
+
+// Coherent's choice alone, for a list of any size: puts the triangles of
+// `indices` along the Morton curve where runs of `runTriangles` are
+// kLooseOrder times tighter so. Returns whether it reordered.
+bool coherentOrder(std::span<const glm::vec3> positions, std::vector<std::uint32_t>& indices, std::size_t runTriangles = 128);
+
+// Splits a triangle list over `positions` of at least minTriangles triangles
+// into clusters of up to maxTriangles (1 to 512, meshoptimizer's limit),
+// in the order they lie in `indices` (which Meshlets reorders); a smaller
+// list gets none. The triangles stay the same set, each wound as before.
+// Deterministic. The defaults are what models get (LodOptions): runs of 128
+// in the file's order.
+std::vector<Cluster> buildClusters(std::span<const glm::vec3> positions, std::vector<std::uint32_t>& indices,
+                                   std::size_t minTriangles = 2048, std::size_t maxTriangles = 128,
+                                   ClusterOrder order = ClusterOrder::FileOrder);
+
+// The same for a primitive's level 0, filling p.clusters.
 void buildClusters(Primitive& p, std::size_t minTriangles = 2048, std::size_t maxTriangles = 128,
                    ClusterOrder order = ClusterOrder::FileOrder);
 

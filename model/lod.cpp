@@ -295,15 +295,24 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
     std::uint64_t hash = model.contentHash;
     for (Primitive& p : model.primitives) {
         buildChain(p, options, deadline, stats.budgetExhausted);
-        // After the chain, which is simplified from the file's order: the
-        // clusters reorder level 0 alone.
-        if (options.clusters) buildClusters(p, 2048, options.clusterTriangles, options.clusterOrder);
+        // After the chain, which is simplified from the file's order; before the
+        // normal maps, whose coordinates follow each level's (reordered) indices.
+        if (!options.clusters) continue;
+        buildClusters(p, options.clusterMinTriangles, options.clusterTriangles, options.clusterOrder);
+        if (!options.levelClusters) continue;
+        for (LodLevel& lod : p.lods) {
+            lod.clusters = buildClusters(p.positions, lod.indices, options.clusterMinTriangles, options.clusterTriangles,
+                                         options.levelClusterOrder);
+            if (lod.clusters.empty() && options.levelClusterOrder == ClusterOrder::Coherent)
+                coherentOrder(p.positions, lod.indices, options.clusterTriangles);
+        }
     }
     // Every chain first: maps are a refinement, and must not take the time
     // that a later primitive's levels need.
     bakeNormalMaps(model, options, deadline, stats);
     for (Primitive& p : model.primitives) {
         stats.clusters += p.clusters.size();
+        for (const LodLevel& lod : p.lods) stats.clusters += lod.clusters.size();
         // With clusters level 0 goes in again: meshlets reorder it, and the hash must follow.
         if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
         stats.levels += p.lods.size();

@@ -32,13 +32,20 @@ struct LodOptions {
     bool prefilterNormals = true;
     // Split each large primitive's level 0 into clusters the renderer culls
     // one by one against the frustum and by their normal cones (model/clusters.h):
-    // runs of 128 triangles in the file's own order. Meshlets (reordered,
-    // up to 512) culled as many of the engine close-up's triangles yet drew
-    // it slower on llvmpipe than no clusters at all; runs of the file's order
-    // keep its speed and cull a quarter, mostly outside the frustum
-    // (bench/results/lod.md, "Culling").
+    // runs of 128 triangles in the Coherent order (the file's own, or a Morton
+    // curve where the file's wanders). Meshlets (reordered, up to 512) culled
+    // as many of the engine close-up's triangles yet drew it slower on
+    // llvmpipe than no clusters at all (bench/results/lod.md, "Culling").
     bool clusters = true;
-    ClusterOrder clusterOrder = ClusterOrder::FileOrder;
+    // The same for every coarser level of clusterMinTriangles or more, so
+    // that a coarse level drawn close up (a normal-mapped one, say) is culled
+    // as level 0 is; a smaller level still takes the Coherent order, which
+    // lays its normal map's atlas along the surface (the atlas's cells follow
+    // the triangles). bench/results/lod.md, "Clusters on every level".
+    bool levelClusters = true;
+    std::size_t clusterMinTriangles = 2048;  // a list smaller than this is drawn whole
+    ClusterOrder clusterOrder = ClusterOrder::Coherent;       // level 0's
+    ClusterOrder levelClusterOrder = ClusterOrder::Coherent;  // the coarser levels'
     std::size_t clusterTriangles = 128;  // the most a cluster holds
     // Bake each level's normal map of the full surface (model/normal_map.h)
     // where the level's own vertex normals stray from it: a coarse level then
@@ -74,8 +81,8 @@ struct LodBuildStats {
 // meshopt_simplifyScale), made non-decreasing along the chain. Replaces
 // lods already there, then folds the chains into model.contentHash, so
 // that the ETag changes if the simplifier does. Then, with options.clusters,
-// splits each large primitive's level 0 into clusters (buildClusters), its
-// reordered indices folded into the hash too. Once every chain is built, bakes
+// splits each large primitive's level 0 (and with levelClusters its large
+// levels) into clusters (buildClusters), the reordered indices folded into the hash too. Once every chain is built, bakes
 // the levels' normal maps (LodOptions::normalMaps) with the time left. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 

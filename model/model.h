@@ -36,6 +36,10 @@ struct LodLevel {
     // (LodOptions::normalMaps); the renderer then draws the level from its
     // own vertices, three a triangle, with the map's coordinates.
     std::shared_ptr<const NormalMap> normalMap;
+    // Runs of `indices` in cluster order (buildClusters, by buildLodChains,
+    // LodOptions::levelClusters); empty: none. With a normal map the level is
+    // drawn three vertices a triangle in index order, so the same runs index those.
+    std::vector<Cluster> clusters;
 };
 
 // One draw: a triangle list with one material. Node transforms are already

@@ -154,6 +154,7 @@ struct ModelCodec {
             w.putVector(level.normals);
             w.put<std::uint8_t>(level.normalMap ? 1 : 0);
             if (level.normalMap) putNormalMap(w, *level.normalMap);
+            w.putVector(level.clusters);
         }
         w.putVector(p.clusters);
         w.put<std::uint8_t>(p.edges ? 1 : 0);
@@ -287,6 +288,16 @@ struct ModelCodec {
         return edges;
     }
 
+    // Runs of whole triangles inside a list of `indexCount` indices.
+    static std::vector<Cluster> getClusters(Reader& r, std::size_t indexCount, const char* what) {
+        std::vector<Cluster> clusters = r.getVector<Cluster>(what);
+        for (const Cluster& c : clusters)
+            if (c.firstIndex % 3 != 0 || c.indexCount % 3 != 0 || c.firstIndex > indexCount ||
+                c.indexCount > indexCount - c.firstIndex)
+                r.fail(std::string(what) + ": a cluster lies outside the indices it runs over");
+        return clusters;
+    }
+
     // Its material index is checked once the materials are read (they follow).
     static Primitive getPrimitive(Reader& r) {
         Primitive p;
@@ -306,7 +317,7 @@ struct ModelCodec {
         checkFinite(r, p.texCoords, "texture coordinates");
         checkFinite(r, p.colors, "colours");
         checkIndices(r, p.indices, vertices, "a primitive's indices");
-        p.lods.resize(static_cast<std::size_t>(r.count(8 + 8 + 8 + 1, "levels of detail")));
+        p.lods.resize(static_cast<std::size_t>(r.count(8 + 8 + 8 + 1 + 8, "levels of detail")));
         for (LodLevel& level : p.lods) {
             level.indices = r.getVector<std::uint32_t>("a level's indices");
             checkIndices(r, level.indices, vertices, "a level's indices");
@@ -316,12 +327,9 @@ struct ModelCodec {
             if (!level.normals.empty() && level.normals.size() != vertices) r.fail("a level's normals differ in count");
             checkFinite(r, level.normals, "a level's normals");
             if (flag(r, "a level's normal map")) level.normalMap = getNormalMap(r, level.indices.size());
+            level.clusters = getClusters(r, level.indices.size(), "a level's clusters");
         }
-        p.clusters = r.getVector<Cluster>("clusters");
-        for (const Cluster& c : p.clusters)
-            if (c.firstIndex % 3 != 0 || c.indexCount % 3 != 0 || c.firstIndex > p.indices.size() ||
-                c.indexCount > p.indices.size() - c.firstIndex)
-                r.fail("a cluster lies outside its primitive's indices");
+        p.clusters = getClusters(r, p.indices.size(), "clusters");
         if (flag(r, "feature edges")) p.edges = getEdges(r, 1 + p.lods.size());
         return p;
     }

@@ -98,17 +98,16 @@ GpuModel::GpuModel(const Model& model, bool float32Filterable)
         gp.sphere = boundingSphere(p.positions);
         gp.hasTexCoords = !p.texCoords.empty();
         gp.closedOutward = p.closedOutward;
-        gp.clusters = p.clusters;
         // Built at load for these levels; a primitive whose level count changed since gets its own
         // (the count is what is checked: loadModel builds both from the same lods, once).
         gp.edges = p.edges && p.edges->levelCount() == p.lods.size() + 1 ? p.edges
                                                                          : std::make_shared<const FeatureEdges>(featureEdges(p));
         std::vector<std::uint32_t> indices = p.indices;
-        gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt, nullptr});
+        gp.levels.push_back({0, static_cast<GLsizei>(p.indices.size()), std::nullopt, std::nullopt, nullptr, p.clusters});
         gp.errors.push_back(0.0);
         for (const LodLevel& lod : p.lods) {
             gp.levels.push_back({indices.size() * sizeof(std::uint32_t), static_cast<GLsizei>(lod.indices.size()),
-                                 std::nullopt, std::nullopt, nullptr});
+                                 std::nullopt, std::nullopt, nullptr, lod.clusters});
             gp.errors.push_back(lod.error);
             indices.insert(indices.end(), lod.indices.begin(), lod.indices.end());
         }
@@ -200,6 +199,30 @@ bool outside(const std::array<glm::dvec4, 6>& planes, const glm::vec3& center, f
 void drawRange(std::size_t offsetBytes, std::size_t firstIndex, std::size_t count) {
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(count), GL_UNSIGNED_INT,
                    reinterpret_cast<const void*>(offsetBytes + firstIndex * sizeof(std::uint32_t)));
+}
+
+// Submits the clusters in view (and, where back faces are culled, not facing
+// away) as one range for each run of them: a level's clusters are contiguous
+// in its indices, in order. Returns how many were left out.
+template <typename Submit>
+int drawVisibleClusters(const std::vector<Cluster>& clusters, const std::array<glm::dvec4, 6>& planes, bool frustumCull,
+                        bool backFaceCull, const glm::dvec3& eye, Submit&& submit) {
+    int culled = 0;
+    std::size_t runStart = 0, runCount = 0;
+    for (const Cluster& c : clusters) {
+        if ((frustumCull && outside(planes, c.center, c.radius)) || (backFaceCull && facesAway(c, eye))) {
+            ++culled;
+            continue;
+        }
+        if (runCount > 0 && runStart + runCount != c.firstIndex) {
+            submit(runStart, runCount);
+            runCount = 0;
+        }
+        if (runCount == 0) runStart = c.firstIndex;
+        runCount += c.indexCount;
+    }
+    if (runCount > 0) submit(runStart, runCount);
+    return culled;
 }
 
 }  // namespace
@@ -347,44 +370,27 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
             else texture = builtins.texture(builtinTextures_[p.material]);
         }
         glBindTexture(GL_TEXTURE_2D, texture);
+        const Level& drawn = p.levels[level];
+        GLsizei vertices = drawn.indexCount;
         if (levelMap) {
             glActiveTexture(GL_TEXTURE0 + kNormalMapUnit);
             glBindTexture(GL_TEXTURE_2D, levelMap->texture.id());
             glActiveTexture(GL_TEXTURE0);
             glBindVertexArray(levelMap->vertexArray.id());
-            glDrawArrays(GL_TRIANGLES, 0, levelMap->vertexCount);
-            stats.triangles += static_cast<std::size_t>(levelMap->vertexCount) / 3;
+            vertices = levelMap->vertexCount;
             ++stats.normalMapped;
-            continue;
+        } else {
+            glBindVertexArray(drawn.vertexArray ? drawn.vertexArray->id() : p.vertexArray.id());
+            if (level == 0 && p.order) sortTriangles(p, frame.camera.modelView);
         }
-        glBindVertexArray(p.levels[level].vertexArray ? p.levels[level].vertexArray->id() : p.vertexArray.id());
-        if (level == 0 && p.order) sortTriangles(p, frame.camera.modelView);
-        if (level != 0 || p.clusters.empty() || (!frame.lod.frustumCull && !cull)) {
-            drawRange(p.levels[level].offsetBytes, 0, static_cast<std::size_t>(p.levels[level].indexCount));
-            stats.triangles += static_cast<std::size_t>(p.levels[level].indexCount) / 3;
-            continue;
-        }
-        // Runs of clusters in view drawn as one range each: the clusters are
-        // contiguous in the index buffer, in order.
-        std::size_t runStart = 0, runCount = 0;
-        for (const Cluster& c : p.clusters) {
-            const bool hidden = (frame.lod.frustumCull && outside(planes, c.center, c.radius)) || (cull && facesAway(c, eye));
-            if (hidden) {
-                ++stats.clustersCulled;
-                continue;
-            }
-            if (runCount > 0 && runStart + runCount != c.firstIndex) {
-                drawRange(0, runStart, runCount);
-                stats.triangles += runCount / 3;
-                runCount = 0;
-            }
-            if (runCount == 0) runStart = c.firstIndex;
-            runCount += c.indexCount;
-        }
-        if (runCount > 0) {
-            drawRange(0, runStart, runCount);
-            stats.triangles += runCount / 3;
-        }
+        // A mapped level's vertices are its indices' corners in order: the same ranges index both.
+        const auto submit = [&](std::size_t first, std::size_t count) {
+            if (levelMap) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(count));
+            else drawRange(drawn.offsetBytes, first, count);
+            stats.triangles += count / 3;
+        };
+        if (drawn.clusters.empty() || (!frame.lod.frustumCull && !cull)) submit(0, static_cast<std::size_t>(vertices));
+        else stats.clustersCulled += drawVisibleClusters(drawn.clusters, planes, frame.lod.frustumCull, cull, eye, submit);
     }
     glDisable(GL_CULL_FACE);
     glBindVertexArray(0);

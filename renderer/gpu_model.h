@@ -31,7 +31,7 @@ struct DrawStats {
     std::size_t fullTriangles = 0;    // level 0 of every primitive, culled ones included
     int primitivesDrawn = 0;
     int primitivesCulled = 0;         // outside the frustum
-    int clustersCulled = 0;           // of primitives drawn at level 0: outside the frustum or facing away
+    int clustersCulled = 0;           // of the levels drawn: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
     int normalMapped = 0;             // of those, drawn with their level's normal map
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
@@ -54,8 +54,8 @@ public:
     // bounding sphere is outside the frustum, else drawn at the level that
     // frame.lod selects (model/lod.h; a level with a normal map counts its
     // error divided by frame.lod.mappedErrorScale); back faces culled where its material
-    // is single-sided or the primitive is closed and wound outward. At level 0 a
-    // primitive with clusters (Primitive::clusters) draws only those in the
+    // is single-sided or the primitive is closed and wound outward. A level with
+    // clusters (Primitive::clusters, LodLevel::clusters) draws only those in the
     // frustum and, where its back faces are culled, not facing away, as few
     // draws as runs of them. Primitives go nearest first, and a small model's
     // triangles too (sortsTriangles). Leaves GL_CULL_FACE disabled.
@@ -101,6 +101,7 @@ private:
             GLsizei vertexCount = 0;
         };
         std::shared_ptr<Mapped> mapped;  // shared: Level is copied into its vector
+        std::vector<Cluster> clusters;   // Primitive::clusters or LodLevel::clusters: offsets in this level's indices
     };
     struct GpuPrimitive {
         gl::VertexArray vertexArray;
@@ -112,7 +113,6 @@ private:
         std::uint32_t material = 0;
         bool hasTexCoords = false;
         bool closedOutward = false;   // Primitive::closedOutward: back faces never show
-        std::vector<Cluster> clusters;  // of level 0, offsets in indices
         std::shared_ptr<const FeatureEdges> edges;  // by level
         // A small model's level 0, sorted per view (sortTriangles); empty: drawn in the file's order.
         struct TriangleOrder {

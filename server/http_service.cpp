@@ -136,9 +136,9 @@ std::string serverTiming(double queueMs, double loadMs, const RenderedFrame& fra
 
 // X-LOD: what the frame drew, "levels=0:2,3:40; triangles=9120; full=121496; culled=73; error=0.84"
 // (primitives per level of detail, triangles submitted, triangles at full detail, primitives
-// outside the frustum, the largest projected error drawn in pixels; "mapped=N" where N
-// primitives drew their level's normal map; with gpaa the edge lines drawn). The same
-// request says the same.
+// outside the frustum, the largest projected error drawn in pixels; "clusters=K" where K
+// clusters were culled (out of view or facing away); "mapped=N" where N primitives drew
+// their level's normal map; with gpaa the edge lines drawn). The same request says the same.
 std::string lodHeader(const DrawStats& draw) {
     std::string out = "levels=";
     bool first = true;
@@ -154,6 +154,7 @@ std::string lodHeader(const DrawStats& draw) {
     std::snprintf(rest, sizeof rest, "; triangles=%zu; full=%zu; culled=%d; error=%.3f", draw.triangles, draw.fullTriangles,
                   draw.primitivesCulled, draw.maxProjectedError);
     out += rest;
+    if (draw.clustersCulled > 0) out += "; clusters=" + std::to_string(draw.clustersCulled);
     if (draw.normalMapped > 0) out += "; mapped=" + std::to_string(draw.normalMapped);
     if (draw.edgeLinesOverflowed) out += "; edges=too many, not drawn";  // gpaa's cap: EdgeLines::maxLines
     else if (draw.edgePass) out += "; edges=" + std::to_string(draw.edgeLines);  // gpaa's lines

@@ -10,7 +10,7 @@ uniform sampler2D u_texture;
 // A coarse level's map of the full surface's normals, model space, n * 0.5 + 0.5.
 uniform sampler2D u_normalMap;
 uniform mat3 u_normalMatrix;
-centroid in vec2 v_normalCoord;
+in vec2 v_normalCoord;  // at the pixel centre (phong.vert says why)
 #endif
 
 #ifdef GLSERVE_ALPHA_MASK

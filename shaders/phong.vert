@@ -18,9 +18,11 @@ out vec3 v_normal;    // eye space, not normalized: interpolation then normalize
 out vec2 v_texCoord;
 out vec3 v_color;
 #ifdef GLSERVE_NORMAL_MAP
-// Centroid: with MSAA a pixel centre outside the triangle would extrapolate
-// past the cell's gutter into another triangle's cell.
-centroid out vec2 v_normalCoord;
+// At the pixel centre, not centroid: with MSAA 4 llvmpipe's centroid (Mesa
+// 22.3) drew the bunny's level 3 at 37.9 dB against full detail, the centre
+// at 39.8-39.9 (a centre outside the triangle stays within the cell's gutter,
+// model/normal_map.h); the centroid result also changed with triangle order.
+out vec2 v_normalCoord;
 #endif
 
 void main() {

@@ -16,7 +16,7 @@ namespace glserve {
 // payload changes. The build's identity (kRenderVersion: the sources and
 // flags that decide a frame) is checked beside it, so a build that bakes or
 // draws differently re-bakes rather than trusting an old file.
-constexpr std::uint32_t kBakedFormatVersion = 2;
+constexpr std::uint32_t kBakedFormatVersion = 3;
 
 // One file a model was baked from: its name (an upload's part, or a path
 // below the --models folder) and its SHA-256 in hex ("absent": the model

@@ -42,9 +42,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                m.surface.closest(glm::dvec3(-1, 0, 0), glm::dvec3(1, 0, 0), 10.0).distance;
         (void)sink;
         for (const glserve::Primitive& p : m.primitives) {
-            for (const glserve::Cluster& c : p.clusters)
-                for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
-                    if (p.indices[i] >= p.positions.size()) __builtin_trap();
+            const auto within = [&](const std::vector<glserve::Cluster>& clusters, const std::vector<std::uint32_t>& indices) {
+                for (const glserve::Cluster& c : clusters)
+                    for (std::uint32_t i = c.firstIndex; i < c.firstIndex + c.indexCount; ++i)
+                        if (indices[i] >= p.positions.size()) __builtin_trap();
+            };
+            within(p.clusters, p.indices);
+            for (const glserve::LodLevel& lod : p.lods) within(lod.clusters, lod.indices);
             if (!p.edges) continue;
             for (std::size_t level = 0; level < p.edges->levelCount(); ++level) {
                 glserve::EdgeLines lines;

@@ -46,6 +46,10 @@ protected:
         models_.push_back(quad(false));
         models_.push_back(quad(true));
         models_.push_back(sphereModel(5));  // closed, single-sided
+        Model bunnyLevelsWhole = models_[0];  // the same bunny, its coarser levels without clusters
+        for (Primitive& p : bunnyLevelsWhole.primitives)
+            for (LodLevel& lod : p.lods) lod.clusters.clear();
+        models_.push_back(std::move(bunnyLevelsWhole));
         display_ = EglDisplay::open(EglPlatform::Auto);
         std::vector<const Model*> pointers;
         for (const Model& m : models_) pointers.push_back(&m);
@@ -80,6 +84,7 @@ TEST_F(LodGLTest, ForcedLevelsDrawTheirTriangles) {
     const Primitive& bunny = models_[0].primitives[0];
     FrameSpec f = frame(0);
     f.lod.level = 0;
+    f.lod.backFaceCull = false;  // so that no cluster is culled: the whole level goes to GL
     RenderedFrame full = renderer_->render(f);
     EXPECT_EQ(full.draw.triangles, bunny.indices.size() / 3);
     EXPECT_EQ(full.draw.fullTriangles, bunny.indices.size() / 3);
@@ -122,6 +127,8 @@ TEST_F(LodGLTest, AutomaticChoiceKeepsTheProjectedErrorAndCoarsensWithDistance) 
     EXPECT_LT(renderer_->render(loose).draw.triangles, near.draw.triangles);
     FrameSpec exact = frame(0);
     exact.lod.maxPixelError = 0.0;
+    exact.lod.backFaceCull = false;  // level 0 whole, none of its clusters culled
+    EXPECT_EQ(renderer_->render(exact).draw.levels, std::vector<int>{1});
     EXPECT_EQ(renderer_->render(exact).draw.triangles, models_[0].primitives[0].indices.size() / 3);
 }
 
@@ -176,7 +183,7 @@ TEST_F(LodGLTest, ANormalMappedLevelIsNearTheReferenceOfFullDetail) {
     EXPECT_GT(diffImages(mapped.image, reference).psnrDb, 41.0);  // measured 43.4
     // With MSAA 4 (a model's default) the map gains less: full detail's
     // sub-pixel triangles are each shaded at their own samples, the coarse
-    // level once a pixel (measured 39.6 against 35.9 dB without the map).
+    // level once a pixel (measured 39.8 against 35.9 dB without the map).
     f.msaaSamples = 4;
     const Image msaa = renderer_->render(f).image;
     f.lod.normalMaps = false;
@@ -216,6 +223,41 @@ TEST_F(LodGLTest, FrustumCullingSkipsPrimitivesAndChangesNoPixel) {
     EXPECT_EQ(culled.image, all.image) << "a culled primitive had pixels in the frame";
     // The whole engine in view: nothing culled.
     EXPECT_EQ(renderer_->render(frame(1)).draw.primitivesCulled, 0);
+}
+
+TEST_F(LodGLTest, CoarseLevelsAreCulledByTheirClustersAndChangeNoPixel) {
+    // A close-up of the bunny, off centre: every level forced in turn, drawn
+    // with its clusters and by the copy whose coarser levels have none.
+    const Primitive& bunny = models_[0].primitives[0];
+    View close{fromYawPitchRoll({-40, 25, 0})};
+    close.offset = {models_[0].bounds.radius() * 0.4, 0.0};
+    int clusteredLevels = 0, mappedLevels = 0;
+    for (std::size_t k = 1; k <= bunny.lods.size(); ++k) {
+        FrameSpec f = frame(0, 0.3, close);
+        f.lod.level = static_cast<int>(k);
+        FrameSpec whole = f;
+        whole.model = 5;
+        const RenderedFrame a = renderer_->render(f), b = renderer_->render(whole);
+        EXPECT_EQ(a.image, b.image) << "level " << k << ": a culled cluster had pixels in the frame";
+        EXPECT_EQ(b.draw.clustersCulled, 0);
+        if (bunny.lods[k - 1].clusters.empty()) {
+            EXPECT_EQ(a.draw.triangles, b.draw.triangles);
+            continue;
+        }
+        ++clusteredLevels;
+        mappedLevels += a.draw.normalMapped;
+        EXPECT_LE(a.draw.triangles, b.draw.triangles) << "level " << k;
+        // Levels 1-4 lie along a Morton curve (ClusterOrder::Coherent: their
+        // file order is 2.1-5 times looser), level 5 in the file's order, which
+        // culls nothing here. Measured: 46%, 58%, 73% and 85% of levels 1-4 drawn.
+        if (k <= 4) {
+            EXPECT_GT(a.draw.clustersCulled, 0) << "level " << k;
+            EXPECT_LT(double(a.draw.triangles), (k == 1 ? 0.55 : 0.9) * double(b.draw.triangles)) << "level " << k;
+        }
+    }
+    // Levels 1-5 have 2,048 triangles or more; 2-5 are drawn with their normal maps.
+    EXPECT_GE(clusteredLevels, 5);
+    EXPECT_GE(mappedLevels, 3);
 }
 
 TEST_F(LodGLTest, BackFacesAreCulledOnlyForSingleSidedMaterials) {

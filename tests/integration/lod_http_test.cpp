@@ -42,11 +42,13 @@ TEST_F(HttpLodTest, XLodSaysTheLevelsAndTriangles) {
     auto full = post({{"lod", {{"level", 0}}}});
     ASSERT_TRUE(full);
     ASSERT_EQ(full->status, 200) << full->body;
-    EXPECT_EQ(full->get_header_value("X-LOD"), "levels=0:1; triangles=69666; full=69666; culled=0; error=0.000");
+    // The bunny's back, away from the default view: 143 of its 545 clusters
+    // (runs of 128 along a Morton curve, model/clusters.h) face away, unsent.
+    EXPECT_EQ(full->get_header_value("X-LOD"), "levels=0:1; triangles=51362; full=69666; culled=0; error=0.000; clusters=143");
     auto automatic = post(json::object());
     ASSERT_TRUE(automatic);
     const std::string header = automatic->get_header_value("X-LOD");
-    EXPECT_TRUE(std::regex_match(header, std::regex("levels=[1-9][0-9]*:1; triangles=[0-9]+; full=69666; culled=0; error=[01]\\.[0-9]{3}; mapped=1")))
+    EXPECT_TRUE(std::regex_match(header, std::regex("levels=[1-9][0-9]*:1; triangles=[0-9]+; full=69666; culled=0; error=[01]\\.[0-9]{3}(; clusters=[0-9]+)?; mapped=1")))
         << header;
     EXPECT_LT(triangles(automatic), 69666 / 2);
     auto coarse = post({{"lod", {{"max_pixel_error", 8}}}});

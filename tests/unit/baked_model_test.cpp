@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -57,10 +58,14 @@ TEST(ModelCodec, TheBunnyBakesToTheSameBytesTwiceAndRoundTripsEveryField) {
     EXPECT_EQ(a.indices, b.indices);
     ASSERT_EQ(a.lods.size(), b.lods.size());
     ASSERT_GT(a.lods.size(), 3u);
-    std::size_t maps = 0;
+    std::size_t maps = 0, levelClusters = 0;
     for (std::size_t k = 0; k < a.lods.size(); ++k) {
         EXPECT_EQ(a.lods[k].indices, b.lods[k].indices);
         EXPECT_EQ(a.lods[k].error, b.lods[k].error);
+        ASSERT_EQ(a.lods[k].clusters.size(), b.lods[k].clusters.size());
+        for (std::size_t c = 0; c < a.lods[k].clusters.size(); ++c)
+            EXPECT_EQ(std::memcmp(&a.lods[k].clusters[c], &b.lods[k].clusters[c], sizeof(Cluster)), 0);
+        levelClusters += a.lods[k].clusters.size();
         ASSERT_EQ(bool(a.lods[k].normalMap), bool(b.lods[k].normalMap));
         if (a.lods[k].normalMap) {
             ++maps;
@@ -68,6 +73,7 @@ TEST(ModelCodec, TheBunnyBakesToTheSameBytesTwiceAndRoundTripsEveryField) {
         }
     }
     EXPECT_GT(maps, 0u);
+    EXPECT_GT(levelClusters, 0u);
     EXPECT_EQ(a.clusters.size(), b.clusters.size());
     ASSERT_TRUE(b.edges);
     EXPECT_EQ(a.edges->edgeCount(), b.edges->edgeCount());

@@ -79,6 +79,56 @@ TEST(Clusters, FileOrderRunsKeepTheIndicesAsTheyAre) {
     EXPECT_GT(culled, 20u) << "the sphere's far side: runs of its order face away";
 }
 
+// A shuffled sphere: its triangles in an order that wanders over the whole surface.
+Primitive shuffledSphere() {
+    Primitive p = subdividedSphere(5);
+    std::vector<std::uint32_t> shuffled;
+    const std::size_t triangles = p.indices.size() / 3;
+    for (std::size_t k = 0; k < triangles; ++k) {
+        const std::size_t t = (k * 7919) % triangles;  // 7919 is prime and coprime with 20480
+        shuffled.insert(shuffled.end(), p.indices.begin() + std::ptrdiff_t(3 * t), p.indices.begin() + std::ptrdiff_t(3 * t + 3));
+    }
+    p.indices = std::move(shuffled);
+    return p;
+}
+
+double radiusSum(const std::vector<Cluster>& clusters) {
+    double sum = 0.0;
+    for (const Cluster& c : clusters) sum += c.radius;
+    return sum;
+}
+
+TEST(Clusters, MortonOrderKeepsTheTrianglesAndTightensAWanderingOrder) {
+    Primitive file = shuffledSphere();
+    Primitive morton = file;
+    buildClusters(file, 2048, 128, ClusterOrder::FileOrder);
+    buildClusters(morton, 2048, 128, ClusterOrder::Morton);
+    EXPECT_EQ(canonicalTriangles(morton.indices), canonicalTriangles(file.indices));
+    expectContiguousBoundedRuns(morton, 128);
+    EXPECT_EQ(morton.clusters.size(), file.clusters.size());
+    // Each shuffled run spans the unit sphere (radius sum 165 over 160 runs), a curve's a third of it (measured 2.9x).
+    EXPECT_LT(radiusSum(morton.clusters) * 2.5, radiusSum(file.clusters));
+}
+
+TEST(Clusters, CoherentTakesTheCurveOnlyWhereTheFilesOrderWanders) {
+    Primitive wandering = shuffledSphere();
+    const auto before = canonicalTriangles(wandering.indices);
+    EXPECT_TRUE(coherentOrder(wandering.positions, wandering.indices));
+    EXPECT_EQ(canonicalTriangles(wandering.indices), before);
+    // The sphere as built goes band by band, already as tight as the curve: kept.
+    Primitive banded = subdividedSphere(5);
+    const std::vector<std::uint32_t> order = banded.indices;
+    EXPECT_FALSE(coherentOrder(banded.positions, banded.indices));
+    EXPECT_EQ(banded.indices, order);
+    buildClusters(banded, 2048, 128, ClusterOrder::Coherent);
+    EXPECT_EQ(banded.indices, order);
+    // Too few triangles for two runs: nothing to choose.
+    Primitive small = subdividedSphere(2);
+    const std::vector<std::uint32_t> few = small.indices;
+    EXPECT_FALSE(coherentOrder(small.positions, small.indices, 200));
+    EXPECT_EQ(small.indices, few);
+}
+
 TEST(Clusters, SmallPrimitivesKeepTheirOrder) {
     Primitive p = subdividedSphere(2);  // 320 triangles
     const std::vector<std::uint32_t> before = p.indices;
