@@ -44,9 +44,10 @@ enum class Antialiasing {
     // the house), else chosen per frame by what it draws (Renderer::
     // resolvedAntialiasing, kGpaaSeamsPerPixel): gpaa where the selected
     // levels have few seams and triangles a pixel (smooth surfaces, a box),
-    // MSAA 4 where they have many (faceted and CAD models, whose seams lie
-    // closer than a pixel: the engine's edge RMSE 15.0 with gpaa, 7.0 with
-    // MSAA 4; AutoAntialiasingGLTest).
+    // else SSAA 2x2 where they have many triangles a pixel and MSAA 4 where
+    // few (faceted and CAD models, whose seams lie closer than a pixel: the
+    // engine's edge RMSE 15.0 with gpaa, 7.0 with MSAA 4, 7.3 with SSAA 2x2
+    // in 0.5-0.7 of MSAA 4's time; AutoAntialiasingGLTest).
     Auto,
 };
 

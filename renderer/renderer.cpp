@@ -193,6 +193,8 @@ AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame, double
     const DrawEstimate e = model.estimate(frame, frame.shading == Shading::Phong);
     if (double(e.seams) <= kGpaaSeamsPerPixel * e.pixels && double(e.triangles) <= kGpaaTrianglesPerPixel * e.pixels)
         return {Antialiasing::Gpaa, 0};
+    const bool ssaaFits = 2 * frame.width <= maxSide_ && 2 * frame.height <= maxSide_;
+    if (ssaaFits && double(e.triangles) >= kSsaaTrianglesPerPixel * e.pixels) return {Antialiasing::Ssaa2, 0};
     return {Antialiasing::Msaa, std::min(4, maxSamples_)};
 }
 

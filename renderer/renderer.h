@@ -40,7 +40,7 @@ struct RenderedFrame {
     double drawMs = 0.0;      // clear + draw, until the GPU finished
     double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
-    AntialiasingChoice antialiasing;  // the method drawn (Auto resolved: gpaa or MSAA 4), with the samples GL gave
+    AntialiasingChoice antialiasing;  // the method drawn (Auto resolved: gpaa, SSAA 2x2 or MSAA 4), with the samples GL gave
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
     double uploadMs = 0.0;    // uploading FrameSpec::stored to this context first (0: it was resident)
     DrawStats draw;           // levels and triangles drawn, primitives culled
@@ -50,14 +50,25 @@ struct RenderedFrame {
 // selects have at most kGpaaSeamsPerPixel seams (feature edges that are not
 // smooth: creases, material and texture seams, boundaries) and at most
 // kGpaaTrianglesPerPixel triangles a pixel of the model's bounding disc; else
-// MSAA 4. gpaa's lines blend across every seam they find, but a faceted or
-// CAD surface has seams closer than a pixel, and a far, dense mesh detail
-// thinner than one, which one sample a pixel cannot see: there MSAA 4's edge
-// error is lower (AutoAntialiasingGLTest: the engine, faceted STL, PLY and
-// 3DS samples at 0.02 to 5 seams a pixel, gpaa 1.5 to 2.6 times MSAA 4's;
-// the bunny, the box and a sphere under 0.003, gpaa at or below MSAA 4's).
+// SSAA 2x2 where they have at least kSsaaTrianglesPerPixel triangles a pixel
+// (and twice the frame fits the GL's largest side), else MSAA 4. gpaa's lines
+// blend across every seam they find, but a faceted or CAD surface has seams
+// closer than a pixel, and a far, dense mesh detail thinner than one, which
+// one sample a pixel cannot see: there MSAA 4's edge error is lower
+// (AutoAntialiasingGLTest: the engine, faceted STL, PLY and 3DS samples at
+// 0.02 to 5 seams a pixel, gpaa 1.5 to 2.6 times MSAA 4's; the bunny, the box
+// and a sphere under 0.003, gpaa at or below MSAA 4's). Between SSAA 2x2 and
+// MSAA 4 it is cost: llvmpipe's MSAA grows with the triangles' edges it
+// rasterizes per sample, SSAA with the pixels it shades four times. Measured
+// at 256x256 over 13 views: at 0.1 to 17 triangles a pixel (the engine, the
+// bunny, the horse, the Wuson PLY) SSAA 2x2 drew in 0.5-0.95 of MSAA 4's time
+// (the engine 13-20 against 19-28 ms), at 0.02 to 0.05 (the spider, the STL)
+// within 5% of it either way, at almost none (the box) 2.4 times it; its edge
+// error was at or below MSAA 4's on all but the engine (median 7.32 against
+// 6.98/255, where MSAA 4's rotated grid resolves near-axis CAD edges better).
 constexpr double kGpaaSeamsPerPixel = 0.003;
 constexpr double kGpaaTrianglesPerPixel = 4.0;
+constexpr double kSsaaTrianglesPerPixel = 0.1;
 
 class Renderer {
 public:
@@ -78,7 +89,7 @@ public:
     RenderedFrame render(const FrameSpec& frame, Image reuse = {});
     // What Antialiasing::Auto draws for `frame` (any other choice is itself):
     // gpaa for a model that asks for it (the house), else by the rule of
-    // kGpaaSeamsPerPixel, gpaa or MSAA 4. Uploads the model to this context
+    // kGpaaSeamsPerPixel, gpaa, SSAA 2x2 or MSAA 4. Uploads the model to this context
     // if it is not resident (its time: `uploadMs`).
     AntialiasingChoice resolvedAntialiasing(const FrameSpec& frame, double* uploadMs = nullptr);
     // What the frame's level of detail will draw, before drawing (GpuModel::estimate).

@@ -274,9 +274,10 @@ TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndChosenPerFrameForAModel) {
     const RenderedFrame autoHouse = renderer_->render([&] { FrameSpec f = house; f.antialiasing = Antialiasing::Auto; return f; }());
     EXPECT_TRUE(autoHouse.image == render(house, {Antialiasing::Gpaa, 0}));
     EXPECT_EQ(antialiasingName(autoHouse.antialiasing), "gpaa");
-    Model faceted = sphereModel(3);
-    {  // a vertex per corner with its face's normal: flat shading, a seam at every edge
-        Primitive& p = faceted.primitives[0];
+    // A vertex per corner with its face's normal: flat shading, a seam at every edge.
+    const auto faceted = [](int subdivisions) {
+        Model m = sphereModel(subdivisions);
+        Primitive& p = m.primitives[0];
         Primitive flat;
         for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
             const glm::vec3 a = p.positions[p.indices[t]], b = p.positions[p.indices[t + 1]], c = p.positions[p.indices[t + 2]];
@@ -288,20 +289,31 @@ TEST_F(AntialiasingGLTest, AutoIsGpaaForTheHouseAndChosenPerFrameForAModel) {
             }
         }
         p = std::move(flat);
-    }
-    const Model smooth = sphereModel(3);
-    for (const auto& [model, expected] : {std::pair<const Model*, const char*>{&smooth, "gpaa"}, {&faceted, "msaa4"}}) {
+        return m;
+    };
+    // Smooth: gpaa. Faceted, 1,280 triangles on a 96x96 frame (0.21 a pixel of
+    // its disc): SSAA 2x2. Faceted, 80 triangles (0.013 a pixel): MSAA 4.
+    const Model smooth = sphereModel(3), dense = faceted(3), coarse = faceted(1);
+    for (const auto& [model, expected] : {std::pair<const Model*, const char*>{&smooth, "gpaa"}, {&dense, "ssaa2"}, {&coarse, "msaa4"}}) {
         Renderer renderer(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{model});
         FrameSpec f = modelAccuracyFrame(*model, modelAccuracyViews(model->bounds, 96, 96).front(), 96, 96);
         f.antialiasing = Antialiasing::Auto;
         const RenderedFrame chosen = renderer.render(f);
         EXPECT_EQ(antialiasingName(chosen.antialiasing), expected);
-        const AntialiasingChoice same = chosen.antialiasing.method == Antialiasing::Gpaa ? AntialiasingChoice{Antialiasing::Gpaa, 0}
-                                                                                         : AntialiasingChoice{Antialiasing::Msaa, 4};
+        const DrawEstimate e = renderer.estimate(f);
+        std::printf("%s: %.3f triangles, %.3f seams a pixel\n", expected, double(e.triangles) / e.pixels, double(e.seams) / e.pixels);
+        const AntialiasingChoice same = chosen.antialiasing.method == Antialiasing::Msaa ? AntialiasingChoice{Antialiasing::Msaa, 4}
+                                                                                          : AntialiasingChoice{chosen.antialiasing.method, 0};
         f.antialiasing = same.method;
         f.msaaSamples = same.msaaSamples;
         EXPECT_TRUE(chosen.image == renderer.render(f).image) << expected;
     }
+    // Twice a frame past the GL's largest side is not drawn by SSAA: MSAA 4 instead.
+    Renderer renderer(EglDisplay::open(EglPlatform::Auto), std::vector<const Model*>{&dense});
+    const int side = renderer.maxSide() / 2 + 1;
+    FrameSpec wide = modelAccuracyFrame(dense, modelAccuracyViews(dense.bounds, side, 8).front(), side, 8);
+    wide.antialiasing = Antialiasing::Auto;
+    EXPECT_EQ(antialiasingName(renderer.resolvedAntialiasing(wide)), "msaa4");
 }
 
 // Past its line budget a gpaa frame is the plain frame, and says so.
