@@ -548,10 +548,10 @@ int run(int argc, char** argv) {
         md << "\n";
     }
 
-    // What a request gets by default: a model's aa auto is MSAA 4 (issue 12).
+    // The MSAA 4 request: LOD's gain where every pixel has four samples (auto gives the bunny gpaa now).
     {
-        md << "## The default request: MSAA 4\n\n"
-           << "The bunny at the default framing with MSAA 4, what `aa: auto` draws a model with: render + resolve ms, "
+        md << "## The MSAA 4 request\n\n"
+           << "The bunny at the default framing with `aa: msaa4` (`auto` draws it with gpaa, a dense model with SSAA 2x2): render + resolve ms, "
               "median of 3 alternated rounds; PSNR against full detail with MSAA 4.\n\n"
               "| lod | level | triangles | ms | PSNR dB |\n|---|---|---|---|---|\n";
         FrameSpec full = frameAt(0, models[0], 1.0, o.side);

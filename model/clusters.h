@@ -60,8 +60,7 @@ bool coherentOrder(std::span<const glm::vec3> positions, std::vector<std::uint32
 // into clusters of up to maxTriangles (1 to 512, meshoptimizer's limit),
 // in the order they lie in `indices` (which Meshlets reorders); a smaller
 // list gets none. The triangles stay the same set, each wound as before.
-// Deterministic. The defaults are what models get (LodOptions): runs of 128
-// in the file's order.
+// Deterministic. Models get runs of 128 in the Coherent order (LodOptions).
 std::vector<Cluster> buildClusters(std::span<const glm::vec3> positions, std::vector<std::uint32_t>& indices,
                                    std::size_t minTriangles = 2048, std::size_t maxTriangles = 128,
                                    ClusterOrder order = ClusterOrder::FileOrder);

@@ -47,7 +47,7 @@ enum class Antialiasing {
     // else SSAA 2x2 where they have many triangles a pixel and MSAA 4 where
     // few (faceted and CAD models, whose seams lie closer than a pixel: the
     // engine's edge RMSE 15.0 with gpaa, 7.0 with MSAA 4, 7.3 with SSAA 2x2
-    // in 0.5-0.7 of MSAA 4's time; AutoAntialiasingGLTest).
+    // in 0.5-0.7 of MSAA 4's time, other dense models 0.5-0.95; AutoAntialiasingGLTest).
     Auto,
 };
 

@@ -313,7 +313,7 @@ LodBuildStats buildLodChains(Model& model, const LodOptions& options) {
     for (Primitive& p : model.primitives) {
         stats.clusters += p.clusters.size();
         for (const LodLevel& lod : p.lods) stats.clusters += lod.clusters.size();
-        // With clusters level 0 goes in again: meshlets reorder it, and the hash must follow.
+        // With clusters level 0 goes in again: its order (Coherent, meshlets) may have changed, and the hash must follow.
         if (!p.clusters.empty()) hash = fold(hash, p.indices.data(), p.indices.size() * sizeof(std::uint32_t));
         stats.levels += p.lods.size();
         if (!p.lods.empty()) ++stats.primitivesWithLevels;

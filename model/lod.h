@@ -82,7 +82,8 @@ struct LodBuildStats {
 // lods already there, then folds the chains into model.contentHash, so
 // that the ETag changes if the simplifier does. Then, with options.clusters,
 // splits each large primitive's level 0 (and with levelClusters its large
-// levels) into clusters (buildClusters), the reordered indices folded into the hash too. Once every chain is built, bakes
+// levels) into clusters (buildClusters), and puts a smaller level in the
+// Coherent order, the reordered indices folded into the hash too. Once every chain is built, bakes
 // the levels' normal maps (LodOptions::normalMaps) with the time left. Deterministic.
 LodBuildStats buildLodChains(Model& model, const LodOptions& options = {});
 

@@ -280,7 +280,6 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
         model.info.push_back(std::to_string(drawsBefore) + " primitives joined into " + std::to_string(model.primitives.size()) +
                              " by material (one draw and one simplification each)");
     for (Primitive& p : model.primitives) p.closedOutward = isClosedOutward(p.positions, p.indices);
-    model.surface = SurfaceBvh::build(model);
     if (options.buildLod) {
         model.lodBuild = buildLodChains(model, options.lod);
         if (model.lodBuild.budgetExhausted)
@@ -290,6 +289,8 @@ Model loadModel(const std::string& path, const ModelLoadOptions& options) {
             model.warnings.push_back("level of detail: the build budget ran out before every normal map was baked; "
                                      "those levels draw with their vertex normals");
     }
+    // After the LOD build, whose clusters may reorder level 0: the surface names triangles in the final order.
+    model.surface = SurfaceBvh::build(model);
     const auto edgesStart = std::chrono::steady_clock::now();
     for (Primitive& p : model.primitives) {
         p.edges = std::make_shared<const FeatureEdges>(featureEdges(p));

@@ -291,10 +291,15 @@ struct ModelCodec {
     // Runs of whole triangles inside a list of `indexCount` indices.
     static std::vector<Cluster> getClusters(Reader& r, std::size_t indexCount, const char* what) {
         std::vector<Cluster> clusters = r.getVector<Cluster>(what);
-        for (const Cluster& c : clusters)
+        for (const Cluster& c : clusters) {
             if (c.firstIndex % 3 != 0 || c.indexCount % 3 != 0 || c.firstIndex > indexCount ||
                 c.indexCount > indexCount - c.firstIndex)
                 r.fail(std::string(what) + ": a cluster lies outside the indices it runs over");
+            const auto finite3 = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+            const bool finite = finite3(c.center) && finite3(c.coneApex) && finite3(c.coneAxis) && std::isfinite(c.coneCutoff);
+            if (!finite || !(c.radius >= 0.0f) || !std::isfinite(c.radius))
+                r.fail(std::string(what) + ": a cluster's bounds are not finite");
+        }
         return clusters;
     }
 

@@ -60,9 +60,11 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
     FrameSpec warmUp;
     warmUp.camera = cameraMatrices(View{}, models.front()->bounds, 1.0);
     // The page's drag frames (none), the house's default and rest frames
-    // (auto: gpaa), then MSAA 4 (auto for other models, and what `msaa` gives).
+    // (auto: gpaa), then SSAA 2x2 and MSAA 4 (auto for other models; MSAA 4 is also what `msaa` gives).
     for (const AntialiasingChoice aa : {AntialiasingChoice{Antialiasing::Msaa, 0}, AntialiasingChoice{Antialiasing::Gpaa, 0},
+                                        AntialiasingChoice{Antialiasing::Ssaa2, 0},
                                         AntialiasingChoice{Antialiasing::Msaa, std::min(4, maxSamples_)}}) {
+        if (aa.method == Antialiasing::Ssaa2 && (2 * warmUp.width > maxSide_ || 2 * warmUp.height > maxSide_)) continue;
         warmUp.antialiasing = aa.method;
         warmUp.msaaSamples = aa.msaaSamples;
         render(warmUp);

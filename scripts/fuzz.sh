@@ -75,6 +75,9 @@ for f in "$models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb" "$models/OBJ/bo
   rm -rf "$seeds/baked-parts"/* && cp "$f" "$seeds/baked-parts/"
   build/asan/glserve bake --parts "$seeds/baked-parts" --main "$(basename "$f")" --out "$seeds/baked/$(basename "$f").bake" >/dev/null 2>&1 || true
 done
+# A sphere of 4,500 triangles, whose coarser levels are large enough for clusters of their own (the samples' are not).
+rm -rf "$seeds/baked-parts"/* && python3 bench/sphere_obj.py 4500 "$seeds/baked-parts/sphere.obj" >/dev/null
+build/asan/glserve bake --parts "$seeds/baked-parts" --main sphere.obj --out "$seeds/baked/sphere.bake" >/dev/null 2>&1 || true
 start fuzz_baked tests/fuzz/corpus/baked "$seeds/baked"
 finish
 # Every committed regression input must still pass.

@@ -595,7 +595,7 @@ void HttpService::handleRender(const httplib::Request& request, httplib::Respons
 
     response.set_header("Server-Timing", serverTiming(outcome.queueMs, found->loadMs, outcome.frame, encodeMs));
     response.set_header("X-LOD", lodHeader(outcome.frame.draw));
-    // What the frame was anti-aliased with: "auto" resolved (gpaa or msaa4, per frame),
+    // What the frame was anti-aliased with: "auto" resolved (gpaa, ssaa2 or msaa4, per frame),
     // and MSAA by the samples GL allocated (msaa2 is drawn with 4 on llvmpipe).
     response.set_header("X-Antialiasing", antialiasingHeader(outcome.frame.antialiasing));
     response.set_header("Cache-Control", cacheControl);

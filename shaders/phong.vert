@@ -20,8 +20,9 @@ out vec3 v_color;
 #ifdef GLSERVE_NORMAL_MAP
 // At the pixel centre, not centroid: with MSAA 4 llvmpipe's centroid (Mesa
 // 22.3) drew the bunny's level 3 at 37.9 dB against full detail, the centre
-// at 39.8-39.9 (a centre outside the triangle stays within the cell's gutter,
-// model/normal_map.h); the centroid result also changed with triangle order.
+// at 39.8-39.9, and the centroid result changed with the triangles' order.
+// A centre outside a small triangle may read past its cell's 1.5-texel
+// gutter (model/normal_map.h) into a neighbour's: measured the lesser harm.
 out vec2 v_normalCoord;
 #endif
 

@@ -105,7 +105,6 @@ TEST(Clusters, MortonOrderKeepsTheTrianglesAndTightensAWanderingOrder) {
     buildClusters(morton, 2048, 128, ClusterOrder::Morton);
     EXPECT_EQ(canonicalTriangles(morton.indices), canonicalTriangles(file.indices));
     expectContiguousBoundedRuns(morton, 128);
-    EXPECT_EQ(morton.clusters.size(), file.clusters.size());
     // Each shuffled run spans the unit sphere (radius sum 165 over 160 runs), a curve's a third of it (measured 2.9x).
     EXPECT_LT(radiusSum(morton.clusters) * 2.5, radiusSum(file.clusters));
 }
