@@ -324,8 +324,8 @@ int run(int argc, char** argv) {
           "default is trilinear).\n\n"
        << "- **ms**: medians over " << o.rounds << " rounds x " << o.reps << " reps x " << views.size()
        << " views of warm renders (each method's turn starts with an untimed frame). draw: clear + draw (for ssaa2 "
-          "at twice the width and height); resolve: the MSAA blit, or the post pass (shader resolve, FXAA, "
-          "downsample; for gpaa the copy of the frame and its edges drawn as lines, whose CPU search is in draw); readback: glReadPixels. total = the three. Encoding is the same for all and left out.\n"
+          "at twice the width and height); resolve: the MSAA blit, the SSAA downsample blit, or the post pass (shader resolve, FXAA; "
+          "for gpaa the copy of the frame and its edges drawn as lines, whose CPU search is in draw); readback: glReadPixels. total = the three. Encoding is the same for all and left out.\n"
        << "- **error**: against the CPU reference (double precision) at 8x8 samples per pixel, box-filtered: "
           "the anti-aliased ground truth, `renderReference(mesh, frame, 8)`. RMSE in 1/255 over edge pixels "
           "(partly covered, or next to the silhouette or a crease), interior pixels (one face, eroded by one pixel), "

@@ -7,7 +7,7 @@ set(GLSERVE_SHADER_FILES
   "${GLSERVE_SHADER_DIR}/lighting.glsl" "${GLSERVE_SHADER_DIR}/phong.vert" "${GLSERVE_SHADER_DIR}/phong.frag"
   "${GLSERVE_SHADER_DIR}/gouraud.vert" "${GLSERVE_SHADER_DIR}/gouraud.frag"
   "${GLSERVE_SHADER_DIR}/fullscreen.vert" "${GLSERVE_SHADER_DIR}/msaa_resolve.frag"
-  "${GLSERVE_SHADER_DIR}/fxaa.frag" "${GLSERVE_SHADER_DIR}/downsample.frag"
+  "${GLSERVE_SHADER_DIR}/fxaa.frag"
   "${GLSERVE_SHADER_DIR}/edge_aa.vert" "${GLSERVE_SHADER_DIR}/edge_aa.frag")
 # The server's render version (cmake/RenderVersion.cmake) hashes the shaders that are embedded.
 set(GLSERVE_SHADER_FILES "${GLSERVE_SHADER_FILES}" PARENT_SCOPE)

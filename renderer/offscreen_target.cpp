@@ -157,6 +157,13 @@ void OffscreenTarget::resolve() const {
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
+void OffscreenTarget::downsample() const {
+    if (method_ != Antialiasing::Ssaa2) throw gl::GlError("OffscreenTarget::downsample(): the target is not for ssaa2");
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFramebuffer_.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFramebuffer_.id());
+    glBlitFramebuffer(0, 0, drawWidth_, drawHeight_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+}
+
 void OffscreenTarget::bindForReading() const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, hasResolveTarget() ? resolveFramebuffer_.id() : drawFramebuffer_.id());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -16,7 +16,6 @@ PassSource sourceOf(PostProgram::Pass pass) {
     switch (pass) {
         case PostProgram::Pass::MsaaResolve: return {"msaa_resolve", shaders::msaa_resolve_frag, "u_samples", "u_sampleCount"};
         case PostProgram::Pass::Fxaa: return {"fxaa", shaders::fxaa_frag, "u_frame", "u_texelSize"};
-        case PostProgram::Pass::Downsample: return {"downsample", shaders::downsample_frag, "u_frame", "u_factor"};
     }
     return {"fxaa", shaders::fxaa_frag, "u_frame", "u_texelSize"};
 }

@@ -1,5 +1,5 @@
 // The full-screen passes after drawing (shaders/fullscreen.vert and one fragment
-// shader each): the MSAA shader resolve, FXAA, the supersampling downsample.
+// shader each): the MSAA shader resolve and FXAA.
 #pragma once
 
 #include <string>
@@ -14,7 +14,6 @@ public:
     enum class Pass {
         MsaaResolve,  // msaa_resolve.frag: mean of a multisampled texture's samples (GLSL ES 3.10)
         Fxaa,         // fxaa.frag: the edge filter
-        Downsample,   // downsample.frag: mean of factor x factor texels
     };
 
     // Compiles and links; throws GlError (with the driver's log) if it cannot,
@@ -23,7 +22,7 @@ public:
 
     // Draws the full-screen triangle into the bound framebuffer, reading the
     // texture bound on unit 0 (OffscreenTarget::bindForPostPass()).
-    // `param`: the sample count (MsaaResolve), the factor (Downsample); unused by Fxaa.
+    // `param`: the sample count (MsaaResolve); unused by Fxaa.
     // `width`, `height`: the source texture's size (FXAA's texel size).
     void draw(int param, int width, int height) const;
 

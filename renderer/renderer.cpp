@@ -44,7 +44,7 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
       phongMapped_(Shading::Phong, shaders, NormalSource::Mapped),
       phongMasked_(Shading::Phong, shaders, NormalSource::Interpolated, AlphaTest::Mask),
       gouraudMasked_(Shading::Gouraud, shaders, NormalSource::Interpolated, AlphaTest::Mask), fxaa_(PostProgram::Pass::Fxaa),
-      downsample_(PostProgram::Pass::Downsample), builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
+      builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
     if (models.empty()) throw RenderError("a renderer needs at least one model to draw", "model");
     models_.reserve(models.size());
     for (const Model* model : models) models_.emplace_back(*model, context_.hasExtension("GL_OES_texture_float_linear"));
@@ -253,10 +253,7 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
             target.bindForPostPass();
             fxaa_.draw(0, frame.width, frame.height);
             break;
-        case Antialiasing::Ssaa2:
-            target.bindForPostPass();
-            downsample_.draw(2, frame.width, frame.height);
-            break;
+        case Antialiasing::Ssaa2: target.downsample(); break;
         case Antialiasing::Gpaa:
             target.bindForEdgePass();
             if (edgeScratch_.overflowed) {

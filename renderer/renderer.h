@@ -38,7 +38,7 @@ struct RenderedFrame {
     // output at location 1 (testing/shader_variants.h's tap); undefined with the built-in shaders.
     std::vector<float> unclampedPixels;
     double drawMs = 0.0;      // clear + draw, until the GPU finished
-    double resolveMs = 0.0;   // the MSAA resolve blit or the post pass (shader resolve, FXAA, downsample), until the GPU finished
+    double resolveMs = 0.0;   // the MSAA resolve or SSAA downsample blit, or the post pass (shader resolve, FXAA), until the GPU finished
     int samples = 1;          // samples a pixel as drawn: MSAA's as GL allocated them (llvmpipe may give 4 for 2), 4 for SSAA 2x2
     AntialiasingChoice antialiasing;  // the method drawn (Auto resolved: gpaa, SSAA 2x2 or MSAA 4), with the samples GL gave
     double readbackMs = 0.0;  // glReadPixels alone (+ the row flip of a float frame)
@@ -133,7 +133,7 @@ private:
     ShadingProgram phong_, gouraud_;
     ShadingProgram phongMapped_;  // Phong with a level's normal map (NormalSource::Mapped)
     ShadingProgram phongMasked_, gouraudMasked_;  // for alpha-tested materials (AlphaTest::Mask)
-    PostProgram fxaa_, downsample_;
+    PostProgram fxaa_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;
     EdgeLines edgeScratch_;  // the frame's feature edges for the edge pass (capacity kept up to a point)
