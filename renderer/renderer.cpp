@@ -64,7 +64,7 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
     for (const AntialiasingChoice aa : {AntialiasingChoice{Antialiasing::Msaa, 0}, AntialiasingChoice{Antialiasing::Gpaa, 0},
                                         AntialiasingChoice{Antialiasing::Ssaa2, 0},
                                         AntialiasingChoice{Antialiasing::Msaa, std::min(4, maxSamples_)}}) {
-        if (aa.method == Antialiasing::Ssaa2 && (2 * warmUp.width > maxSide_ || 2 * warmUp.height > maxSide_)) continue;
+        if (aa.method == Antialiasing::Ssaa2 && !ssaaFits(warmUp.width, warmUp.height)) continue;
         warmUp.antialiasing = aa.method;
         warmUp.msaaSamples = aa.msaaSamples;
         render(warmUp);
@@ -130,7 +130,7 @@ void Renderer::validate(const FrameSpec& frame) const {
     } else {
         if (frame.msaaSamples > 1)
             throw RenderError("aa " + aaName(frame) + " draws one sample a pixel; it takes no msaa samples", "aa");
-        if (frame.antialiasing == Antialiasing::Ssaa2 && (2 * frame.width > maxSide_ || 2 * frame.height > maxSide_))
+        if (frame.antialiasing == Antialiasing::Ssaa2 && !ssaaFits(frame.width, frame.height))
             throw RenderError("aa ssaa2 draws " + std::to_string(2 * frame.width) + "x" + std::to_string(2 * frame.height) +
                                   ", beyond this GL's " + std::to_string(maxSide_) + " per side; ask for a smaller frame",
                               "width");
@@ -195,8 +195,7 @@ AntialiasingChoice Renderer::resolvedAntialiasing(const FrameSpec& frame, double
     const DrawEstimate e = model.estimate(frame, frame.shading == Shading::Phong);
     if (double(e.seams) <= kGpaaSeamsPerPixel * e.pixels && double(e.triangles) <= kGpaaTrianglesPerPixel * e.pixels)
         return {Antialiasing::Gpaa, 0};
-    const bool ssaaFits = 2 * frame.width <= maxSide_ && 2 * frame.height <= maxSide_;
-    if (ssaaFits && double(e.triangles) >= kSsaaTrianglesPerPixel * e.pixels) return {Antialiasing::Ssaa2, 0};
+    if (ssaaFits(frame.width, frame.height) && double(e.triangles) >= kSsaaTrianglesPerPixel * e.pixels) return {Antialiasing::Ssaa2, 0};
     return {Antialiasing::Msaa, std::min(4, maxSamples_)};
 }
 

@@ -100,6 +100,8 @@ public:
     // Whether Antialiasing::MsaaShader works here (GLES 3.1: multisampled textures).
     bool shaderResolve() const { return msaaResolve_.has_value(); }
     int maxSide() const { return maxSide_; }
+    // Whether SSAA 2x2 can draw a frame this size: twice each side within maxSide().
+    bool ssaaFits(int width, int height) const { return 2 * width <= maxSide_ && 2 * height <= maxSide_; }
     // The most feature edges a gpaa frame draws (EdgeLines::maxLines); past it the frame stays aliased.
     void setMaxEdgeLines(std::size_t lines) { edgeScratch_.maxLines = lines; }
     // Render targets allocated so far: switching between cached shapes adds none.
