@@ -312,8 +312,19 @@ DrawEstimate GpuModel::estimate(const FrameSpec& frame, bool mappedProgram) cons
     return out;
 }
 
-DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                         const BuiltinTextures& builtins, EdgeLines* edges, const ShadingProgram* masked) const {
+GLuint GpuModel::textureFor(const GpuPrimitive& p, const FrameSpec& frame, const BuiltinTextures& builtins) const {
+    if (!p.hasTexCoords) return builtins.texture(TextureName::None);  // white: the material colours alone
+    if (frame.texture) return builtins.texture(*frame.texture);
+    const int own = baseTextures_[p.material];
+    if (own >= 0) return textures_[static_cast<std::size_t>(own)].id();
+    return builtins.texture(builtinTextures_[p.material]);
+}
+
+DrawStats GpuModel::draw(const DrawPrograms& programs, const FrameSpec& frame, const BuiltinTextures& builtins,
+                         EdgeLines* edges) const {
+    const ShadingProgram& program = programs.plain;
+    const ShadingProgram* mapped = programs.mapped;
+    const ShadingProgram* masked = programs.masked;
     DrawStats stats;
     const FrameGeometry g = geometry(frame);
     const std::array<glm::dvec4, 6>& planes = g.planes;
@@ -354,7 +365,15 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         }
         const Level::Mapped* levelMap =
             mapped && frame.lod.normalMaps && !masking ? p.levels[level].mapped.get() : nullptr;
+        const GLuint texture = textureFor(p, frame, builtins);
         const ShadingProgram* wanted = masking ? masked : levelMap ? mapped : &program;
+        if (texture == builtins.texture(TextureName::None) && !masking) {
+            const ShadingProgram* white = levelMap ? programs.mappedWhite : programs.plainWhite;
+            if (white) {
+                wanted = white;
+                ++stats.untextured;
+            }
+        }
         if (wanted != inUse) {
             wanted->use(frame);
             inUse = wanted;
@@ -362,13 +381,6 @@ DrawStats GpuModel::draw(const ShadingProgram& program, const ShadingProgram* ma
         if (masking) inUse->setAlphaCutoff(alphaCutoffs_[p.material], baseAlphas_[p.material]);
         inUse->setMaterial(frame.material.value_or(materials_[p.material]));
         inUse->setVertexColors(p.colors.has_value());
-        GLuint texture = builtins.texture(TextureName::None);  // white: the material colours alone
-        if (p.hasTexCoords) {
-            const int own = baseTextures_[p.material];
-            if (frame.texture) texture = builtins.texture(*frame.texture);
-            else if (own >= 0) texture = textures_[static_cast<std::size_t>(own)].id();
-            else texture = builtins.texture(builtinTextures_[p.material]);
-        }
         glBindTexture(GL_TEXTURE_2D, texture);
         const Level& drawn = p.levels[level];
         GLsizei vertices = drawn.indexCount;

@@ -34,10 +34,22 @@ struct DrawStats {
     int clustersCulled = 0;           // of the levels drawn: outside the frustum or facing away
     std::vector<int> levels;          // levels[k]: primitives drawn at level k
     int normalMapped = 0;             // of those, drawn with their level's normal map
+    int untextured = 0;               // of those, drawn white without a texture sample (BaseTexture::White)
     double maxProjectedError = 0.0;   // pixels: the largest projected error among the levels drawn
     bool edgePass = false;            // gpaa's pass ran (then edgeLines is its count, 0 included)
     std::size_t edgeLines = 0;        // gpaa: the feature edges drawn as lines (0 for other methods)
     bool edgeLinesOverflowed = false;  // gpaa: more than EdgeLines::maxLines; none drawn, the frame is aliased
+};
+
+// The programs a model's primitives draw with (the renderer owns them).
+struct DrawPrograms {
+    const ShadingProgram& plain;             // in use for the frame when draw() is called
+    const ShadingProgram* mapped = nullptr;  // Phong with a level's normal map (NormalSource::Mapped)
+    const ShadingProgram* masked = nullptr;  // alpha-tested materials (AlphaTest::Mask)
+    // plain's and mapped's twins for a primitive whose texture is the white
+    // one (BaseTexture::White): the same bytes without the sample.
+    const ShadingProgram* plainWhite = nullptr;
+    const ShadingProgram* mappedWhite = nullptr;
 };
 
 class GpuModel {
@@ -46,7 +58,7 @@ public:
     // go up as the built-in ones do: float mip chains built on the CPU.
     GpuModel(const Model& model, bool float32Filterable);
 
-    // Draws every primitive with `program` (already in use for `frame`): each
+    // Draws every primitive with `programs.plain` (already in use for `frame`): each
     // with its material's coefficients, or frame.material where given; with
     // frame.texture where given, else its material's own base texture or
     // built-in one (from `builtins`, which also give the white texture where a
@@ -62,16 +74,17 @@ public:
     // `edges`, if given, gains the feature edges that can show of each level
     // drawn (FeatureEdges::appendVisible), for the edge pass.
     // A level with a normal map (LodLevel::normalMap) draws from its own
-    // vertices with `mapped` where given (Phong), which then stays in use
-    // until a level without one; else with `program` and its vertex normals.
+    // vertices with `programs.mapped` where given (Phong), which then stays in use
+    // until a level without one; else with `programs.plain` and its vertex normals.
+    // A primitive whose texture is the white one draws with the White twin of
+    // its program where given.
     // A primitive whose material tests alpha (PhongMaterial::coverageCutoff)
-    // draws with `masked` (AlphaTest::Mask, vertex normals), never culls its
+    // draws with `programs.masked` (AlphaTest::Mask, vertex normals), never culls its
     // back faces unless its material is single-sided (its holes show them), and
     // gives the edge pass no edges (its outline is its texture's, which the
     // pass cannot see).
-    DrawStats draw(const ShadingProgram& program, const ShadingProgram* mapped, const FrameSpec& frame,
-                   const BuiltinTextures& builtins, EdgeLines* edges = nullptr,
-                   const ShadingProgram* masked = nullptr) const;
+    DrawStats draw(const DrawPrograms& programs, const FrameSpec& frame, const BuiltinTextures& builtins,
+                   EdgeLines* edges = nullptr) const;
 
     // The coarsest level of any primitive that has a normal map, -1 if none (the renderer's warm-up draws it).
     int coarsestMappedLevel() const;
@@ -142,6 +155,9 @@ private:
     };
     static FrameGeometry geometry(const FrameSpec& frame);
     static double eyeDistance(const GpuPrimitive& p, const FrameSpec& frame);  // to its bounding sphere's centre
+    // The base texture `p` draws with: frame.texture where given, else its
+    // material's own or built-in one; white without texture coordinates.
+    GLuint textureFor(const GpuPrimitive& p, const FrameSpec& frame, const BuiltinTextures& builtins) const;
     // Whether `p` draws with the masked program (its material tests alpha, and one is in use).
     bool alphaTested(const GpuPrimitive& p, bool maskedProgram) const;
     // The level `p` draws at in `frame` (the request's, or the coarsest within its pixel error),

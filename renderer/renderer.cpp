@@ -43,7 +43,11 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
     : context_(std::move(display)), phong_(Shading::Phong, shaders), gouraud_(Shading::Gouraud, shaders),
       phongMapped_(Shading::Phong, shaders, NormalSource::Mapped),
       phongMasked_(Shading::Phong, shaders, NormalSource::Interpolated, AlphaTest::Mask),
-      gouraudMasked_(Shading::Gouraud, shaders, NormalSource::Interpolated, AlphaTest::Mask), fxaa_(PostProgram::Pass::Fxaa),
+      gouraudMasked_(Shading::Gouraud, shaders, NormalSource::Interpolated, AlphaTest::Mask),
+      phongWhite_(Shading::Phong, shaders, NormalSource::Interpolated, AlphaTest::Off, BaseTexture::White),
+      phongMappedWhite_(Shading::Phong, shaders, NormalSource::Mapped, AlphaTest::Off, BaseTexture::White),
+      gouraudWhite_(Shading::Gouraud, shaders, NormalSource::Interpolated, AlphaTest::Off, BaseTexture::White),
+      fxaa_(PostProgram::Pass::Fxaa),
       builtins_(context_.hasExtension("GL_OES_texture_float_linear")) {
     if (models.empty()) throw RenderError("a renderer needs at least one model to draw", "model");
     models_.reserve(models.size());
@@ -69,9 +73,14 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
         warmUp.msaaSamples = aa.msaaSamples;
         render(warmUp);
     }
+    // The white twins (BaseTexture::White): an untextured model's programs.
+    warmUp.texture = TextureName::None;
+    render(warmUp);
     warmUp.shading = Shading::Gouraud;
     render(warmUp);
-    // The normal-mapped program's first draw JITs it too: one mapped level, once.
+    warmUp.texture.reset();
+    render(warmUp);
+    // The normal-mapped program's first draw JITs it too: one mapped level, once, textured and white.
     for (std::size_t i = 0; i < models_.size(); ++i) {
         const int level = models_[i].coarsestMappedLevel();
         if (level < 0) continue;
@@ -80,6 +89,8 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
         mapped.lod.level = level;
         mapped.lod.frustumCull = false;  // the first model's camera: this one may lie outside its view
         mapped.camera = warmUp.camera;
+        render(mapped);
+        mapped.texture = TextureName::None;
         render(mapped);
         break;
     }
@@ -231,9 +242,10 @@ RenderedFrame Renderer::renderResolved(const FrameSpec& frame, Image reuse) {
     RenderedFrame out;
     const bool edgePass = target.method() == Antialiasing::Gpaa;
     edgeScratch_.clear();
-    out.draw = modelFor(frame, &out.uploadMs).draw(
-        program, frame.shading == Shading::Phong ? &phongMapped_ : nullptr, frame, builtins_, edgePass ? &edgeScratch_ : nullptr,
-        frame.shading == Shading::Phong ? &phongMasked_ : &gouraudMasked_);
+    const bool phong = frame.shading == Shading::Phong;
+    const DrawPrograms programs{program, phong ? &phongMapped_ : nullptr, phong ? &phongMasked_ : &gouraudMasked_,
+                                phong ? &phongWhite_ : &gouraudWhite_, phong ? &phongMappedWhite_ : nullptr};
+    out.draw = modelFor(frame, &out.uploadMs).draw(programs, frame, builtins_, edgePass ? &edgeScratch_ : nullptr);
     glFinish();
     gl::checkError("Renderer::render()");
 

@@ -135,6 +135,8 @@ private:
     ShadingProgram phong_, gouraud_;
     ShadingProgram phongMapped_;  // Phong with a level's normal map (NormalSource::Mapped)
     ShadingProgram phongMasked_, gouraudMasked_;  // for alpha-tested materials (AlphaTest::Mask)
+    // The twins of phong_, phongMapped_ and gouraud_ for primitives drawn white (BaseTexture::White).
+    ShadingProgram phongWhite_, phongMappedWhite_, gouraudWhite_;
     PostProgram fxaa_;
     std::optional<PostProgram> msaaResolve_;  // GLES 3.1 and up
     EdgePass edgePass_;

@@ -30,16 +30,18 @@ std::string withDefines(std::string_view source, std::string_view defines) {
 }
 
 // The program's source: its variant's defines after #version, the lighting code included.
-std::string completed(std::string_view source, const ShaderSources& sources, NormalSource normals, AlphaTest alpha) {
+std::string completed(std::string_view source, const ShaderSources& sources, NormalSource normals, AlphaTest alpha,
+                      BaseTexture texture) {
     std::string defines;
     if (normals == NormalSource::Mapped) defines += "#define GLSERVE_NORMAL_MAP\n";
     if (alpha == AlphaTest::Mask) defines += "#define GLSERVE_ALPHA_MASK\n";
+    if (texture == BaseTexture::White) defines += "#define GLSERVE_UNTEXTURED\n";
     return expandIncludes(withDefines(source, defines), sources.lighting);
 }
 
-std::string nameFor(Shading shading, NormalSource normals, AlphaTest alpha) {
+std::string nameFor(Shading shading, NormalSource normals, AlphaTest alpha, BaseTexture texture) {
     return std::string(shadingString(shading)) + (normals == NormalSource::Mapped ? " normal-mapped" : "") +
-           (alpha == AlphaTest::Mask ? " alpha-masked" : "");
+           (alpha == AlphaTest::Mask ? " alpha-masked" : "") + (texture == BaseTexture::White ? " untextured" : "");
 }
 
 void setVec3(GLint location, const glm::dvec3& v) { glUniform3f(location, float(v.x), float(v.y), float(v.z)); }
@@ -58,15 +60,17 @@ std::string expandIncludes(std::string_view source, std::string_view lighting) {
     return out;
 }
 
-ShadingProgram::ShadingProgram(Shading shading, const ShaderSources& sources, NormalSource normals, AlphaTest alpha)
-    : ShadingProgram(nameFor(shading, normals, alpha),
-                     completed(shading == Shading::Phong ? sources.phongVertex : sources.gouraudVertex, sources, normals, alpha),
+ShadingProgram::ShadingProgram(Shading shading, const ShaderSources& sources, NormalSource normals, AlphaTest alpha,
+                               BaseTexture texture)
+    : ShadingProgram(nameFor(shading, normals, alpha, texture),
+                     completed(shading == Shading::Phong ? sources.phongVertex : sources.gouraudVertex, sources, normals, alpha,
+                               texture),
                      completed(shading == Shading::Phong ? sources.phongFragment : sources.gouraudFragment, sources, normals,
-                               alpha),
-                     normals, alpha) {}
+                               alpha, texture),
+                     normals, alpha, texture) {}
 
 ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
-                               NormalSource normals, AlphaTest alpha)
+                               NormalSource normals, AlphaTest alpha, BaseTexture texture)
     : program_(build(name, vertexSource, fragmentSource)), normals_(normals) {
     gl::UniformLookup location(program_);
     if (normals == NormalSource::Mapped) normalMap_ = location("u_normalMap");
@@ -77,7 +81,7 @@ ShadingProgram::ShadingProgram(const std::string& name, std::string_view vertexS
     modelView_ = location("u_modelView");
     projection_ = location("u_projection");
     normalMatrix_ = location("u_normalMatrix");
-    texture_ = location("u_texture");
+    if (texture == BaseTexture::Sampled) texture_ = location("u_texture");
     lightPosition_ = location("u_lightPosition");
     lightAmbient_ = location("u_lightAmbient");
     lightDiffuse_ = location("u_lightDiffuse");
@@ -99,7 +103,7 @@ void ShadingProgram::use(const FrameSpec& frame) const {
     glUniformMatrix4fv(modelView_, 1, GL_FALSE, glm::value_ptr(modelView));
     glUniformMatrix4fv(projection_, 1, GL_FALSE, glm::value_ptr(projection));
     glUniformMatrix3fv(normalMatrix_, 1, GL_FALSE, glm::value_ptr(normalMatrix));
-    glUniform1i(texture_, 0);
+    if (texture_ >= 0) glUniform1i(texture_, 0);
     if (normals_ == NormalSource::Mapped) glUniform1i(normalMap_, kNormalMapUnit);
     setVec3(lightPosition_, frame.light.position);
     setVec3(lightAmbient_, frame.light.ambient);

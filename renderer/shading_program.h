@@ -44,17 +44,26 @@ std::string expandIncludes(std::string_view source, std::string_view lighting);
 // discard anywhere in a shader costs llvmpipe its early depth test.
 enum class AlphaTest { Off, Mask };
 
+// Whether the program samples the base texture (unit 0) or takes white
+// without a sample (GLSERVE_UNTEXTURED), for a primitive whose texture is the
+// white one: the same bytes either way (white is exactly 1), and on llvmpipe
+// the sample of a 1x1 texture is 7% of the engine's frame without MSAA.
+enum class BaseTexture { Sampled, White };
+
 class ShadingProgram {
 public:
     explicit ShadingProgram(Shading shading, const ShaderSources& sources = ShaderSources::builtin(),
-                            NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off);
+                            NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off,
+                            BaseTexture texture = BaseTexture::Sampled);
     // From complete sources; `name` goes into every error.
     // Throws GlError if the linked program lacks a uniform that use() sets: a
     // renamed or optimized-out uniform would otherwise be silently left unset.
     ShadingProgram(const std::string& name, std::string_view vertexSource, std::string_view fragmentSource,
-                   NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off);
+                   NormalSource normals = NormalSource::Interpolated, AlphaTest alpha = AlphaTest::Off,
+                   BaseTexture texture = BaseTexture::Sampled);
 
     NormalSource normals() const { return normals_; }
+    BaseTexture baseTexture() const { return texture_ < 0 ? BaseTexture::White : BaseTexture::Sampled; }
     // Sets the cutoff and the material's base alpha (an AlphaTest::Mask program in use).
     void setAlphaCutoff(double cutoff, double baseAlpha) const;
 
@@ -68,7 +77,7 @@ public:
 private:
     gl::Program program_;
     NormalSource normals_;
-    GLint modelView_, projection_, normalMatrix_, texture_, normalMap_ = -1, alphaCutoff_ = -1, baseAlpha_ = -1;
+    GLint modelView_, projection_, normalMatrix_, texture_ = -1, normalMap_ = -1, alphaCutoff_ = -1, baseAlpha_ = -1;
     GLint lightPosition_, lightAmbient_, lightDiffuse_, lightSpecular_;
     GLint materialAmbient_, materialDiffuse_, materialSpecular_, shininess_, vertexColors_;
 };

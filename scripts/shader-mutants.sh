@@ -18,7 +18,7 @@ start=$SECONDS
 
 # Each mutant: a name, the shader file, the exact text and its replacement
 # (\n for newlines). One guard each: no normalize of a zero vector, no pow(0, 0), specular only where N.L > 0,
-# the alpha test, a final clamp.
+# the alpha test, white where there is no texture, a final clamp.
 names=() files=() patterns=() replacements=()
 mutant() { names+=("$1"); files+=("$2"); patterns+=("$3"); replacements+=("$4"); }
 mutant "zero-vector fallback of safeNormalize" lighting.glsl \
@@ -40,6 +40,8 @@ mutant "alpha test (Phong)" phong.frag \
   '    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;' '    if (texel.a * u_baseAlpha < -u_alphaCutoff) discard;'
 mutant "alpha test (Gouraud)" gouraud.frag \
   '    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;' '    if (texel.a * u_baseAlpha < -u_alphaCutoff) discard;'
+mutant "an untextured primitive is white, exactly 1 (Phong)" phong.frag \
+  '    vec4 texel = vec4(1.0);\n' '    vec4 texel = vec4(0.999);\n'
 mutant "final clamp" phong.frag \
   '    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);' '    o_color = vec4(lit, 1.0);'
 

@@ -15,7 +15,9 @@ uniform mat3 u_normalMatrix;
 
 out vec3 v_colorFront;  // lighting of the outer side of the face
 out vec3 v_colorBack;   // of the inner side, seen where the house is open
+#ifndef GLSERVE_UNTEXTURED
 out vec2 v_texCoord;
+#endif
 
 void main() {
     vec4 eye = u_modelView * vec4(a_position, 1.0);
@@ -23,6 +25,8 @@ void main() {
     vec3 tint = u_vertexColors ? a_color : vec3(1.0);
     v_colorFront = phongLighting(eye.xyz, n, tint);
     v_colorBack = phongLighting(eye.xyz, -n, tint);
+#ifndef GLSERVE_UNTEXTURED
     v_texCoord = a_texCoord;
+#endif
     gl_Position = u_projection * eye;
 }

@@ -1,11 +1,13 @@
 #version 300 es
 // Phong shading: the normal interpolated per fragment, then the paper's
-// illumination model, times the texture color.
+// illumination model, times the texture color (GLSERVE_UNTEXTURED: white).
 precision highp float;
 
 #pragma include "lighting.glsl"
 
+#ifndef GLSERVE_UNTEXTURED
 uniform sampler2D u_texture;
+#endif
 #ifdef GLSERVE_NORMAL_MAP
 // A coarse level's map of the full surface's normals, model space, n * 0.5 + 0.5.
 uniform sampler2D u_normalMap;
@@ -21,7 +23,9 @@ uniform float u_baseAlpha;
 
 in vec3 v_position;
 in vec3 v_normal;
+#ifndef GLSERVE_UNTEXTURED
 in vec2 v_texCoord;
+#endif
 in vec3 v_color;
 
 layout(location = 0) out vec4 o_color;
@@ -43,7 +47,12 @@ void main() {
 #endif
     vec3 n = gl_FrontFacing ? normal : -normal;
     n = safeNormalize(n, face);
+#ifdef GLSERVE_UNTEXTURED
+    // White, as the texture such a primitive would sample: the same bytes, without the sample.
+    vec4 texel = vec4(1.0);
+#else
     vec4 texel = texture(u_texture, v_texCoord);
+#endif
 #ifdef GLSERVE_ALPHA_MASK
     if (texel.a * u_baseAlpha < u_alphaCutoff) discard;
 #endif

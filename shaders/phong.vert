@@ -15,7 +15,9 @@ uniform mat3 u_normalMatrix;  // inverse-transpose of the model-view's 3x3: a di
 
 out vec3 v_position;  // eye space
 out vec3 v_normal;    // eye space, not normalized: interpolation then normalize per fragment
+#ifndef GLSERVE_UNTEXTURED
 out vec2 v_texCoord;
+#endif
 out vec3 v_color;
 #ifdef GLSERVE_NORMAL_MAP
 // At the pixel centre, not centroid: with MSAA 4 llvmpipe's centroid (Mesa
@@ -30,7 +32,9 @@ void main() {
     vec4 eye = u_modelView * vec4(a_position, 1.0);
     v_position = eye.xyz;
     v_normal = u_normalMatrix * a_normal;
+#ifndef GLSERVE_UNTEXTURED
     v_texCoord = a_texCoord;
+#endif
     v_color = a_color;
 #ifdef GLSERVE_NORMAL_MAP
     v_normalCoord = a_normalCoord;

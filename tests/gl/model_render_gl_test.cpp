@@ -182,6 +182,47 @@ TEST_F(ModelRenderGLTest, TextureAndMaterialChoicesChangeTheFrame) {
     EXPECT_GT(coverage(textured, own), 0.05);
 }
 
+// A primitive whose texture is the white one draws with the untextured
+// programs (BaseTexture::White), which skip the sample: the same bytes as the
+// bunny given texture coordinates and a texture of its own that is all white,
+// which the sampling programs draw. Phong with and without a normal-mapped
+// level, and Gouraud.
+TEST_F(ModelRenderGLTest, AnUntexturedModelDrawsTheBytesOfAWhiteTexture) {
+    const Model& bunny = models_[1];
+    Model whiteTextured = bunny;
+    Image white(4, 4, 4);
+    std::fill(white.pixels.begin(), white.pixels.end(), std::uint8_t{255});
+    whiteTextured.textures.push_back({"all white", white});
+    for (PhongMaterial& m : whiteTextured.materials) m.baseTexture = static_cast<int>(whiteTextured.textures.size()) - 1;
+    for (Primitive& p : whiteTextured.primitives) p.texCoords.assign(p.positions.size(), glm::vec2(0.3f, 0.6f));
+    Renderer renderer(display_, {&bunny, &whiteTextured});
+    int mappedLevel = -1;
+    for (std::size_t k = 0; k < bunny.primitives[0].lods.size(); ++k)
+        if (bunny.primitives[0].lods[k].normalMap) mappedLevel = static_cast<int>(k) + 1;
+    ASSERT_GT(mappedLevel, 0) << "the bunny has a normal-mapped level";
+    for (const Shading shading : {Shading::Phong, Shading::Gouraud})
+        for (const int level : {0, mappedLevel}) {
+            FrameSpec f = frame(1, View{fromYawPitchRoll({30, 15, 0})});
+            f.shading = shading;
+            f.lod.level = level;
+            f.model = 0;
+            const std::string name = std::string(shadingString(shading)) + "_level" + std::to_string(level);
+            const RenderedFrame plain = renderer.render(f);
+            f.model = 1;
+            const RenderedFrame sampled = renderer.render(f);
+            outputs_.emplace_back(name + "_untextured", plain.image);
+            outputs_.emplace_back(name + "_white_texture", sampled.image);
+            EXPECT_EQ(plain.draw.untextured, 1) << name << ": the untextured program";
+            EXPECT_EQ(sampled.draw.untextured, 0) << name << ": the texture sampled";
+            if (shading == Shading::Phong && level > 0) {
+                EXPECT_EQ(plain.draw.normalMapped, 1) << name;
+                EXPECT_EQ(sampled.draw.normalMapped, 1) << name;
+            }
+            EXPECT_GT(coverage(plain.image, f), 0.15) << name;
+            EXPECT_TRUE(plain.image == sampled.image) << name << ": the same bytes";
+        }
+}
+
 TEST_F(ModelRenderGLTest, AModelIndexThatIsNotLoadedIsARenderError) {
     FrameSpec f = frame(0);
     f.model = 3;
