@@ -145,23 +145,32 @@ std::vector<Candidate> halvings(const Primitive& p, const LodOptions& options, f
     return out;
 }
 
-// Levels by error below `below` (model units): the fewest triangles within
-// kFinestError * 2^(j/2) of the extent, j = 0, 1, ..., each kept where it
-// takes a tenth off the one before. They fill the gap a halving leaves where
-// its first half costs a large error: a CAD part's thin features (the
-// engine's parts lost their first half at up to 30 units of a 418-unit
-// model, while a tenth to a fifth of them goes within a tenth of a unit).
+// Levels by error within `ranges` (model units, each [low, high)): the
+// fewest triangles within kFinestError * 2^(j/2) of the extent, j = 0, 1, ...,
+// each kept where it takes a tenth off the one before. They fill what the
+// halvings leave: below the first where its half costs a large error (a CAD
+// part's thin features: the engine's parts lost their first half at up to 30
+// units of a 418-unit model, while a tenth to a fifth of them goes within a
+// tenth of a unit), and between two whose errors are far apart (the
+// engine's 5,570 triangles at 1.8 units, then 3,222 at 36).
 constexpr float kFinestError = 1.0f / 4096.0f;
 constexpr int kErrorSteps = 25;  // to the whole extent
 
-std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options, float scale, double below,
-                                   std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+struct ErrorRange {
+    double low, high;
+};
+
+std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options, float scale,
+                                   const std::vector<ErrorRange>& ranges, std::chrono::steady_clock::time_point deadline,
+                                   bool& exhausted) {
     std::vector<Candidate> out;
     std::vector<std::uint32_t> scratch(p.indices.size());
     std::size_t previous = p.indices.size();
     for (int step = 0; step < kErrorSteps; ++step) {
         const float bound = kFinestError * std::exp2(0.5f * static_cast<float>(step));
-        if (double(bound) * scale >= below) break;
+        const double units = double(bound) * scale;
+        if (std::none_of(ranges.begin(), ranges.end(), [&](const ErrorRange& r) { return units >= r.low && units < r.high; }))
+            continue;
         if (std::chrono::steady_clock::now() > deadline) {
             exhausted = true;
             break;
@@ -169,7 +178,7 @@ std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options
         float relative = 0.0f;
         const std::size_t count = simplified(p, options.minTriangles * 3, bound, scratch, relative);
         // Too little gained at this bound: a larger one may gain more (a part's small
-        // errors often stall before its thin features go), up to half the first halving's.
+        // errors often stall before its thin features go).
         if (count == 0 || count > previous - previous / 10) continue;
         out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
         previous = count;
@@ -177,47 +186,19 @@ std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options
     return out;
 }
 
-// Levels for one primitive: the halving chain, preceded by levels by error
-// where its first level's error is large (more than twice the finest bound),
-// each simplified from the full index list, so that result_error is the
-// error against the full surface itself, not a sum of steps. A smooth
-// surface's chain is its halving chain alone (the bunny's first half costs
-// under the finest bound), as before.
-void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline, bool& exhausted) {
-    p.lods.clear();
-    const std::size_t fullIndices = p.indices.size();
-    if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
-    const float scale = meshopt_simplifyScale(&p.positions[0].x, p.positions.size(), sizeof(glm::vec3));
-    std::vector<Candidate> chain = halvings(p, options, scale, deadline, exhausted);
-    if (!chain.empty()) {
-        std::vector<Candidate> finer = errorLevels(p, options, scale, chain.front().error / 2, deadline, exhausted);
-        // Within maxLevels the halvings stay whole (the far views'), and the coarsest levels by error.
-        const std::size_t room = static_cast<std::size_t>(std::max(options.maxLevels, 0)) -
-                                 std::min(chain.size(), static_cast<std::size_t>(std::max(options.maxLevels, 0)));
-        if (finer.size() > room) finer.erase(finer.begin(), finer.begin() + static_cast<std::ptrdiff_t>(finer.size() - room));
-        chain.insert(chain.begin(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
-    }
-    const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
-    std::size_t previous = fullIndices;
-    double previousError = 0.0;
-    for (Candidate& c : chain) {
-        if (static_cast<int>(p.lods.size()) == options.maxLevels) break;
-        if (c.indices.size() > previous - previous / 10) continue;  // a halving no coarser than a level by error before it
-        LodLevel lod;
-        lod.indices = std::move(c.indices);
-        if (options.optimizeVertexCache)
-            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
-        // The simplifier's measure of a coarser target is not always larger
-        // (it stops at different collapses); the selector needs an order.
-        lod.error = std::max(previousError, c.error);
-        previousError = lod.error;
-        previous = lod.indices.size();
-        if (options.prefilterNormals) lod.normals = prefilteredNormals(p, area, lod.indices);
-        p.lods.push_back(std::move(lod));
-    }
+// Where the halvings leave room for levels by error: below half the first
+// one's error, and between two whose errors differ by more than kErrorGap.
+constexpr double kErrorGap = 4.0;
+
+std::vector<ErrorRange> errorGaps(const std::vector<Candidate>& halvings) {
+    std::vector<ErrorRange> out{{0.0, halvings.front().error / 2}};
+    for (std::size_t k = 0; k + 1 < halvings.size(); ++k)
+        if (halvings[k + 1].error > kErrorGap * halvings[k].error)
+            out.push_back({halvings[k].error * std::sqrt(2.0), halvings[k + 1].error / std::sqrt(2.0)});
+    return out;
 }
 
-// The primitive's level-0 triangles as a BVH that names them by index, for the bake.
+// The primitive's level-0 triangles as a BVH that names them by index, for the bake and the levels' errors.
 SurfaceBvh fullSurface(const Primitive& p) {
     std::vector<SurfaceBvh::Triangle> triangles;
     std::vector<std::uint32_t> ids;
@@ -229,6 +210,99 @@ SurfaceBvh fullSurface(const Primitive& p) {
         ids.push_back(t);
     }
     return SurfaceBvh::build(std::move(triangles), std::move(ids));
+}
+
+// At most about this many points of a surface are measured against the
+// other (a stride through its vertices and triangle centroids), so that the
+// measure of a million-triangle mesh's levels stays within seconds.
+constexpr std::size_t kMeasuredPoints = std::size_t{1} << 16;
+
+// Where a triangle list is measured: the vertices it uses (each once) and its
+// triangles' centroids, every k-th of each so that there are at most
+// kMeasuredPoints of both together.
+std::vector<glm::dvec3> measuredPoints(const Primitive& p, const std::vector<std::uint32_t>& indices) {
+    std::vector<char> seen(p.positions.size(), 0);
+    std::vector<std::uint32_t> used;
+    for (const std::uint32_t i : indices)
+        if (!seen[i]) {
+            seen[i] = 1;
+            used.push_back(i);
+        }
+    const std::size_t triangles = indices.size() / 3;
+    const std::size_t stride = std::max<std::size_t>(1, (used.size() + triangles + kMeasuredPoints - 1) / kMeasuredPoints);
+    std::vector<glm::dvec3> points;
+    for (std::size_t k = 0; k < used.size(); k += stride) points.push_back(glm::dvec3(p.positions[used[k]]));
+    for (std::size_t t = 0; t < triangles; t += stride)
+        points.push_back((glm::dvec3(p.positions[indices[3 * t]]) + glm::dvec3(p.positions[indices[3 * t + 1]]) +
+                          glm::dvec3(p.positions[indices[3 * t + 2]])) /
+                         3.0);
+    return points;
+}
+
+double farthest(const SurfaceBvh& surface, const std::vector<glm::dvec3>& points) {
+    double out = 0.0;
+    for (const glm::dvec3& q : points) out = std::max(out, surface.distance(q));
+    return out;
+}
+
+// How far a level's surface lies from the full one, both ways: the farthest
+// of the full surface's points (`full`'s, measuredPoints) from the level's
+// triangles, and of the level's points from the full triangles. Not
+// meshoptimizer's result_error alone: on the engine's levels the distance
+// measured so was 1.1 to 4 times what it reported (about 2 as a rule), so a
+// level chosen within a pixel moved its edges by two.
+double measuredError(const Primitive& p, const SurfaceBvh& fullSurface, const std::vector<glm::dvec3>& fullPoints,
+                     const std::vector<std::uint32_t>& level) {
+    std::vector<SurfaceBvh::Triangle> triangles;
+    triangles.reserve(level.size() / 3);
+    for (std::size_t t = 0; t + 2 < level.size(); t += 3)
+        triangles.push_back({p.positions[level[t]], p.positions[level[t + 1]], p.positions[level[t + 2]]});
+    const SurfaceBvh levelSurface = SurfaceBvh::build(std::move(triangles));
+    return std::max(farthest(levelSurface, fullPoints), farthest(fullSurface, measuredPoints(p, level)));
+}
+
+// Levels for one primitive: the halving chain, preceded by levels by error
+// where its first level's error is large (more than twice the finest bound),
+// and where two halvings' errors are far apart, each simplified from the
+// full index list, each with its error measured against the full surface
+// itself (measuredError), not a sum of steps. A smooth surface's chain is its
+// halving chain alone (the bunny's first half costs under the finest bound).
+void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clock::time_point deadline, bool& exhausted) {
+    p.lods.clear();
+    const std::size_t fullIndices = p.indices.size();
+    if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
+    const float scale = meshopt_simplifyScale(&p.positions[0].x, p.positions.size(), sizeof(glm::vec3));
+    std::vector<Candidate> chain = halvings(p, options, scale, deadline, exhausted);
+    if (!chain.empty()) {
+        std::vector<Candidate> finer = errorLevels(p, options, scale, errorGaps(chain), deadline, exhausted);
+        // Within maxLevels the halvings stay whole (the far views'), and the coarsest levels by error.
+        const std::size_t room = static_cast<std::size_t>(std::max(options.maxLevels, 0)) -
+                                 std::min(chain.size(), static_cast<std::size_t>(std::max(options.maxLevels, 0)));
+        if (finer.size() > room) finer.erase(finer.begin(), finer.begin() + static_cast<std::ptrdiff_t>(finer.size() - room));
+        chain.insert(chain.begin(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
+        std::stable_sort(chain.begin(), chain.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.indices.size() > b.indices.size(); });
+    }
+    const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
+    const SurfaceBvh full = chain.empty() ? SurfaceBvh{} : fullSurface(p);
+    const std::vector<glm::dvec3> fullPoints = chain.empty() ? std::vector<glm::dvec3>{} : measuredPoints(p, p.indices);
+    std::size_t previous = fullIndices;
+    double previousError = 0.0;
+    for (Candidate& c : chain) {
+        if (static_cast<int>(p.lods.size()) == options.maxLevels) break;
+        if (c.indices.size() >= previous - previous / 10) continue;  // not a tenth coarser than the level before
+        LodLevel lod;
+        lod.indices = std::move(c.indices);
+        if (options.optimizeVertexCache)
+            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
+        // The simplifier's measure of a coarser target is not always larger
+        // (it stops at different collapses); the selector needs an order.
+        lod.error = std::max({previousError, c.error, measuredError(p, full, fullPoints, lod.indices)});
+        previousError = lod.error;
+        previous = lod.indices.size();
+        if (options.prefilterNormals) lod.normals = prefilteredNormals(p, area, lod.indices);
+        p.lods.push_back(std::move(lod));
+    }
 }
 
 // Normal maps for the levels that need one (LodOptions::normalMaps), the

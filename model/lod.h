@@ -75,10 +75,12 @@ struct LodBuildStats {
 };
 
 // Builds every primitive's lods (meshopt_simplify from the full index list,
-// at about 1/2, 1/4, 1/8 ... of its triangles, preceded by levels by error
-// where the first halving costs a large error; model/lod.cpp), each with its geometric
-// error in model units (meshopt's relative result_error times
-// meshopt_simplifyScale), made non-decreasing along the chain. Replaces
+// at about 1/2, 1/4, 1/8 ... of its triangles, with levels by error where a
+// halving costs a large error; model/lod.cpp), each with its geometric error
+// in model units: the larger of meshopt's result_error (times
+// meshopt_simplifyScale) and the distance between the level and the full
+// surface measured both ways (a BVH of each, at their vertices and
+// centroids), made non-decreasing along the chain. Replaces
 // lods already there, then folds the chains into model.contentHash, so
 // that the ETag changes if the simplifier does. Then, with options.clusters,
 // splits each large primitive's level 0 (and with levelClusters its large

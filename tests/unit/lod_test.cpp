@@ -1,6 +1,7 @@
 // The LOD chain built at load (model/lod.h) and the per-frame choice of a level, without GL.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -68,6 +69,48 @@ TEST(LodChain, CadPartsGetLevelsOfSmallErrorToo) {
     EXPECT_GE(withLevels, 25u) << "of 34 materials' primitives";
 }
 
+// The distance from the origin to triangle (a, b, c): to its plane where the
+// foot lies inside it, else to its nearest edge. Written here, apart from
+// model/surface_bvh.h, which the chain's errors are measured with.
+double originDistance(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+    const glm::dvec3 foot = glm::dot(n, a) * n;
+    const auto inside = [&](const glm::dvec3& u, const glm::dvec3& v) { return glm::dot(glm::cross(v - u, foot - u), n) >= 0.0; };
+    if (inside(a, b) && inside(b, c) && inside(c, a)) return std::abs(glm::dot(n, a));
+    const auto segment = [](const glm::dvec3& u, const glm::dvec3& v) {
+        const double t = std::clamp(-glm::dot(u, v - u) / glm::dot(v - u, v - u), 0.0, 1.0);
+        return glm::length(u + t * (v - u));
+    };
+    return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+// A level's error is how far its surface may lie from the full one. On a
+// unit sphere that is known without the simplifier or a BVH: a triangle with
+// its corners on the sphere lies 1 - (its distance from the centre) inside
+// it at its deepest point, and the full mesh is itself that far inside at
+// most by its own deepest triangle. The chain measures at vertices and
+// centroids, not at the deepest point: 0.88 to 1.0 of this bound over the
+// levels; meshoptimizer's own measure alone was 0.14 to 0.65 of it.
+TEST(LodChain, ALevelsErrorIsAtLeastItsDistanceFromTheFullSurface) {
+    Model m = sphereModel(6);
+    buildLodChains(m);
+    const Primitive& p = m.primitives[0];
+    const auto deepest = [&](const std::vector<std::uint32_t>& indices) {
+        double out = 0.0;
+        for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+            out = std::max(out, 1.0 - originDistance(glm::dvec3(p.positions[indices[t]]), glm::dvec3(p.positions[indices[t + 1]]),
+                                                      glm::dvec3(p.positions[indices[t + 2]])));
+        return out;
+    };
+    const double fullDepth = deepest(p.indices);
+    ASSERT_GE(p.lods.size(), 4u);
+    for (std::size_t k = 0; k < p.lods.size(); ++k) {
+        const double depth = deepest(p.lods[k].indices) - fullDepth;
+        EXPECT_GE(p.lods[k].error, 0.8 * depth) << "level " << k + 1 << ", " << p.lods[k].indices.size() / 3 << " triangles";
+        EXPECT_LT(p.lods[k].error, 3.0 * deepest(p.lods[k].indices)) << "level " << k + 1 << ": not far above it either";
+    }
+}
+
 TEST(LodChain, ErrorsAreInModelUnits) {
     Model small = sphereModel(5), large = sphereModel(5);
     for (glm::vec3& v : large.primitives[0].positions) v *= 10.0f;
@@ -75,9 +118,10 @@ TEST(LodChain, ErrorsAreInModelUnits) {
     buildLodChains(large);
     ASSERT_EQ(small.primitives[0].lods.size(), large.primitives[0].lods.size());
     for (std::size_t k = 0; k < small.primitives[0].lods.size(); ++k)
-        // Not exactly 10x: in float the simplifier meets ties differently at another scale.
+        // Not exactly 10x: in float the simplifier meets ties differently at
+        // another scale, and the measured distance is of those other collapses.
         EXPECT_NEAR(large.primitives[0].lods[k].error, 10.0 * small.primitives[0].lods[k].error,
-                    0.1 * large.primitives[0].lods[k].error);
+                    0.25 * large.primitives[0].lods[k].error);
 }
 
 TEST(LodChain, SmallPrimitivesGetNoLevels) {
