@@ -118,7 +118,8 @@ std::size_t simplified(const Primitive& p, std::size_t target, float relativeErr
 
 struct Candidate {
     std::vector<std::uint32_t> indices;
-    double error = 0.0;  // model units
+    double error = 0.0;    // model units, meshoptimizer's
+    bool halving = false;  // of the halving chain (else a level by error)
 };
 
 // The halving chain: about 1/2, 1/4, 1/8 ... of the triangles, whatever the
@@ -138,8 +139,8 @@ std::vector<Candidate> halvings(const Primitive& p, const LodOptions& options, f
         float relative = 0.0f;
         const std::size_t count = simplified(p, target, 1.0f, scratch, relative);  // error 1: the count decides
         // Stalled: the simplifier could not take a tenth off the level before (borders, topology).
-        if (count == 0 || count > previous - previous / 10) break;
-        out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
+        if (count == 0 || count >= previous - previous / 10) break;
+        out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale, true});
         previous = count;
     }
     return out;
@@ -179,7 +180,7 @@ std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options
         const std::size_t count = simplified(p, options.minTriangles * 3, bound, scratch, relative);
         // Too little gained at this bound: a larger one may gain more (a part's small
         // errors often stall before its thin features go).
-        if (count == 0 || count > previous - previous / 10) continue;
+        if (count == 0 || count >= previous - previous / 10) continue;
         out.push_back({{scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(count)}, double(relative) * scale});
         previous = count;
     }
@@ -190,11 +191,11 @@ std::vector<Candidate> errorLevels(const Primitive& p, const LodOptions& options
 // one's error, and between two whose errors differ by more than kErrorGap.
 constexpr double kErrorGap = 4.0;
 
-std::vector<ErrorRange> errorGaps(const std::vector<Candidate>& halvings) {
-    std::vector<ErrorRange> out{{0.0, halvings.front().error / 2}};
-    for (std::size_t k = 0; k + 1 < halvings.size(); ++k)
-        if (halvings[k + 1].error > kErrorGap * halvings[k].error)
-            out.push_back({halvings[k].error * std::sqrt(2.0), halvings[k + 1].error / std::sqrt(2.0)});
+std::vector<ErrorRange> errorGaps(const std::vector<Candidate>& chain) {
+    std::vector<ErrorRange> out{{0.0, chain.front().error / 2}};
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k)
+        if (chain[k + 1].error > kErrorGap * chain[k].error)
+            out.push_back({chain[k].error * std::sqrt(2.0), chain[k + 1].error / std::sqrt(2.0)});
     return out;
 }
 
@@ -213,14 +214,18 @@ SurfaceBvh fullSurface(const Primitive& p) {
 }
 
 // At most about this many points of a surface are measured against the
-// other (a stride through its vertices and triangle centroids), so that the
-// measure of a million-triangle mesh's levels stays within seconds.
+// other (a stride through them), so that a large mesh's levels are measured
+// in bounded time (the LOD build's deadline is checked between levels).
 constexpr std::size_t kMeasuredPoints = std::size_t{1} << 16;
 
-// Where a triangle list is measured: the vertices it uses (each once) and its
-// triangles' centroids, every k-th of each so that there are at most
-// kMeasuredPoints of both together.
-std::vector<glm::dvec3> measuredPoints(const Primitive& p, const std::vector<std::uint32_t>& indices) {
+glm::dvec3 corner(const Primitive& p, const std::vector<std::uint32_t>& indices, std::size_t t, int k) {
+    return glm::dvec3(p.positions[indices[3 * t + std::size_t(k)]]);
+}
+
+// Where the full surface is measured from: the vertices its triangles use
+// (each once) and its triangles' centroids, every k-th so that there are at
+// most kMeasuredPoints.
+std::vector<glm::dvec3> surfacePoints(const Primitive& p, const std::vector<std::uint32_t>& indices) {
     std::vector<char> seen(p.positions.size(), 0);
     std::vector<std::uint32_t> used;
     for (const std::uint32_t i : indices)
@@ -233,9 +238,21 @@ std::vector<glm::dvec3> measuredPoints(const Primitive& p, const std::vector<std
     std::vector<glm::dvec3> points;
     for (std::size_t k = 0; k < used.size(); k += stride) points.push_back(glm::dvec3(p.positions[used[k]]));
     for (std::size_t t = 0; t < triangles; t += stride)
-        points.push_back((glm::dvec3(p.positions[indices[3 * t]]) + glm::dvec3(p.positions[indices[3 * t + 1]]) +
-                          glm::dvec3(p.positions[indices[3 * t + 2]])) /
-                         3.0);
+        points.push_back((corner(p, indices, t, 0) + corner(p, indices, t, 1) + corner(p, indices, t, 2)) / 3.0);
+    return points;
+}
+
+// Where a level is measured from: its triangles' centroids and edge
+// midpoints (its vertices are the full mesh's own, on the full surface),
+// every k-th triangle so that there are at most kMeasuredPoints.
+std::vector<glm::dvec3> levelPoints(const Primitive& p, const std::vector<std::uint32_t>& indices) {
+    const std::size_t triangles = indices.size() / 3;
+    const std::size_t stride = std::max<std::size_t>(1, (4 * triangles + kMeasuredPoints - 1) / kMeasuredPoints);
+    std::vector<glm::dvec3> points;
+    for (std::size_t t = 0; t < triangles; t += stride) {
+        const glm::dvec3 a = corner(p, indices, t, 0), b = corner(p, indices, t, 1), c = corner(p, indices, t, 2);
+        points.insert(points.end(), {(a + b + c) / 3.0, (a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0});
+    }
     return points;
 }
 
@@ -246,19 +263,38 @@ double farthest(const SurfaceBvh& surface, const std::vector<glm::dvec3>& points
 }
 
 // How far a level's surface lies from the full one, both ways: the farthest
-// of the full surface's points (`full`'s, measuredPoints) from the level's
-// triangles, and of the level's points from the full triangles. Not
+// of the full surface's points (surfacePoints) from the level's triangles,
+// and of the level's points (levelPoints) from the full triangles. Not
 // meshoptimizer's result_error alone: on the engine's levels the distance
 // measured so was 1.1 to 4 times what it reported (about 2 as a rule), so a
 // level chosen within a pixel moved its edges by two.
-double measuredError(const Primitive& p, const SurfaceBvh& fullSurface, const std::vector<glm::dvec3>& fullPoints,
+double measuredError(const Primitive& p, const SurfaceBvh& full, const std::vector<glm::dvec3>& fullPoints,
                      const std::vector<std::uint32_t>& level) {
     std::vector<SurfaceBvh::Triangle> triangles;
     triangles.reserve(level.size() / 3);
     for (std::size_t t = 0; t + 2 < level.size(); t += 3)
         triangles.push_back({p.positions[level[t]], p.positions[level[t + 1]], p.positions[level[t + 2]]});
     const SurfaceBvh levelSurface = SurfaceBvh::build(std::move(triangles));
-    return std::max(farthest(levelSurface, fullPoints), farthest(fullSurface, measuredPoints(p, level)));
+    return std::max(farthest(levelSurface, fullPoints), farthest(full, levelPoints(p, level)));
+}
+
+// The candidates that make a chain: in order of size, each a tenth smaller
+// than the one kept before it; then, past maxLevels, the finest levels by
+// error go first (the halvings stay whole for the far views).
+std::vector<Candidate> kept(std::vector<Candidate> candidates, std::size_t fullIndices, int maxLevels) {
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.indices.size() > b.indices.size(); });
+    std::vector<Candidate> out;
+    std::size_t previous = fullIndices;
+    for (Candidate& c : candidates) {
+        if (c.indices.size() >= previous - previous / 10) continue;  // not a tenth coarser than the level before
+        previous = c.indices.size();
+        out.push_back(std::move(c));
+    }
+    const auto most = static_cast<std::size_t>(std::max(maxLevels, 0));
+    for (auto it = out.begin(); out.size() > most && it != out.end();) it = it->halving ? it + 1 : out.erase(it);
+    if (out.size() > most) out.resize(most);
+    return out;
 }
 
 // Levels for one primitive: the halving chain, preceded by levels by error
@@ -273,33 +309,28 @@ void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clo
     if (fullIndices / 3 < 2 * options.minTriangles || p.positions.empty()) return;
     const float scale = meshopt_simplifyScale(&p.positions[0].x, p.positions.size(), sizeof(glm::vec3));
     std::vector<Candidate> chain = halvings(p, options, scale, deadline, exhausted);
-    if (!chain.empty()) {
-        std::vector<Candidate> finer = errorLevels(p, options, scale, errorGaps(chain), deadline, exhausted);
-        // Within maxLevels the halvings stay whole (the far views'), and the coarsest levels by error.
-        const std::size_t room = static_cast<std::size_t>(std::max(options.maxLevels, 0)) -
-                                 std::min(chain.size(), static_cast<std::size_t>(std::max(options.maxLevels, 0)));
-        if (finer.size() > room) finer.erase(finer.begin(), finer.begin() + static_cast<std::ptrdiff_t>(finer.size() - room));
-        chain.insert(chain.begin(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
-        std::stable_sort(chain.begin(), chain.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.indices.size() > b.indices.size(); });
-    }
+    if (chain.empty()) return;
+    std::vector<Candidate> finer = errorLevels(p, options, scale, errorGaps(chain), deadline, exhausted);
+    chain.insert(chain.end(), std::make_move_iterator(finer.begin()), std::make_move_iterator(finer.end()));
+    chain = kept(std::move(chain), fullIndices, options.maxLevels);
     const std::vector<float> area = options.prefilterNormals ? cornerAreas(p) : std::vector<float>{};
-    const SurfaceBvh full = chain.empty() ? SurfaceBvh{} : fullSurface(p);
-    const std::vector<glm::dvec3> fullPoints = chain.empty() ? std::vector<glm::dvec3>{} : measuredPoints(p, p.indices);
-    std::size_t previous = fullIndices;
+    const SurfaceBvh full = fullSurface(p);
+    const std::vector<glm::dvec3> fullPoints = surfacePoints(p, p.indices);
     double previousError = 0.0;
     for (Candidate& c : chain) {
-        if (static_cast<int>(p.lods.size()) == options.maxLevels) break;
-        if (c.indices.size() >= previous - previous / 10) continue;  // not a tenth coarser than the level before
+        // A level's error is its measured distance: past the deadline the chain stops where it is.
+        if (std::chrono::steady_clock::now() > deadline) {
+            exhausted = true;
+            break;
+        }
         LodLevel lod;
         lod.indices = std::move(c.indices);
-        if (options.optimizeVertexCache)
-            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
         // The simplifier's measure of a coarser target is not always larger
         // (it stops at different collapses); the selector needs an order.
         lod.error = std::max({previousError, c.error, measuredError(p, full, fullPoints, lod.indices)});
         previousError = lod.error;
-        previous = lod.indices.size();
+        if (options.optimizeVertexCache)
+            meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
         if (options.prefilterNormals) lod.normals = prefilteredNormals(p, area, lod.indices);
         p.lods.push_back(std::move(lod));
     }

@@ -72,15 +72,20 @@ Renderer::Renderer(std::shared_ptr<EglDisplay> display, const std::vector<const 
         warmUp.antialiasing = aa.method;
         warmUp.msaaSamples = aa.msaaSamples;
         render(warmUp);
+        // The white twin (BaseTexture::White), an untextured model's program,
+        // at each method too: llvmpipe compiles a shader per sample count.
+        warmUp.texture = TextureName::None;
+        render(warmUp);
+        warmUp.texture.reset();
     }
-    // The white twins (BaseTexture::White): an untextured model's programs.
-    warmUp.texture = TextureName::None;
-    render(warmUp);
     warmUp.shading = Shading::Gouraud;
     render(warmUp);
-    warmUp.texture.reset();
+    warmUp.texture = TextureName::None;
     render(warmUp);
-    // The normal-mapped program's first draw JITs it too: one mapped level, once, textured and white.
+    warmUp.texture.reset();
+    // The normal-mapped program's first draw JITs it too: one mapped level,
+    // once as the model draws it and once white (the same program where the
+    // model has no texture coordinates).
     for (std::size_t i = 0; i < models_.size(); ++i) {
         const int level = models_[i].coarsestMappedLevel();
         if (level < 0) continue;

@@ -63,7 +63,6 @@ public:
                    BaseTexture texture = BaseTexture::Sampled);
 
     NormalSource normals() const { return normals_; }
-    BaseTexture baseTexture() const { return texture_ < 0 ? BaseTexture::White : BaseTexture::Sampled; }
     // Sets the cutoff and the material's base alpha (an AlphaTest::Mask program in use).
     void setAlphaCutoff(double cutoff, double baseAlpha) const;
 

@@ -42,6 +42,8 @@ mutant "alpha test (Gouraud)" gouraud.frag \
   '    if (texel.a * u_baseAlpha < u_alphaCutoff) discard;' '    if (texel.a * u_baseAlpha < -u_alphaCutoff) discard;'
 mutant "an untextured primitive is white, exactly 1 (Phong)" phong.frag \
   '    vec4 texel = vec4(1.0);\n' '    vec4 texel = vec4(0.999);\n'
+mutant "an untextured primitive is white, exactly 1 (Gouraud)" gouraud.frag \
+  '    vec4 texel = vec4(1.0);  // white' '    vec4 texel = vec4(0.999);  // white'
 mutant "final clamp" phong.frag \
   '    o_color = vec4(clamp(lit, 0.0, 1.0), 1.0);' '    o_color = vec4(lit, 1.0);'
 

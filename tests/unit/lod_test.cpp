@@ -93,7 +93,9 @@ double originDistance(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3
 // levels; meshoptimizer's own measure alone was 0.14 to 0.65 of it.
 TEST(LodChain, ALevelsErrorIsAtLeastItsDistanceFromTheFullSurface) {
     Model m = sphereModel(6);
-    buildLodChains(m);
+    LodOptions options;
+    options.normalMaps = false;  // the chain's errors alone
+    buildLodChains(m, options);
     const Primitive& p = m.primitives[0];
     const auto deepest = [&](const std::vector<std::uint32_t>& indices) {
         double out = 0.0;
