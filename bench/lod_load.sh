@@ -41,6 +41,6 @@ done
     i=$((i + 1))
   done
   echo
-  echo "X-LOD of the default view: \`$(curl -s -D - -o /dev/null -X POST "http://127.0.0.1:$port/render" -d '{"model":"bunny","msaa":0}' | tr -d '\r' | sed -n 's/^X-LOD: //p')\`"
+  echo "X-LOD of the default view: \`$(curl -s -D - -o /dev/null -X POST -H 'Content-Type: application/json' "http://127.0.0.1:$port/render" -d '{"model":"bunny","msaa":0}' | tr -d '\r' | sed -n 's/^X-LOD: //p')\`"
 } >"$out/lod_load.md"
 cat "$out/lod_load.md"

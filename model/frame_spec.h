@@ -78,11 +78,11 @@ struct LodSettings {
     // A level drawn with its normal map shades like full detail; what is left
     // of its error is the geometry's, at silhouettes. It is chosen as if its
     // projected error were this many times smaller: on the bunny a mapped
-    // level at 1.93 px is 40.2 dB from full detail and one at 3.44 px 36.0 dB,
-    // where plain levels at 0.77 and 1.28 px are 39.4 and 35.7 dB
-    // (bench/results/lod.md, errors measured against the full surface): a
-    // mapped level at about 2.6 times a plain one's error is as near.
-    double mappedErrorScale = 2.0;
+    // level at 1.33 px is 44.4 dB from full detail and one at 2.38 px 40.2
+    // dB, where plain levels at 0.45 and 1.15 px are 43.7 and 39.4 dB
+    // (bench/results/lod.md, errors measured against the full surface). 2
+    // measured no better on the engine (docs/open-problems.md).
+    double mappedErrorScale = 1.5;
 };
 
 struct FrameSpec {

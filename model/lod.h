@@ -16,9 +16,10 @@ namespace glserve {
 struct Model;
 struct Primitive;
 
-// How far buildLodChains goes. Every level halves the triangles of the one
-// before; the chain stops at minTriangles, when the simplifier stalls, or when
-// the model's build has used its time budget (the rest keep what they have).
+// How far buildLodChains goes. The halvings halve the triangles of the one
+// before, levels by error fill where they cost a large error; the chain
+// stops at minTriangles, when the simplifier stalls, or when the model's
+// build has used its time budget (the rest keep what they have).
 struct LodOptions {
     std::size_t minTriangles = 300;  // no level below about this ("a few hundred")
     int maxLevels = 16;              // coarser levels per primitive, level 0 not counted (halvings and levels by error)

@@ -140,8 +140,8 @@ TEST_F(LodGLTest, TheDefaultChoiceStaysCloseToFullDetail) {
     f.lod.level = 0;
     const Image full = renderer_->render(f).image;
     const ImageDiff d = diffImages(automatic.image, full), p = diffImages(plain.image, full);
-    // The bunny's default choice is a normal-mapped level (4, measured 40.2 dB)
-    // coarser than the plain choice (3, 35.7 dB): issue 11's "3x at 40 dB".
+    // The bunny's default choice is a normal-mapped level (3, measured 44.4 dB)
+    // coarser than the plain choice (1, 43.7 dB).
     EXPECT_EQ(automatic.draw.normalMapped, 1);
     EXPECT_LT(automatic.draw.triangles, plain.draw.triangles);
     EXPECT_GT(d.psnrDb, 39.5) << "rmse " << d.rmse * 255 << "/255";
