@@ -152,8 +152,8 @@ std::vector<Candidate> halvings(const Primitive& p, const LodOptions& options, f
 // halvings leave: below the first where its half costs a large error (a CAD
 // part's thin features: the engine's parts lost their first half at up to 30
 // units of a 418-unit model, while a tenth to a fifth of them goes within a
-// tenth of a unit), and between two whose errors are far apart (the
-// engine's 5,570 triangles at 1.8 units, then 3,222 at 36).
+// tenth of a unit), and between two whose errors are far apart (a CAD
+// part's last halvings, where whole features go at once).
 constexpr float kFinestError = 1.0f / 4096.0f;
 constexpr int kErrorSteps = 25;  // to the whole extent
 
@@ -323,11 +323,15 @@ void buildChain(Primitive& p, const LodOptions& options, std::chrono::steady_clo
             exhausted = true;
             break;
         }
+        // A level whose surface has no area to measure against (only slivers
+        // left) has no finite distance: it is not a level.
+        const double measured = measuredError(p, full, fullPoints, c.indices);
+        if (!std::isfinite(measured)) continue;
         LodLevel lod;
         lod.indices = std::move(c.indices);
         // The simplifier's measure of a coarser target is not always larger
         // (it stops at different collapses); the selector needs an order.
-        lod.error = std::max({previousError, c.error, measuredError(p, full, fullPoints, lod.indices)});
+        lod.error = std::max({previousError, c.error, measured});
         previousError = lod.error;
         if (options.optimizeVertexCache)
             meshopt_optimizeVertexCache(lod.indices.data(), lod.indices.data(), lod.indices.size(), p.positions.size());
